@@ -1,0 +1,61 @@
+cmake_minimum_required(VERSION 3.20)
+project(rolldem VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+find_package(box2d REQUIRED)
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(CLI11 CONFIG REQUIRED)
+find_package(GTest REQUIRED)
+find_package(benchmark QUIET)
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+
+# The engine: physics in double precision; Box2D only for candidate pairs.
+add_library(rolldem_core
+  src/contact_law.cpp
+  src/contact_kinematics.cpp
+  src/grains.cpp
+  src/walls.cpp
+  src/broad_phase.cpp
+  src/contact_store.cpp
+  src/force_pass.cpp
+  src/integrator.cpp
+  src/stability.cpp
+  src/energy.cpp
+  src/simulation.cpp
+  src/atomic_file.cpp
+)
+target_include_directories(rolldem_core PUBLIC src)
+target_link_libraries(rolldem_core PUBLIC box2d::box2d Eigen3::Eigen)
+
+# Command-line front ends share the parameter flags.
+add_library(rolldem_cli
+  src/contact_flags.cpp
+)
+target_include_directories(rolldem_cli PUBLIC src)
+target_link_libraries(rolldem_cli PUBLIC rolldem_core CLI11::CLI11)
+
+# Scenes: small files that build a Simulation from a definition with defaults.
+add_library(rolldem_scenes
+  scenes/pair_lab.cpp
+  scenes/hex_lattice.cpp
+)
+target_include_directories(rolldem_scenes PUBLIC scenes)
+target_link_libraries(rolldem_scenes PUBLIC rolldem_cli)
+
+add_executable(rolldem-pair scenes/rolldem_pair_main.cpp)
+target_link_libraries(rolldem-pair PRIVATE rolldem_scenes)
+
+add_executable(rolldem-bench tools/bench_main.cpp)
+target_link_libraries(rolldem-bench PRIVATE rolldem_scenes)
+
+enable_testing()
+add_subdirectory(tests)

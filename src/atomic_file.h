@@ -1,0 +1,14 @@
+// Output files are written whole or not at all: a temporary file beside the target, flushed
+// and checked, then renamed over it. A reader never sees a half-written file, and a full disk
+// or a write error is reported instead of leaving a truncated one.
+#pragma once
+
+#include <filesystem>
+#include <string_view>
+
+namespace rolldem {
+
+// Throws std::runtime_error naming the path and the reason when any step fails.
+void write_file_atomically(const std::filesystem::path& path, std::string_view contents);
+
+}  // namespace rolldem

@@ -1,0 +1,143 @@
+#include "broad_phase.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <box2d/b2_common.h>
+
+namespace rolldem {
+
+namespace {
+
+// Float rounding towards -inf / +inf, so a box in float never shrinks.
+float round_down(double v) {
+  float f = static_cast<float>(v);
+  if (static_cast<double>(f) > v) f = std::nextafter(f, -std::numeric_limits<float>::infinity());
+  return f;
+}
+float round_up(double v) {
+  float f = static_cast<float>(v);
+  if (static_cast<double>(f) < v) f = std::nextafter(f, std::numeric_limits<float>::infinity());
+  return f;
+}
+
+b2AABB scaled_box(double x0, double y0, double x1, double y1, double scale) {
+  b2AABB box;
+  box.lowerBound.Set(round_down(x0 * scale), round_down(y0 * scale));
+  box.upperBound.Set(round_up(x1 * scale), round_up(y1 * scale));
+  return box;
+}
+
+std::uint32_t slot_of(std::uint32_t body, std::size_t grain_count) {
+  return (body & PairKey::wall_bit) ? static_cast<std::uint32_t>(grain_count) +
+                                          (body & ~PairKey::wall_bit)
+                                    : body;
+}
+
+}  // namespace
+
+BroadPhase::BroadPhase(double skin) : skin_(skin), scale_(b2_aabbExtension / skin) {}
+
+b2AABB BroadPhase::grain_box(const Grains& g, std::size_t i) const {
+  return scaled_box(g.x[i] - g.r[i], g.y[i] - g.r[i], g.x[i] + g.r[i], g.y[i] + g.r[i], scale_);
+}
+
+b2AABB BroadPhase::wall_box(const Wall& w) const {
+  return scaled_box(std::min(w.p0.x, w.p1.x), std::min(w.p0.y, w.p1.y), std::max(w.p0.x, w.p1.x),
+                    std::max(w.p0.y, w.p1.y), scale_);
+}
+
+void BroadPhase::add_proxies(const Grains& grains, const Walls& walls) {
+  auto create = [&](const b2AABB& box, std::uint32_t body) {
+    const std::int32_t id = tree_.CreateProxy(box, nullptr);
+    if (proxy_body_.size() <= static_cast<std::size_t>(id)) proxy_body_.resize(id + 1);
+    proxy_body_[id] = body;
+    return id;
+  };
+  while (grain_proxy_.size() < grains.size()) {
+    const auto i = static_cast<std::uint32_t>(grain_proxy_.size());
+    grain_proxy_.push_back(create(grain_box(grains, i), i));
+  }
+  while (wall_proxy_.size() < walls.size()) {
+    const auto k = static_cast<std::uint32_t>(wall_proxy_.size());
+    wall_proxy_.push_back(create(wall_box(walls[k]), PairKey::wall_bit | k));
+  }
+}
+
+bool BroadPhase::update(const Grains& grains, const Walls& walls) {
+  moved_bodies_.clear();
+  const bool grown = grain_proxy_.size() < grains.size() || wall_proxy_.size() < walls.size();
+  if (grown) {
+    // New bodies: query every body afresh.
+    pairs_.clear();
+    add_proxies(grains, walls);
+    moved_bodies_.clear();
+    for (std::uint32_t i = 0; i < grains.size(); ++i) moved_bodies_.push_back(i);
+    for (std::uint32_t k = 0; k < walls.size(); ++k) moved_bodies_.push_back(PairKey::wall_bit | k);
+  }
+  const b2Vec2 no_displacement(0.0f, 0.0f);
+  for (std::size_t i = 0; i < grains.size(); ++i)
+    if (tree_.MoveProxy(grain_proxy_[i], grain_box(grains, i), no_displacement))
+      moved_bodies_.push_back(static_cast<std::uint32_t>(i));
+  for (std::size_t k = 0; k < walls.size(); ++k)
+    if (tree_.MoveProxy(wall_proxy_[k], wall_box(walls[k]), no_displacement))
+      moved_bodies_.push_back(PairKey::wall_bit | static_cast<std::uint32_t>(k));
+  if (moved_bodies_.empty()) return false;
+  std::sort(moved_bodies_.begin(), moved_bodies_.end());
+  moved_bodies_.erase(std::unique(moved_bodies_.begin(), moved_bodies_.end()),
+                      moved_bodies_.end());
+  reinsertions_ += static_cast<std::int64_t>(moved_bodies_.size());
+
+  moved_.assign(grains.size() + walls.size(), 0);
+  for (std::uint32_t body : moved_bodies_) moved_[slot_of(body, grains.size())] = 1;
+
+  // Pairs between unmoved bodies keep overlapping fat boxes; pairs touching a moved body are
+  // found again by querying the tree with its new fat box.
+  found_.clear();
+  for (std::uint32_t body : moved_bodies_) {
+    query_body_ = body;
+    tree_.Query(this, tree_.GetFatAABB((body & PairKey::wall_bit)
+                                           ? wall_proxy_[body & ~PairKey::wall_bit]
+                                           : grain_proxy_[body]));
+  }
+  std::sort(found_.begin(), found_.end());
+  found_.erase(std::unique(found_.begin(), found_.end()), found_.end());
+
+  merged_.clear();
+  merged_.reserve(pairs_.size() + found_.size());
+  const std::size_t grain_count = grains.size();
+  auto kept = [&](PairKey p) {
+    return !moved_[slot_of(p.a, grain_count)] && !moved_[slot_of(p.b, grain_count)];
+  };
+  auto old_it = pairs_.begin();
+  auto new_it = found_.begin();
+  while (old_it != pairs_.end() || new_it != found_.end()) {
+    if (old_it != pairs_.end() && !kept(*old_it)) {
+      ++old_it;
+    } else if (new_it == found_.end() || (old_it != pairs_.end() && *old_it < *new_it)) {
+      merged_.push_back(*old_it++);
+    } else {
+      if (old_it != pairs_.end() && *old_it == *new_it) ++old_it;
+      merged_.push_back(*new_it++);
+    }
+  }
+  pairs_.swap(merged_);
+  return true;
+}
+
+bool BroadPhase::QueryCallback(std::int32_t proxy_id) {
+  const std::uint32_t other = proxy_body_[proxy_id];
+  if (other == query_body_) return true;
+  const bool self_wall = (query_body_ & PairKey::wall_bit) != 0;
+  const bool other_wall = (other & PairKey::wall_bit) != 0;
+  if (self_wall && other_wall) return true;
+  PairKey key;
+  if (self_wall) key = {other, query_body_};
+  else if (other_wall) key = {query_body_, other};
+  else key = {std::min(other, query_body_), std::max(other, query_body_)};
+  found_.push_back(key);
+  return true;
+}
+
+}  // namespace rolldem

@@ -1,0 +1,65 @@
+// Candidate pairs from Box2D's dynamic AABB tree, used as a Verlet list with a skin.
+//
+// Box2D is float32 and only ever sees scaled copies of bounding boxes: positions, forces and
+// integration stay in double (MODEL.md; docs/design.md says why). Box2D fattens every box by
+// b2_aabbExtension = 0.1 length units; coordinates are scaled by 0.1/skin so that margin is
+// `skin` metres. A box is re-inserted only when a body's tight box leaves its fat box, and
+// boxes are rounded outwards to float, so every pair of bodies that touch has overlapping fat
+// boxes: a contact is never missed (tests/broad_phase_test.cpp checks against brute force).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <box2d/b2_dynamic_tree.h>
+
+#include "grains.h"
+#include "walls.h"
+
+namespace rolldem {
+
+// A candidate pair: a grain index, and either a larger grain index or a wall.
+struct PairKey {
+  std::uint32_t a = 0;
+  std::uint32_t b = 0;  // grain index, or wall_bit | wall index
+  static constexpr std::uint32_t wall_bit = 0x80000000u;
+  bool is_wall() const { return (b & wall_bit) != 0; }
+  std::uint32_t wall_index() const { return b & ~wall_bit; }
+  std::uint64_t packed() const { return (std::uint64_t{a} << 32) | b; }
+  friend bool operator==(PairKey l, PairKey r) { return l.a == r.a && l.b == r.b; }
+  friend bool operator<(PairKey l, PairKey r) { return l.packed() < r.packed(); }
+};
+
+class BroadPhase {
+ public:
+  explicit BroadPhase(double skin = 1e-3);  // skin, m (> 0)
+
+  // Brings the tree up to date with the bodies; returns true when the candidate set may have
+  // changed (some box was re-inserted), in which case pairs() is rebuilt, sorted.
+  bool update(const Grains& grains, const Walls& walls);
+  const std::vector<PairKey>& pairs() const { return pairs_; }
+
+  double skin() const { return skin_; }
+  std::int64_t reinsertions() const { return reinsertions_; }  // boxes moved so far
+
+  // Called back by b2DynamicTree::Query.
+  bool QueryCallback(std::int32_t proxy_id);
+
+ private:
+  b2AABB grain_box(const Grains& g, std::size_t i) const;
+  b2AABB wall_box(const Wall& w) const;
+  void add_proxies(const Grains& grains, const Walls& walls);
+
+  double skin_;
+  double scale_;  // Box2D length units per metre
+  b2DynamicTree tree_;
+  std::vector<std::int32_t> grain_proxy_, wall_proxy_;
+  std::vector<std::uint32_t> proxy_body_;      // proxy id -> body code (grain or wall_bit|k)
+  std::vector<std::uint8_t> moved_;            // per body code slot: re-inserted this update
+  std::vector<std::uint32_t> moved_bodies_;
+  std::vector<PairKey> pairs_, found_, merged_;
+  std::uint32_t query_body_ = 0;
+  std::int64_t reinsertions_ = 0;
+};
+
+}  // namespace rolldem

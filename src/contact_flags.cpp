@@ -1,0 +1,100 @@
+#include "contact_flags.h"
+
+#include <cmath>
+#include <iostream>
+#include <map>
+#include <string>
+
+namespace rolldem {
+
+namespace {
+
+CLI::Validator number_check(const std::string& name, bool (*accept)(double),
+                            const std::string& allowed) {
+  return CLI::Validator(
+      [accept, allowed](std::string& text) -> std::string {
+        std::size_t used = 0;
+        double value;
+        try {
+          value = std::stod(text, &used);
+        } catch (const std::exception&) {
+          return "'" + text + "' is not a number (allowed: " + allowed + ")";
+        }
+        if (used != text.size()) return "'" + text + "' is not a number (allowed: " + allowed + ")";
+        if (!accept(value)) return "value " + text + " is out of range (allowed: " + allowed + ")";
+        return {};
+      },
+      allowed, name);
+}
+
+}  // namespace
+
+CLI::Validator finite_non_negative() {
+  return number_check("NONNEG", [](double v) { return std::isfinite(v) && v >= 0.0; },
+                      "a finite number >= 0");
+}
+CLI::Validator finite_positive() {
+  return number_check("POS", [](double v) { return std::isfinite(v) && v > 0.0; },
+                      "a finite number > 0");
+}
+CLI::Validator finite_number() {
+  return number_check("NUM", [](double v) { return std::isfinite(v); }, "a finite number");
+}
+
+void add_contact_flags(CLI::App& app, ContactParams& p) {
+  const std::map<std::string, NormalLaw> laws{{"linear", NormalLaw::linear},
+                                              {"exp", NormalLaw::exponential}};
+  app.add_option("--normal-law", p.normal_law,
+                 "normal stiffness law: linear (k_N = k_n) or exp (k_N = k_n exp(u/(r_A+r_B)), eq. 35)")
+      ->transform(CLI::CheckedTransformer(laws, CLI::ignore_case))
+      ->default_str("exp");
+  auto add = [&](const char* flag, double& field, const char* help) {
+    app.add_option(flag, field, help)->check(finite_non_negative())->capture_default_str();
+  };
+  add("--k-n", p.k_n, "normal stiffness k_N0, N/m (eqs. 34-35)");
+  add("--c-n", p.c_n, "normal dashpot c_N, N s/m (eq. 34)");
+  add("--k-s", p.k_s, "sliding spring k_s, N/m (eq. 20)");
+  add("--c-s", p.c_s, "sliding dashpot c_s, N s/m (eq. 21)");
+  add("--mu-s", p.mu_s, "sliding friction coefficient mu_s, - (eqs. 22, 27)");
+  add("--k-r", p.k_r, "rolling-force spring k_r, N/m (eq. 20)");
+  add("--c-r", p.c_r, "rolling-force dashpot c_r, N s/m (eq. 21)");
+  add("--mu-r", p.mu_r, "rolling friction force coefficient mu_r, - (eq. 22)");
+  add("--k-theta", p.k_theta, "rolling-moment spring k_theta, N m/rad (eq. 23)");
+  add("--c-theta", p.c_theta, "rolling-moment dashpot c_theta, N m s/rad (eq. 24)");
+  add("--rolling-eccentricity", p.rolling_eccentricity,
+      "e = r mu_theta, cap of the rolling moment |M_r| <= e F_N, m (eq. 25)");
+  const std::map<std::string, RollingForceMode> modes{{"paper", RollingForceMode::paper},
+                                                      {"torque", RollingForceMode::torque}};
+  app.add_option("--rolling-force", p.rolling_force,
+                 "how the rolling force acts: paper (eq. 36 per grain; breaks momentum "
+                 "conservation) or torque (equal and opposite torques only)")
+      ->transform(CLI::CheckedTransformer(modes, CLI::ignore_case))
+      ->default_str("paper");
+}
+
+void add_mass_model_flag(CLI::App& app, MassModel& model) {
+  const std::map<std::string, MassModel> models{{"sphere", MassModel::sphere},
+                                                {"disk", MassModel::disk}};
+  app.add_option("--mass-model", model,
+                 "sphere: m = 4/3 pi r^3 rho, I = 2/5 m r^2; disk: m = rho pi r^2 t, I = 1/2 m r^2")
+      ->transform(CLI::CheckedTransformer(models, CLI::ignore_case))
+      ->default_str("sphere");
+}
+
+int parse_or_exit_code(CLI::App& app, int argc, char** argv) {
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp&) {
+    std::cout << app.help();
+    return 0;
+  } catch (const CLI::ParseError& e) {
+    std::string message = e.what();
+    for (char& c : message)
+      if (c == '\n') c = ' ';
+    std::cerr << app.get_name() << ": error: " << message << "\n";
+    return 2;
+  }
+  return -1;
+}
+
+}  // namespace rolldem

@@ -1,0 +1,30 @@
+// Command-line flags shared by every executable: the contact law's parameters, with the same
+// names as the struct fields (k_n -> --k-n) and their SI units in the help.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include "contact_law.h"
+#include "grains.h"
+
+namespace rolldem {
+
+// Adds --normal-law --k-n --c-n --k-s --c-s --mu-s --k-r --c-r --mu-r --k-theta --c-theta
+// --rolling-eccentricity --rolling-force, each checked to be finite and >= 0.
+void add_contact_flags(CLI::App& app, ContactParams& params);
+
+// Adds --mass-model sphere|disk.
+void add_mass_model_flag(CLI::App& app, MassModel& model);
+
+// A validator: a finite number >= 0 (NaN and inf are refused).
+CLI::Validator finite_non_negative();
+// A validator: a finite number > 0.
+CLI::Validator finite_positive();
+// A validator: any finite number.
+CLI::Validator finite_number();
+
+// Parses argv; on bad input prints one line "PROGRAM: error: ..." to stderr and returns 2;
+// on --help prints the help and returns 0; returns -1 when the run should go on.
+int parse_or_exit_code(CLI::App& app, int argc, char** argv);
+
+}  // namespace rolldem

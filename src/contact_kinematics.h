@@ -1,0 +1,50 @@
+// Contact geometry and the relative-motion increments of one step (MODEL.md section 2).
+#pragma once
+
+#include "contact_law.h"
+#include "vec2.h"
+
+namespace rolldem {
+
+// A grain as the kinematics sees it: where it is at the end of the step and how it moved
+// over the step (leapfrog: displacement = v^{n-1/2} dt).
+struct DiskMotion {
+  Vec2 centre;          // m
+  Vec2 displacement;    // over the step, m
+  double dtheta = 0.0;  // rotation over the step, rad (counter-clockwise positive)
+  double r = 0.0;       // radius, m
+};
+
+struct ContactFrame {
+  Vec2 n;                  // unit normal, from B towards A
+  Vec2 x;                  // tangent n x e_z
+  ContactIncrements inc;
+  double lever_b = 0.0;    // distance from B's reference point to the contact point, m
+};
+
+// Grain A against grain B. n = (c_A - c_B)/d; the normal turns over the step by
+// dtheta_o = n x (dc_A - dc_B) / d = -((dc_A - dc_B).x)/d (first order in the step, exact for
+// a rigid rotation of the pair, which therefore gives du_s = du_r = dtheta_r = 0). Then
+//   da = r_A (dtheta_A - dtheta_o), db = r_B (dtheta_B - dtheta_o)   (eq. 14)
+//   du_s = da + db, du_r = da - db, dtheta_r = dtheta_A - dtheta_B   (eqs. 15, 16, 19)
+ContactFrame disk_disk_frame(const DiskMotion& a, const DiskMotion& b);
+
+// A flat wall as seen at the contact point: its outward unit normal (towards A), and the
+// displacement and rotation over the step of the wall's material point under A.
+struct WallMotion {
+  Vec2 normal;               // unit, pointing to the side where A is
+  Vec2 contact_point;        // closest point of the wall to A's centre, m
+  Vec2 point_displacement;   // of the wall's material point at contact_point, m
+  double dtheta = 0.0;       // rotation of the wall over the step, rad
+};
+
+// Grain A against a wall, read as a fixed image grain of radius r_A in the wall's frame
+// (the same reading as MODEL.md's r_A + r_B = 2 r_A for the exponential law). With t the
+// tangential displacement of A's centre relative to the wall's material point:
+//   da = r_A (dtheta_A - dtheta_w) + t/2, db = t/2
+// so du_s = r_A (dtheta_A - dtheta_w) + t is the slip of A's contact point on the wall and
+// du_r = r_A (dtheta_A - dtheta_w) its rolling, as against an equal disk.
+// u_n = r_A - (distance from A's centre to the wall).
+ContactFrame disk_wall_frame(const DiskMotion& a, const WallMotion& w);
+
+}  // namespace rolldem

@@ -1,0 +1,117 @@
+// Inline body of contact_law<>: kept in a header so the force pass can inline it.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+
+namespace rolldem {
+
+// Energy stored in a linear spring holding force f: f^2 / (2k), J. Zero for k = 0.
+inline double spring_energy(double f, double k) { return k > 0.0 ? 0.5 * f * f / k : 0.0; }
+
+namespace detail {
+
+// After a cap has changed what acts, the step's loss is the work the relative motion did on
+// the contact minus what the spring kept: D = -F du - (E(f_new) - E(f_old)).
+inline double capped_loss(double acting, double increment, double spring_old,
+                          double spring_new, double k) {
+  return -acting * increment - (spring_energy(spring_new, k) - spring_energy(spring_old, k));
+}
+
+}  // namespace detail
+
+inline CappedResult capped_spring_dashpot(SpringDashpot law, double spring, double increment,
+                                          double cap, double dt) {
+  const double trial_spring = spring - law.k * increment;
+  const double trial = trial_spring - law.c * increment / dt;
+  CappedResult out;
+  if (std::abs(trial) <= cap) {
+    out.value = trial;
+    out.spring = trial_spring;
+    out.dissipated = law.c * increment * increment / dt;  // dashpot power x dt
+    return out;
+  }
+  out.capped = true;
+  out.value = std::copysign(cap, trial);
+  out.spring = std::clamp(trial_spring, -cap, cap);
+  out.dissipated = detail::capped_loss(out.value, increment, spring, out.spring, law.k);
+  return out;
+}
+
+template <ContactMechanisms M>
+ContactResult contact_law(const ContactParams& p, const ContactIncrements& inc,
+                          const ContactHistory& h, double dt) {
+  ContactResult out;
+  out.history.u_n_prev = inc.u_n;
+  const NormalResult normal =
+      normal_force(p.normal_law, p.k_n, p.c_n, inc.u_n, h.u_n_prev, inc.radius_sum, dt);
+  ContactLoads& loads = out.loads;
+  loads.f_n = normal.f_n;
+  loads.k_n_tangent = normal.k_tangent;
+  loads.dissipated = normal.dissipated;
+  if (inc.u_n <= 0.0) {
+    // Contact open: history cleared; what the springs held is lost (MODEL.md section 3).
+    loads.dissipated += spring_energy(h.f_s, p.k_s);
+    if constexpr (M.rolling_force) loads.dissipated += spring_energy(h.f_r, p.k_r);
+    if constexpr (M.rolling_moment) loads.dissipated += spring_energy(h.m_s, p.k_theta);
+    return out;
+  }
+
+  // Sliding force, eqs. 20-22: |F_s| <= mu_s F_N.
+  const CappedResult slide =
+      capped_spring_dashpot({p.k_s, p.c_s}, h.f_s, inc.du_s, p.mu_s * normal.f_n, dt);
+  double f_s = slide.value, spring_s = slide.spring;
+  bool capped_s = slide.capped;
+  double f_r = 0.0, spring_r = 0.0;
+  bool capped_r = false;
+  double dissipated_tangential = slide.dissipated;
+
+  if constexpr (M.rolling_force) {
+    // Rolling friction force, eqs. 20-22: |F_r| <= mu_r F_N.
+    const CappedResult roll =
+        capped_spring_dashpot({p.k_r, p.c_r}, h.f_r, inc.du_r, p.mu_r * normal.f_n, dt);
+    f_r = roll.value;
+    spring_r = roll.spring;
+    capped_r = roll.capped;
+    dissipated_tangential += roll.dissipated;
+
+    // Total tangential cap, eqs. 26-27, read for both grains at once: A sees F_s + F_r and B
+    // (its own frame) F_s - F_r, so the binding total is |F_s| + |F_r| <= mu_s F_N. Both
+    // springs are scaled by the same factor (MODEL.md decision), symmetric under A <-> B.
+    const double total = std::abs(f_s) + std::abs(f_r);
+    const double cap_total = p.mu_s * normal.f_n;
+    if (total > cap_total) {
+      const double factor = total > 0.0 ? cap_total / total : 0.0;
+      f_s *= factor;
+      f_r *= factor;
+      const double new_spring_s = spring_s * factor;
+      const double new_spring_r = spring_r * factor;
+      dissipated_tangential =
+          detail::capped_loss(f_s, inc.du_s, h.f_s, new_spring_s, p.k_s) +
+          detail::capped_loss(f_r, inc.du_r, h.f_r, new_spring_r, p.k_r);
+      spring_s = new_spring_s;
+      spring_r = new_spring_r;
+      capped_s = true;
+    }
+  }
+  loads.f_s = f_s;
+  loads.f_r = f_r;
+  loads.f_t = f_s + f_r;
+  loads.sliding = capped_s || capped_r;
+  loads.dissipated += dissipated_tangential;
+  out.history.f_s = spring_s;
+  out.history.f_r = spring_r;
+
+  if constexpr (M.rolling_moment) {
+    // Rolling resistance moment, eqs. 23-25: |M_r| <= e F_N.
+    const CappedResult moment =
+        capped_spring_dashpot({p.k_theta, p.c_theta}, h.m_s, inc.dtheta_r,
+                              p.rolling_eccentricity * normal.f_n, dt);
+    loads.m_r = moment.value;
+    loads.dissipated += moment.dissipated;
+    out.history.m_s = moment.spring;
+  }
+  return out;
+}
+
+}  // namespace rolldem

@@ -1,0 +1,28 @@
+// Energy accounting (J). The balance kinetic + stored + dissipated - external_work -
+// boundary_work stays at its initial value up to the integrator's O(dt^2) error, except for
+// the work the paper-mode rolling force injects (MODEL.md section 4), which shows in it.
+#pragma once
+
+#include "contact_law.h"
+#include "contact_store.h"
+#include "grains.h"
+
+namespace rolldem {
+
+struct EnergyLedger {
+  double kinetic = 0.0;        // at the current step (mean of the two half steps)
+  double stored = 0.0;         // elastic energy in all contact springs
+  double dissipated = 0.0;     // cumulative: dashpots, Coulomb slip, springs lost on opening
+  double external_work = 0.0;  // cumulative work of body forces and applied loads
+  double boundary_work = 0.0;  // cumulative work of held degrees of freedom and moving walls
+  double balance() const { return kinetic + stored + dissipated - external_work - boundary_work; }
+};
+
+// Elastic energy held by the springs of every closed contact of the store.
+double stored_energy(const ContactStore& store, const Grains& grains,
+                     const ContactParams& grain_contact, const ContactParams& wall_contact);
+
+// Kinetic energy of the velocities as they are (half step in the leapfrog).
+double kinetic_energy(const Grains& grains);
+
+}  // namespace rolldem

@@ -1,0 +1,70 @@
+// The force pass: for every candidate pair, geometry -> law -> loads on both bodies.
+#pragma once
+
+#include <vector>
+
+#include "contact_kinematics.h"
+#include "contact_law.h"
+#include "contact_store.h"
+#include "grains.h"
+#include "walls.h"
+
+namespace rolldem {
+
+// Loads of one contact on A and B, in global axes, moments about each grain's centre.
+struct PairLoads {
+  Vec2 force_a;
+  double moment_a = 0.0;
+  Vec2 force_b;
+  double moment_b = 0.0;
+};
+
+// Eq. 36 and MODEL.md section 4. r_b is B's radius (r_A for a wall, its image grain).
+//  paper:  A gets F_N n + (F_s + F_r) x and r_A (F_s + F_r) + M_r; B, evaluating the contact
+//          with itself as A, gets -F_N n - F_s x + F_r x and r_B (F_s - F_r) - M_r.
+//  torque: F_r acts only through the torques +r_eff F_r on A and -r_eff F_r on B,
+//          r_eff = 2 r_A r_B / (r_A + r_B): no net force, no net torque.
+inline PairLoads distribute_loads(const ContactFrame& f, double r_a, double r_b,
+                                  const ContactLoads& l, RollingForceMode mode) {
+  PairLoads out;
+  const Vec2 normal_force = l.f_n * f.n;
+  if (mode == RollingForceMode::paper) {
+    out.force_a = normal_force + (l.f_s + l.f_r) * f.x;
+    out.force_b = -normal_force + (l.f_r - l.f_s) * f.x;
+    out.moment_a = r_a * (l.f_s + l.f_r) + l.m_r;
+    out.moment_b = r_b * (l.f_s - l.f_r) - l.m_r;
+  } else {
+    const double r_eff = 2.0 * r_a * r_b / (r_a + r_b);
+    out.force_a = normal_force + l.f_s * f.x;
+    out.force_b = -out.force_a;
+    out.moment_a = r_a * l.f_s + r_eff * l.f_r + l.m_r;
+    out.moment_b = r_b * l.f_s - r_eff * l.f_r - l.m_r;
+  }
+  return out;
+}
+
+struct ForcePassStats {
+  double dissipated = 0.0;       // J this step
+  double wall_work = 0.0;        // work of the walls' prescribed motion on the grains, J
+  std::size_t active = 0;        // contacts with u_n > 0
+  std::size_t sliding = 0;       // of which a friction cap binds
+};
+
+struct ForcePassInput {
+  const ContactParams* grain_contact = nullptr;  // grain-grain law
+  const ContactParams* wall_contact = nullptr;   // grain-wall law
+  double dt = 0.0;                               // s
+  // When set, receives the law's loads of every candidate pair (zero when open), in the
+  // order of the store. For the pair lab and tests; the hot path passes nullptr.
+  std::vector<ContactLoads>* record = nullptr;
+};
+
+// Adds contact loads to grains.fx/fy/moment (which the caller clears) and to walls' force and
+// moment; updates the histories. Velocities are those of the half step before the positions.
+ForcePassStats force_pass(Grains& grains, Walls& walls, ContactStore& store,
+                          const ForcePassInput& input);
+
+// Which mechanisms a parameter set actually uses (a zero coefficient or cap switches one off).
+ContactMechanisms mechanisms_used(const ContactParams& p);
+
+}  // namespace rolldem

@@ -1,0 +1,51 @@
+// Grain state of record: structure of arrays, double precision (MODEL.md section 1).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "vec2.h"
+
+namespace rolldem {
+
+enum class MassModel : std::uint8_t {
+  sphere,  // m = 4/3 pi r^3 rho, I = 2/5 m r^2 (what the paper's dt implies; default)
+  disk,    // m = rho pi r^2 t,   I = 1/2 m r^2
+};
+
+struct MassProperties {
+  double m = 0.0;  // kg
+  double I = 0.0;  // kg m^2
+};
+// rho in kg/m^3, r in m, thickness in m (disk model only).
+MassProperties mass_properties(MassModel model, double rho, double r, double thickness);
+
+// Degrees of freedom whose velocity is prescribed rather than integrated.
+enum HeldDof : std::uint8_t {
+  hold_none = 0,
+  hold_x = 1,
+  hold_y = 2,
+  hold_theta = 4,
+  hold_all = hold_x | hold_y | hold_theta,
+};
+
+struct Grains {
+  // State at the current step n (positions) and half step n - 1/2 (velocities, leapfrog).
+  std::vector<double> x, y, theta;     // m, m, rad
+  std::vector<double> vx, vy, omega;   // m/s, m/s, rad/s
+  std::vector<double> r, m, I;         // m, kg, kg m^2
+  std::vector<std::uint8_t> held;      // HeldDof bits
+  // Loads of the step: contact forces accumulate here, then external ones are added.
+  std::vector<double> fx, fy, moment;  // N, N, N m
+  // Constant external loads per grain (an applied force or moment).
+  std::vector<double> fx_ext, fy_ext, moment_ext;  // N, N, N m
+
+  std::size_t size() const { return x.size(); }
+  // Adds a grain at rest; returns its index.
+  std::size_t add(Vec2 position, double radius, MassProperties mass);
+  void reserve(std::size_t n);
+  void clear_loads();
+};
+
+}  // namespace rolldem

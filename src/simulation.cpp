@@ -1,0 +1,56 @@
+#include "simulation.h"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace rolldem {
+
+Simulation::Simulation(double skin) : broad_phase_(skin) {}
+
+void Simulation::step(std::vector<ContactLoads>* record) {
+  if (!(dt > 0.0)) throw std::logic_error("Simulation::dt must be > 0 before stepping");
+  last_.pairs_rebuilt = broad_phase_.update(grains, walls);
+  if (last_.pairs_rebuilt) store_.adopt(broad_phase_.pairs());
+
+  grains.clear_loads();
+  for (Wall& w : walls) {
+    w.force = {};
+    w.moment = 0.0;
+  }
+  const ForcePassStats pass =
+      force_pass(grains, walls, store_, {&grain_contact, &wall_contact, dt, record});
+  const StepWork work = leapfrog_step(grains, body_force.at(time_), dt);
+  for (Wall& w : walls) advance_wall(w, dt);
+
+  ledger_.kinetic = work.kinetic_mean;
+  ledger_.dissipated += pass.dissipated;
+  ledger_.external_work += work.external;
+  ledger_.boundary_work += work.boundary + pass.wall_work;
+  last_.active_contacts = pass.active;
+  last_.sliding_contacts = pass.sliding;
+  time_ += dt;
+  ++steps_;
+}
+
+void Simulation::run(std::int64_t steps) {
+  for (std::int64_t s = 0; s < steps; ++s) step();
+}
+
+EnergyLedger Simulation::energy() const {
+  EnergyLedger e = ledger_;
+  if (steps_ == 0) e.kinetic = kinetic_energy(grains);
+  e.stored = stored_energy(store_, grains, grain_contact, wall_contact);
+  return e;
+}
+
+StabilityEstimate Simulation::stability(const std::vector<PairKey>& extra) const {
+  std::vector<PairKey> pairs;
+  for (std::size_t c = 0; c < store_.size(); ++c)
+    if (store_.history[c].u_n_prev > 0.0) pairs.push_back(store_.keys[c]);
+  pairs.insert(pairs.end(), extra.begin(), extra.end());
+  std::sort(pairs.begin(), pairs.end());
+  pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
+  return estimate_stability(grains, walls, pairs, {&grain_contact, &wall_contact});
+}
+
+}  // namespace rolldem

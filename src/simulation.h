@@ -1,0 +1,61 @@
+// One simulation: grains and walls of record (double), the Box2D broad phase that proposes
+// candidate pairs, the contact store, and the step loop.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "broad_phase.h"
+#include "contact_law.h"
+#include "contact_store.h"
+#include "energy.h"
+#include "force_pass.h"
+#include "grains.h"
+#include "integrator.h"
+#include "stability.h"
+#include "walls.h"
+
+namespace rolldem {
+
+struct StepStats {
+  std::size_t active_contacts = 0;
+  std::size_t sliding_contacts = 0;
+  bool pairs_rebuilt = false;
+};
+
+class Simulation {
+ public:
+  explicit Simulation(double skin = 1e-3);  // broad-phase skin, m
+
+  Grains grains;
+  Walls walls;
+  ContactParams grain_contact;   // grain-grain law
+  ContactParams wall_contact;    // grain-wall law
+  BodyForce body_force;          // gravity or a ramped body force
+  double dt = 0.0;               // s (must be set > 0 before stepping)
+
+  // One leapfrog step. `record` (optional) receives every candidate pair's law output.
+  void step(std::vector<ContactLoads>* record = nullptr);
+  void run(std::int64_t steps);
+
+  double time() const { return time_; }
+  std::int64_t step_count() const { return steps_; }
+  const StepStats& last_step() const { return last_; }
+  const ContactStore& contacts() const { return store_; }
+  const BroadPhase& broad_phase() const { return broad_phase_; }
+  // Energy ledger at the current step (stored energy computed on demand).
+  EnergyLedger energy() const;
+
+  // Stability of the present network: the closed contacts, plus `extra` pairs taken as closed.
+  StabilityEstimate stability(const std::vector<PairKey>& extra = {}) const;
+
+ private:
+  BroadPhase broad_phase_;
+  ContactStore store_;
+  EnergyLedger ledger_;
+  StepStats last_;
+  double time_ = 0.0;
+  std::int64_t steps_ = 0;
+};
+
+}  // namespace rolldem

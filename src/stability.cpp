@@ -1,0 +1,211 @@
+#include "stability.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include "contact_kinematics.h"
+#include "force_pass.h"
+
+namespace rolldem {
+
+namespace {
+
+// One contact, linearised: geometry frozen, springs (or dashpots) as linear elements.
+struct LinearContact {
+  std::uint32_t a = 0, b = 0;
+  bool wall = false;
+  Vec2 centre_a, centre_b, normal;
+  double r_a = 0.0, r_b = 0.0;
+  const ContactParams* params = nullptr;
+  double k_n_tangent = 0.0;
+};
+
+enum class Operator { stiffness, damping };
+
+// Loads (on A, on B) for DOF perturbations (x, y, theta) of A and B.
+PairLoads linear_loads(const LinearContact& c, const std::array<double, 6>& q, Operator op) {
+  const DiskMotion a{c.centre_a, {q[0], q[1]}, q[2], c.r_a};
+  ContactFrame f;
+  Vec2 relative;
+  if (!c.wall) {
+    const DiskMotion b{c.centre_b, {q[3], q[4]}, q[5], c.r_b};
+    f = disk_disk_frame(a, b);
+    relative = a.displacement - b.displacement;
+  } else {
+    f = disk_wall_frame(a, WallMotion{c.normal, c.centre_b, {}, 0.0});
+    relative = a.displacement;
+  }
+  const ContactParams& p = *c.params;
+  const bool stiff = op == Operator::stiffness;
+  const ContactMechanisms used = mechanisms_used(p);
+  ContactLoads l;
+  l.f_n = (stiff ? c.k_n_tangent : p.c_n) * -dot(relative, f.n);
+  l.f_s = -(stiff ? p.k_s : p.c_s) * f.inc.du_s;
+  if (used.rolling_force) l.f_r = -(stiff ? p.k_r : p.c_r) * f.inc.du_r;
+  if (used.rolling_moment) l.m_r = -(stiff ? p.k_theta : p.c_theta) * f.inc.dtheta_r;
+  return distribute_loads(f, c.r_a, c.wall ? c.r_a : c.r_b, l, p.rolling_force);
+}
+
+class NetworkOperator {
+ public:
+  NetworkOperator(const Grains& g, const Walls& walls, const std::vector<PairKey>& pairs,
+                  const StabilityInput& in)
+      : grains_(g) {
+    for (const PairKey& key : pairs) {
+      LinearContact c;
+      c.a = key.a;
+      c.centre_a = {g.x[key.a], g.y[key.a]};
+      c.r_a = g.r[key.a];
+      double overlap;
+      if (key.is_wall()) {
+        const WallPoint wp = closest_point(walls[key.wall_index()], c.centre_a);
+        c.wall = true;
+        c.centre_b = wp.point;
+        c.normal = wp.normal;
+        c.params = in.wall_contact;
+        overlap = c.r_a - wp.distance;
+        c.r_b = c.r_a;
+      } else {
+        c.b = key.b;
+        c.centre_b = {g.x[key.b], g.y[key.b]};
+        c.r_b = g.r[key.b];
+        c.params = in.grain_contact;
+        overlap = c.r_a + c.r_b - norm(c.centre_a - c.centre_b);
+      }
+      const NormalResult nr = normal_force(c.params->normal_law, c.params->k_n, 0.0,
+                                           std::max(overlap, 1e-300), std::max(overlap, 1e-300),
+                                           c.r_a + c.r_b, 1.0);
+      c.k_n_tangent = nr.k_tangent;
+      contacts_.push_back(c);
+    }
+  }
+
+  std::size_t dofs() const { return 3 * grains_.size(); }
+
+  bool free_dof(std::size_t k) const {
+    static constexpr std::uint8_t bits[3] = {hold_x, hold_y, hold_theta};
+    return !(grains_.held[k / 3] & bits[k % 3]);
+  }
+  double inertia(std::size_t k) const { return k % 3 == 2 ? grains_.I[k / 3] : grains_.m[k / 3]; }
+
+  // out = M^-1 (K or C) v on the free DOFs.
+  void apply(const std::vector<double>& v, std::vector<double>& out, Operator op) const {
+    std::fill(out.begin(), out.end(), 0.0);
+    for (const LinearContact& c : contacts_) {
+      std::array<double, 6> q{};
+      for (int d = 0; d < 3; ++d) q[d] = v[3 * c.a + d];
+      if (!c.wall)
+        for (int d = 0; d < 3; ++d) q[3 + d] = v[3 * c.b + d];
+      const PairLoads l = linear_loads(c, q, op);
+      out[3 * c.a] -= l.force_a.x;
+      out[3 * c.a + 1] -= l.force_a.y;
+      out[3 * c.a + 2] -= l.moment_a;
+      if (!c.wall) {
+        out[3 * c.b] -= l.force_b.x;
+        out[3 * c.b + 1] -= l.force_b.y;
+        out[3 * c.b + 2] -= l.moment_b;
+      }
+    }
+    for (std::size_t k = 0; k < out.size(); ++k)
+      out[k] = free_dof(k) ? out[k] / inertia(k) : 0.0;
+  }
+
+  // Largest |eigenvalue| by power iteration from a fixed pseudo-random start.
+  double largest_eigenvalue(Operator op, const StabilityInput& in) const {
+    std::vector<double> v(dofs()), w(dofs());
+    std::mt19937_64 rng(12345);
+    std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+    for (std::size_t k = 0; k < v.size(); ++k) v[k] = free_dof(k) ? uniform(rng) : 0.0;
+    double lambda = 0.0;
+    for (int it = 0; it < in.max_iterations; ++it) {
+      const double v_norm = normalise(v);
+      if (v_norm == 0.0) return 0.0;
+      apply(v, w, op);
+      const double next = std::sqrt(dot_free(w, w));
+      v.swap(w);
+      if (it > 10 && std::abs(next - lambda) <= in.tolerance * next) return next;
+      lambda = next;
+    }
+    return lambda;
+  }
+
+  // Max over DOFs of the row sum of |M^-1 K|.
+  double gershgorin(Operator op) const {
+    std::vector<double> row(dofs(), 0.0);
+    for (const LinearContact& c : contacts_) {
+      const int local = c.wall ? 3 : 6;
+      std::array<std::array<double, 6>, 6> block{};
+      for (int col = 0; col < local; ++col) {
+        std::array<double, 6> q{};
+        q[col] = 1.0;
+        const PairLoads l = linear_loads(c, q, op);
+        const double response[6] = {l.force_a.x, l.force_a.y, l.moment_a,
+                                    l.force_b.x, l.force_b.y, l.moment_b};
+        for (int r = 0; r < local; ++r) block[r][col] = -response[r];
+      }
+      auto global = [&](int r) { return r < 3 ? 3 * c.a + r : 3 * c.b + (r - 3); };
+      for (int r = 0; r < local; ++r)
+        for (int col = 0; col < local; ++col)
+          if (free_dof(global(col))) row[global(r)] += std::abs(block[r][col]);
+    }
+    double worst = 0.0;
+    for (std::size_t k = 0; k < row.size(); ++k)
+      if (free_dof(k)) worst = std::max(worst, row[k] / inertia(k));
+    return worst;
+  }
+
+ private:
+  double dot_free(const std::vector<double>& a, const std::vector<double>& b) const {
+    double s = 0.0;
+    for (std::size_t k = 0; k < a.size(); ++k) s += a[k] * b[k];
+    return s;
+  }
+  double normalise(std::vector<double>& v) const {
+    const double n = std::sqrt(dot_free(v, v));
+    if (n > 0.0)
+      for (double& x : v) x /= n;
+    return n;
+  }
+
+  const Grains& grains_;
+  std::vector<LinearContact> contacts_;
+};
+
+}  // namespace
+
+double paper_eq38_dt(const Grains& grains, double k_n) {
+  double m_min = std::numeric_limits<double>::infinity();
+  for (double m : grains.m) m_min = std::min(m_min, m);
+  return 0.75 * std::sqrt(m_min / k_n);
+}
+
+StabilityEstimate estimate_stability(const Grains& grains, const Walls& walls,
+                                     const std::vector<PairKey>& pairs,
+                                     const StabilityInput& in) {
+  StabilityEstimate e;
+  const NetworkOperator op(grains, walls, pairs, in);
+  e.lambda_stiffness = op.largest_eigenvalue(Operator::stiffness, in);
+  e.lambda_damping = op.largest_eigenvalue(Operator::damping, in);
+  e.gershgorin_stiffness = op.gershgorin(Operator::stiffness);
+  const double inf = std::numeric_limits<double>::infinity();
+  const double lk = e.lambda_stiffness, lc = e.lambda_damping;
+  e.dt_springs_only = lk > 0.0 ? 2.0 / std::sqrt(lk) : inf;
+  e.dt_dashpots_only = lc > 0.0 ? 2.0 / lc : inf;
+  if (lk > 0.0)
+    e.dt_critical = (std::sqrt(lc * lc + 4.0 * lk) - lc) / lk;
+  else
+    e.dt_critical = e.dt_dashpots_only;
+  e.dt_paper_eq38 = paper_eq38_dt(grains, in.grain_contact->k_n);
+  // Which term sets the limit: compare the two contributions h^2 lk and 2 h lc at the limit.
+  const double h = e.dt_critical;
+  const double spring_share = h * h * lk, damping_share = 2.0 * h * lc;
+  if (spring_share > 3.0 * damping_share) e.limited_by = "springs";
+  else if (damping_share > 3.0 * spring_share) e.limited_by = "dashpots";
+  else e.limited_by = "springs and dashpots";
+  return e;
+}
+
+}  // namespace rolldem

@@ -1,0 +1,52 @@
+// The largest stable time step of the leapfrog for the contact network at hand.
+//
+// Linearising the law about sticking contacts (no cap binds: the stiffest state) gives
+// M x'' = -K x - C x'. For one mode with omega^2 = lambda_K and damping rate gamma = lambda_C,
+// the leapfrog with the paper's lagged dashpot velocity is stable iff (Jury's criterion on
+// x_{n+1} = (2 - h^2 w^2 - g h) x_n - (1 - g h) x_{n-1}):
+//     h^2 lambda_K + 2 h lambda_C < 4,  i.e.  h < (sqrt(lambda_C^2 + 4 lambda_K) - lambda_C) / lambda_K
+// rolldem takes lambda_K and lambda_C as the largest eigenvalues of M^-1 K and M^-1 C over the
+// whole network (power iteration on the very load distribution the force pass uses, so every
+// stiffness k_n (exponential: its tangent), k_s, k_r, k_theta, the rotational inertia and the
+// rolling-force mode enter), which is safe when the two maxima sit in different modes.
+// Eq. 38 of the paper, 0.75 min sqrt(m/k_n), is reported beside it to show where it fails.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "broad_phase.h"
+#include "contact_law.h"
+#include "grains.h"
+#include "walls.h"
+
+namespace rolldem {
+
+struct StabilityEstimate {
+  double lambda_stiffness = 0.0;   // largest eigenvalue of M^-1 K, 1/s^2
+  double lambda_damping = 0.0;     // largest eigenvalue of M^-1 C, 1/s
+  double gershgorin_stiffness = 0.0;  // Gershgorin bound on the former (>= it), 1/s^2
+  double dt_critical = 0.0;        // stable limit from both, s
+  double dt_springs_only = 0.0;    // 2 / sqrt(lambda_stiffness), s
+  double dt_dashpots_only = 0.0;   // 2 / lambda_damping, s
+  double dt_paper_eq38 = 0.0;      // 0.75 min sqrt(m / k_n), s
+  std::string limited_by;          // "springs", "dashpots" or "springs and dashpots"
+};
+
+struct StabilityInput {
+  const ContactParams* grain_contact = nullptr;
+  const ContactParams* wall_contact = nullptr;
+  int max_iterations = 400;       // power iterations per operator
+  double tolerance = 1e-6;        // relative change that ends the iteration
+};
+
+// `pairs`: the contacts to consider, each taken as closed in its present geometry (a pair not
+// yet touching counts as touching, so a lab can ask before the impact).
+StabilityEstimate estimate_stability(const Grains& grains, const Walls& walls,
+                                     const std::vector<PairKey>& pairs,
+                                     const StabilityInput& input);
+
+// The paper's eq. 38: 0.75 min_i sqrt(m_i / k_n), s.
+double paper_eq38_dt(const Grains& grains, double k_n);
+
+}  // namespace rolldem

@@ -1,0 +1,63 @@
+// rolldem-bench: force pass + broad phase + integration on the panel's dense hexagonal
+// packing (4950 grains, pre-compressed, perimeter held so every contact stays closed).
+// Prints the median over repeats of ns per particle-step and per contact-step.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "contact_flags.h"
+#include "hex_lattice.h"
+
+using namespace rolldem;
+
+int main(int argc, char** argv) {
+  CLI::App app{"rolldem-bench: speed of one step on the dense S.G. panel packing", "rolldem-bench"};
+  int steps = 2000, repeats = 7, columns = 100, rows = 50;
+  std::string rolling = "C";
+  double compression = 1e-4;
+  app.add_option("--steps", steps, "steps per repeat")->check(CLI::Range(1, 1 << 30))->capture_default_str();
+  app.add_option("--repeats", repeats, "timed repeats (median reported)")->check(CLI::Range(1, 1000))->capture_default_str();
+  app.add_option("--columns", columns, "lattice columns")->check(CLI::Range(2, 1 << 20))->capture_default_str();
+  app.add_option("--rows", rows, "grains in a long column")->check(CLI::Range(2, 1 << 20))->capture_default_str();
+  app.add_option("--rolling", rolling, "the paper's rolling case")->check(CLI::IsMember({"none", "A", "B", "C"}))->capture_default_str();
+  app.add_option("--compression", compression, "spacing shrink that closes the contacts, -")->check(finite_positive())->capture_default_str();
+  if (const int code = parse_or_exit_code(app, argc, argv); code >= 0) return code;
+
+  Simulation sim(5e-4);
+  ContactParams p;  // Table I
+  p.k_r = rolling == "C" ? 1e8 : rolling == "B" ? 1e6 : 0.0;
+  p.k_theta = rolling == "none" ? 0.0 : 2.5;
+  if (rolling == "none") p.c_theta = p.c_r = 0.0;
+  sim.grain_contact = sim.wall_contact = p;
+  HexLatticeDef def;
+  def.columns = columns;
+  def.rows = rows;
+  def.compression = compression;
+  def.hold_perimeter = true;
+  const std::size_t n = add_hex_lattice(sim, def);
+  sim.dt = 1e-7;
+  sim.step();
+  const StabilityEstimate s = sim.stability();
+  sim.dt = 0.5 * s.dt_springs_only;
+  sim.run(100);  // warm-up
+  std::vector<double> ns_particle, ns_contact;
+  for (int r = 0; r < repeats; ++r) {
+    const auto t0 = std::chrono::steady_clock::now();
+    sim.run(steps);
+    const double ns = std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count();
+    ns_particle.push_back(ns / (double(steps) * double(n)));
+    ns_contact.push_back(ns / (double(steps) * double(sim.last_step().active_contacts)));
+  }
+  auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+  };
+  const double np = median(ns_particle), nc = median(ns_contact);
+  std::printf("grains %zu, closed contacts %zu, candidate pairs %zu, rolling %s, dt %.4g s\n", n,
+              sim.last_step().active_contacts, sim.contacts().size(), rolling.c_str(), sim.dt);
+  std::printf("median of %d x %d steps: %.2f ns/particle-step, %.2f ns/contact-step, %.3g particle-steps/s\n",
+              repeats, steps, np, nc, 1e9 / np);
+  return 0;
+}
