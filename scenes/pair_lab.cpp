@@ -109,6 +109,8 @@ PairLabRow PairLab::row_now(const ContactLoads& l, const Grains& before) const {
   r.dissipated = e.dissipated;
   r.external_work = e.external_work;
   r.boundary_work = e.boundary_work;
+  r.rolling_force_work = e.rolling_force_work;
+  r.balance = e.balance();
   return r;
 }
 

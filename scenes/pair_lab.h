@@ -38,7 +38,8 @@ struct PairLabRow {
   double x_b = 0, y_b = 0, theta_b = 0, vx_b = 0, vy_b = 0, omega_b = 0;
   double u_n = 0, f_n = 0, f_t = 0, f_s = 0, f_r = 0, m_r = 0;
   double kinetic = 0, stored = 0, dissipated = 0;
-  double external_work = 0, boundary_work = 0;  // for the energy balance (not in the CSV)
+  // For the energy balance (not in the CSV): EnergyLedger's other terms and its balance().
+  double external_work = 0, boundary_work = 0, rolling_force_work = 0, balance = 0;
 };
 
 // Column names of the CSV, exactly as the contract says.

@@ -1,6 +1,7 @@
 // Energy accounting (J). The balance kinetic + stored + dissipated - external_work -
-// boundary_work stays at its initial value up to the integrator's O(dt^2) error, except for
-// the work the paper-mode rolling force injects (MODEL.md section 4), which shows in it.
+// boundary_work - rolling_force_work stays at its initial value up to the integrator's error.
+// rolling_force_work is the work the rolling force does beyond what its spring books
+// (MODEL.md section 4): reported, not hidden.
 #pragma once
 
 #include "contact_law.h"
@@ -15,7 +16,10 @@ struct EnergyLedger {
   double dissipated = 0.0;     // cumulative: dashpots, Coulomb slip, springs lost on opening
   double external_work = 0.0;  // cumulative work of body forces and applied loads
   double boundary_work = 0.0;  // cumulative work of held degrees of freedom and moving walls
-  double balance() const { return kinetic + stored + dissipated - external_work - boundary_work; }
+  double rolling_force_work = 0.0;  // cumulative excess work of the rolling force (force_pass.h)
+  double balance() const {
+    return kinetic + stored + dissipated - external_work - boundary_work - rolling_force_work;
+  }
 };
 
 // Elastic energy held by the springs of every closed contact of the store.

@@ -12,6 +12,19 @@ ContactMechanisms mechanisms_used(const ContactParams& p) {
   return m;
 }
 
+double rolling_force_excess_work(const ContactFrame& f, const DiskMotion& a, const DiskMotion& b,
+                                 bool wall, double f_r, RollingForceMode mode) {
+  const double spring_share = f_r * f.inc.du_r;
+  if (mode == RollingForceMode::torque) {
+    const double r_b = wall ? a.r : b.r;
+    const double r_eff = 2.0 * a.r * r_b / (a.r + r_b);
+    return f_r * r_eff * f.inc.dtheta_r - spring_share;
+  }
+  if (wall) return f_r * f.inc.du_s - spring_share;
+  return f_r * (dot(a.displacement + b.displacement, f.x) + a.r * a.dtheta - b.r * b.dtheta) -
+         spring_share;
+}
+
 namespace {
 
 constexpr double kUnknown = std::numeric_limits<double>::quiet_NaN();
@@ -37,7 +50,7 @@ ForcePassStats force_pass_impl(Grains& g, Walls& walls, ContactStore& store,
     Vec2 relative_displacement;
     const ContactParams* params = &pg;
     Wall* wall = nullptr;
-    double r_b;
+    DiskMotion b;
     if (!key.is_wall()) {
       const std::size_t j = key.b;
       const Vec2 branch = a.centre - Vec2{g.x[j], g.y[j]};
@@ -46,10 +59,9 @@ ForcePassStats force_pass_impl(Grains& g, Walls& walls, ContactStore& store,
         h = {0.0, 0.0, 0.0, kUnknown};  // apart, and already apart last step
         continue;
       }
-      const DiskMotion b = motion_of(g, j, dt);
+      b = motion_of(g, j, dt);
       frame = disk_disk_frame(a, b);
       relative_displacement = a.displacement - b.displacement;
-      r_b = b.r;
     } else {
       wall = &walls[key.wall_index()];
       params = &pw;
@@ -62,7 +74,7 @@ ForcePassStats force_pass_impl(Grains& g, Walls& walls, ContactStore& store,
                           wall->omega * dt};
       frame = disk_wall_frame(a, wm);
       relative_displacement = a.displacement - wm.point_displacement;
-      r_b = a.r;
+      b.r = a.r;  // the wall's image grain
     }
     // A pair met for the first time already overlapping: its previous overlap from the motion.
     if (std::isnan(h.u_n_prev)) h.u_n_prev = frame.inc.u_n + dot(relative_displacement, frame.n);
@@ -77,7 +89,10 @@ ForcePassStats force_pass_impl(Grains& g, Walls& walls, ContactStore& store,
     }
     ++stats.active;
     stats.sliding += result.loads.sliding;
-    const PairLoads loads = distribute_loads(frame, a.r, r_b, result.loads, params->rolling_force);
+    if constexpr (M.rolling_force)
+      stats.rolling_force_work += rolling_force_excess_work(frame, a, b, wall != nullptr,
+                                                            result.loads.f_r, params->rolling_force);
+    const PairLoads loads = distribute_loads(frame, a.r, b.r, result.loads, params->rolling_force);
     g.fx[i] += loads.force_a.x;
     g.fy[i] += loads.force_a.y;
     g.moment[i] += loads.moment_a;

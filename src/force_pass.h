@@ -43,8 +43,19 @@ inline PairLoads distribute_loads(const ContactFrame& f, double r_a, double r_b,
   return out;
 }
 
+// Work the rolling force does on the bodies beyond what its spring accounts for (J): the
+// spring takes -F_r du_r from the motion, but the loads of eq. 36 do work on other motions.
+//  paper, two grains: F_r [(dc_A + dc_B).x + r_A dtheta_A - r_B dtheta_B] - F_r du_r
+//                     (the momentum defect 2 F_r x working on the pair's mean motion);
+//  paper, wall:       F_r (du_s - du_r) (F_r acts at the contact point, working on the slip);
+//  torque:            F_r r_eff (dtheta_A - dtheta_B) - F_r du_r (zero for equal radii).
+// `b` is ignored for a wall (dtheta_b is the wall's rotation).
+double rolling_force_excess_work(const ContactFrame& f, const DiskMotion& a, const DiskMotion& b,
+                                 bool wall, double f_r, RollingForceMode mode);
+
 struct ForcePassStats {
   double dissipated = 0.0;       // J this step
+  double rolling_force_work = 0.0;  // rolling_force_excess_work summed over contacts, J
   double wall_work = 0.0;        // work of the walls' prescribed motion on the grains, J
   std::size_t active = 0;        // contacts with u_n > 0
   std::size_t sliding = 0;       // of which a friction cap binds

@@ -24,6 +24,7 @@ void Simulation::step(std::vector<ContactLoads>* record) {
 
   ledger_.kinetic = work.kinetic_mean;
   ledger_.dissipated += pass.dissipated;
+  ledger_.rolling_force_work += pass.rolling_force_work;
   ledger_.external_work += work.external;
   ledger_.boundary_work += work.boundary + pass.wall_work;
   last_.active_contacts = pass.active;
