@@ -17,11 +17,16 @@ find_package(GTest REQUIRED)
 find_package(benchmark QUIET)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+# Tune for this machine's CPU (FMA, AVX2): about 13% faster force pass here, but the binaries
+# then run only on CPUs like it, so it is off by default.
+option(ROLLDEM_NATIVE "Compile with -march=native" OFF)
+if(ROLLDEM_NATIVE)
+  add_compile_options(-march=native)
+endif()
 
 # The engine: physics in double precision; Box2D only for candidate pairs.
 add_library(rolldem_core
   src/contact_law.cpp
-  src/contact_kinematics.cpp
   src/grains.cpp
   src/walls.cpp
   src/broad_phase.cpp
@@ -59,3 +64,6 @@ target_link_libraries(rolldem-bench PRIVATE rolldem_scenes)
 
 enable_testing()
 add_subdirectory(tests)
+
+add_executable(rolldem-box2d-probe tools/box2d_probe.cpp)
+target_link_libraries(rolldem-box2d-probe PRIVATE rolldem_scenes)

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 
 #include <box2d/b2_common.h>
 
@@ -10,17 +9,13 @@ namespace rolldem {
 
 namespace {
 
-// Float rounding towards -inf / +inf, so a box in float never shrinks.
-float round_down(double v) {
-  float f = static_cast<float>(v);
-  if (static_cast<double>(f) > v) f = std::nextafter(f, -std::numeric_limits<float>::infinity());
-  return f;
-}
-float round_up(double v) {
-  float f = static_cast<float>(v);
-  if (static_cast<double>(f) < v) f = std::nextafter(f, std::numeric_limits<float>::infinity());
-  return f;
-}
+// Float conversions that never move a box edge inwards: conversion to the nearest float is
+// off by at most |v| 2^-24, so stepping out by |v| 2^-22 (plus a tiny absolute amount for
+// v ~ 0) first keeps the float on the outer side, without a branch.
+constexpr double kOutward = 0x1p-22;
+constexpr double kTiny = 1e-30;
+float round_down(double v) { return static_cast<float>(v - std::abs(v) * kOutward - kTiny); }
+float round_up(double v) { return static_cast<float>(v + std::abs(v) * kOutward + kTiny); }
 
 b2AABB scaled_box(double x0, double y0, double x1, double y1, double scale) {
   b2AABB box;

@@ -27,7 +27,7 @@ struct ContactFrame {
 // a rigid rotation of the pair, which therefore gives du_s = du_r = dtheta_r = 0). Then
 //   da = r_A (dtheta_A - dtheta_o), db = r_B (dtheta_B - dtheta_o)   (eq. 14)
 //   du_s = da + db, du_r = da - db, dtheta_r = dtheta_A - dtheta_B   (eqs. 15, 16, 19)
-ContactFrame disk_disk_frame(const DiskMotion& a, const DiskMotion& b);
+inline ContactFrame disk_disk_frame(const DiskMotion& a, const DiskMotion& b);
 
 // A flat wall as seen at the contact point: its outward unit normal (towards A), and the
 // displacement and rotation over the step of the wall's material point under A.
@@ -45,6 +45,45 @@ struct WallMotion {
 // so du_s = r_A (dtheta_A - dtheta_w) + t is the slip of A's contact point on the wall and
 // du_r = r_A (dtheta_A - dtheta_w) its rolling, as against an equal disk.
 // u_n = r_A - (distance from A's centre to the wall).
-ContactFrame disk_wall_frame(const DiskMotion& a, const WallMotion& w);
+inline ContactFrame disk_wall_frame(const DiskMotion& a, const WallMotion& w);
+
+// ---- inline bodies (the force pass calls these per contact per step) ----
+
+inline ContactFrame disk_disk_frame(const DiskMotion& a, const DiskMotion& b) {
+  ContactFrame f;
+  const Vec2 branch = a.centre - b.centre;
+  const double d = norm(branch);
+  const double inv_d = 1.0 / d;
+  f.n = inv_d * branch;
+  f.x = contact_tangent(f.n);
+  const Vec2 relative_displacement = a.displacement - b.displacement;
+  const double dtheta_o = cross(f.n, relative_displacement) * inv_d;
+  const double da = a.r * (a.dtheta - dtheta_o);
+  const double db = b.r * (b.dtheta - dtheta_o);
+  f.inc.u_n = a.r + b.r - d;
+  f.inc.du_s = da + db;
+  f.inc.du_r = da - db;
+  f.inc.dtheta_r = a.dtheta - b.dtheta;
+  f.inc.radius_sum = a.r + b.r;
+  f.lever_b = b.r;
+  return f;
+}
+
+inline ContactFrame disk_wall_frame(const DiskMotion& a, const WallMotion& w) {
+  ContactFrame f;
+  f.n = w.normal;
+  f.x = contact_tangent(f.n);
+  const double distance = dot(a.centre - w.contact_point, f.n);
+  const double t = dot(a.displacement - w.point_displacement, f.x);
+  const double da = a.r * (a.dtheta - w.dtheta) + 0.5 * t;
+  const double db = 0.5 * t;
+  f.inc.u_n = a.r - distance;
+  f.inc.du_s = da + db;
+  f.inc.du_r = da - db;
+  f.inc.dtheta_r = a.dtheta - w.dtheta;
+  f.inc.radius_sum = 2.0 * a.r;
+  f.lever_b = 0.0;
+  return f;
+}
 
 }  // namespace rolldem

@@ -80,7 +80,7 @@ struct NormalResult {
   double dissipated = 0.0;   // J
 };
 // Eqs. 34-35, secant reading F = k_N(u) u + c_N du/dt. Zero when u_n <= 0.
-NormalResult normal_force(NormalLaw law, double k_n, double c_n, double u_n, double u_n_prev,
+inline NormalResult normal_force(NormalLaw law, double k_n, double c_n, double u_n, double u_n_prev,
                           double radius_sum, double dt);
 
 // Elastic energy of the normal spring at overlap u: integral of k_N(u) u du, J.
@@ -115,7 +115,7 @@ struct ContactMechanisms {
 };
 
 template <ContactMechanisms M = ContactMechanisms{}>
-ContactResult contact_law(const ContactParams& p, const ContactIncrements& inc,
+inline ContactResult contact_law(const ContactParams& p, const ContactIncrements& inc,
                           const ContactHistory& h, double dt);
 
 }  // namespace rolldem

@@ -11,6 +11,13 @@ inline double spring_energy(double f, double k) { return k > 0.0 ? 0.5 * f * f /
 
 namespace detail {
 
+// exp(x), by its Taylor series where the overlaps live (x = u_N/(r_A+r_B) < 1e-3: the omitted
+// x^5/120 is below 1e-17) and std::exp beyond.
+inline double exp_small(double x) {
+  if (x < 1e-3) return 1.0 + x * (1.0 + x * (0.5 + x * (1.0 / 6.0 + x * (1.0 / 24.0))));
+  return std::exp(x);
+}
+
 // After a cap has changed what acts, the step's loss is the work the relative motion did on
 // the contact minus what the spring kept: D = -F du - (E(f_new) - E(f_old)).
 inline double capped_loss(double acting, double increment, double spring_old,
@@ -20,26 +27,68 @@ inline double capped_loss(double acting, double increment, double spring_old,
 
 }  // namespace detail
 
-inline CappedResult capped_spring_dashpot(SpringDashpot law, double spring, double increment,
-                                          double cap, double dt) {
+using detail::exp_small;
+
+inline NormalResult normal_force(NormalLaw law, double k_n, double c_n, double u_n, double u_n_prev,
+                          double radius_sum, double dt) {
+  NormalResult out;
+  if (u_n <= 0.0) {
+    // Opening: a spring still compressed at the previous step lets its energy go unused.
+    if (u_n_prev > 0.0) out.dissipated = normal_spring_energy(law, k_n, u_n_prev, radius_sum);
+    return out;
+  }
+  double k_secant = k_n;
+  out.k_tangent = k_n;
+  if (law == NormalLaw::exponential) {
+    // Eq. 35: k_N = k_N0 exp(u/s), s = r_A + r_B; tangent d(k_N u)/du = k_N (1 + u/s).
+    const double ratio = u_n / radius_sum;
+    k_secant = k_n * exp_small(ratio);
+    out.k_tangent = k_secant * (1.0 + ratio);
+  }
+  const double du = u_n - u_n_prev;
+  const double spring = k_secant * u_n;
+  const double damping = c_n * du * (1.0 / dt);  // 1/dt: hoisted out of the force pass's loop
+  const double trial = spring + damping;         // eq. 34
+  if (trial >= 0.0) {
+    out.f_n = trial;
+    out.dissipated = damping * du;
+  } else {
+    // Clipped at zero (MODEL.md decision): the spring unloads transmitting nothing.
+    out.dissipated = normal_spring_energy(law, k_n, std::max(u_n_prev, 0.0), radius_sum) -
+                     normal_spring_energy(law, k_n, u_n, radius_sum);
+  }
+  return out;
+}
+
+namespace detail {
+// capped_spring_dashpot with 1/dt precomputed (the force pass calls it four times a contact).
+inline CappedResult capped_spring_dashpot_inv(SpringDashpot law, double spring, double increment,
+                                              double cap, double inv_dt) {
   const double trial_spring = spring - law.k * increment;
-  const double trial = trial_spring - law.c * increment / dt;
+  const double damping = law.c * increment * inv_dt;
+  const double trial = trial_spring - damping;
   CappedResult out;
   if (std::abs(trial) <= cap) {
     out.value = trial;
     out.spring = trial_spring;
-    out.dissipated = law.c * increment * increment / dt;  // dashpot power x dt
+    out.dissipated = damping * increment;  // dashpot power x dt
     return out;
   }
   out.capped = true;
   out.value = std::copysign(cap, trial);
   out.spring = std::clamp(trial_spring, -cap, cap);
-  out.dissipated = detail::capped_loss(out.value, increment, spring, out.spring, law.k);
+  out.dissipated = capped_loss(out.value, increment, spring, out.spring, law.k);
   return out;
+}
+}  // namespace detail
+
+inline CappedResult capped_spring_dashpot(SpringDashpot law, double spring, double increment,
+                                          double cap, double dt) {
+  return detail::capped_spring_dashpot_inv(law, spring, increment, cap, 1.0 / dt);
 }
 
 template <ContactMechanisms M>
-ContactResult contact_law(const ContactParams& p, const ContactIncrements& inc,
+[[gnu::always_inline]] inline ContactResult contact_law(const ContactParams& p, const ContactIncrements& inc,
                           const ContactHistory& h, double dt) {
   ContactResult out;
   out.history.u_n_prev = inc.u_n;
@@ -58,8 +107,9 @@ ContactResult contact_law(const ContactParams& p, const ContactIncrements& inc,
   }
 
   // Sliding force, eqs. 20-22: |F_s| <= mu_s F_N.
-  const CappedResult slide =
-      capped_spring_dashpot({p.k_s, p.c_s}, h.f_s, inc.du_s, p.mu_s * normal.f_n, dt);
+  const double inv_dt = 1.0 / dt;
+  const CappedResult slide = detail::capped_spring_dashpot_inv({p.k_s, p.c_s}, h.f_s, inc.du_s,
+                                                               p.mu_s * normal.f_n, inv_dt);
   double f_s = slide.value, spring_s = slide.spring;
   bool capped_s = slide.capped;
   double f_r = 0.0, spring_r = 0.0;
@@ -68,8 +118,8 @@ ContactResult contact_law(const ContactParams& p, const ContactIncrements& inc,
 
   if constexpr (M.rolling_force) {
     // Rolling friction force, eqs. 20-22: |F_r| <= mu_r F_N.
-    const CappedResult roll =
-        capped_spring_dashpot({p.k_r, p.c_r}, h.f_r, inc.du_r, p.mu_r * normal.f_n, dt);
+    const CappedResult roll = detail::capped_spring_dashpot_inv({p.k_r, p.c_r}, h.f_r, inc.du_r,
+                                                                p.mu_r * normal.f_n, inv_dt);
     f_r = roll.value;
     spring_r = roll.spring;
     capped_r = roll.capped;
@@ -104,9 +154,8 @@ ContactResult contact_law(const ContactParams& p, const ContactIncrements& inc,
 
   if constexpr (M.rolling_moment) {
     // Rolling resistance moment, eqs. 23-25: |M_r| <= e F_N.
-    const CappedResult moment =
-        capped_spring_dashpot({p.k_theta, p.c_theta}, h.m_s, inc.dtheta_r,
-                              p.rolling_eccentricity * normal.f_n, dt);
+    const CappedResult moment = detail::capped_spring_dashpot_inv(
+        {p.k_theta, p.c_theta}, h.m_s, inc.dtheta_r, p.rolling_eccentricity * normal.f_n, inv_dt);
     loads.m_r = moment.value;
     loads.dissipated += moment.dissipated;
     out.history.m_s = moment.spring;
