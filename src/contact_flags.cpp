@@ -2,7 +2,6 @@
 
 #include <cmath>
 #include <iostream>
-#include <map>
 #include <string>
 
 namespace rolldem {
@@ -42,12 +41,10 @@ CLI::Validator finite_number() {
 }
 
 void add_contact_flags(CLI::App& app, ContactParams& p) {
-  const std::map<std::string, NormalLaw> laws{{"linear", NormalLaw::linear},
-                                              {"exp", NormalLaw::exponential}};
-  app.add_option("--normal-law", p.normal_law,
-                 "normal stiffness law: linear (k_N = k_n) or exp (k_N = k_n exp(u/(r_A+r_B)), eq. 35)")
-      ->transform(CLI::CheckedTransformer(laws, CLI::ignore_case))
-      ->default_str("exp");
+  add_choice_option(app, "--normal-law", p.normal_law,
+                    {{"linear", NormalLaw::linear}, {"exp", NormalLaw::exponential}},
+                    "normal stiffness law: linear (k_N = k_n) or exp (k_N = k_n exp(u/(r_A+r_B)), "
+                    "eq. 35)");
   auto add = [&](const char* flag, double& field, const char* help) {
     app.add_option(flag, field, help)->check(finite_non_negative())->capture_default_str();
   };
@@ -63,22 +60,17 @@ void add_contact_flags(CLI::App& app, ContactParams& p) {
   add("--c-theta", p.c_theta, "rolling-moment dashpot c_theta, N m s/rad (eq. 24)");
   add("--rolling-eccentricity", p.rolling_eccentricity,
       "e = r mu_theta, cap of the rolling moment |M_r| <= e F_N, m (eq. 25)");
-  const std::map<std::string, RollingForceMode> modes{{"paper", RollingForceMode::paper},
-                                                      {"torque", RollingForceMode::torque}};
-  app.add_option("--rolling-force", p.rolling_force,
-                 "how the rolling force acts: paper (eq. 36 per grain; breaks momentum "
-                 "conservation) or torque (equal and opposite torques only)")
-      ->transform(CLI::CheckedTransformer(modes, CLI::ignore_case))
-      ->default_str("paper");
+  add_choice_option(app, "--rolling-force", p.rolling_force,
+                    {{"paper", RollingForceMode::paper}, {"torque", RollingForceMode::torque}},
+                    "how the rolling force acts: paper (eq. 36 per grain; breaks momentum "
+                    "conservation) or torque (equal and opposite torques only)");
 }
 
 void add_mass_model_flag(CLI::App& app, MassModel& model) {
-  const std::map<std::string, MassModel> models{{"sphere", MassModel::sphere},
-                                                {"disk", MassModel::disk}};
-  app.add_option("--mass-model", model,
-                 "sphere: m = 4/3 pi r^3 rho, I = 2/5 m r^2; disk: m = rho pi r^2 t, I = 1/2 m r^2")
-      ->transform(CLI::CheckedTransformer(models, CLI::ignore_case))
-      ->default_str("sphere");
+  add_choice_option(app, "--mass-model", model,
+                    {{"sphere", MassModel::sphere}, {"disk", MassModel::disk}},
+                    "sphere: m = 4/3 pi r^3 rho, I = 2/5 m r^2; disk: m = rho pi r^2 t, "
+                    "I = 1/2 m r^2");
 }
 
 int parse_or_exit_code(CLI::App& app, int argc, char** argv) {

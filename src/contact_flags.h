@@ -2,6 +2,10 @@
 // names as the struct fields (k_n -> --k-n) and their SI units in the help.
 #pragma once
 
+#include <string>
+#include <utility>
+#include <vector>
+
 #include <CLI/CLI.hpp>
 
 #include "contact_law.h"
@@ -22,6 +26,29 @@ CLI::Validator finite_non_negative();
 CLI::Validator finite_positive();
 // A validator: any finite number.
 CLI::Validator finite_number();
+
+// A flag taking one of the named choices (the first is the default), stored as its enum value.
+template <typename Enum>
+void add_choice_option(CLI::App& app, const std::string& flag, Enum& target,
+                       std::vector<std::pair<std::string, Enum>> choices, const std::string& help) {
+  std::vector<std::string> names;
+  std::string listed, current;
+  for (const auto& [name, value] : choices) {
+    names.push_back(name);
+    listed += (listed.empty() ? "" : ",") + name;
+    if (value == target) current = name;
+  }
+  app.add_option_function<std::string>(
+         flag,
+         [&target, choices](const std::string& chosen) {
+           for (const auto& [name, value] : choices)
+             if (name == chosen) target = value;
+         },
+         help)
+      ->check(CLI::IsMember(names).description(""))
+      ->type_name("{" + listed + "}")
+      ->default_str(current);
+}
 
 // Parses argv; on bad input prints one line "PROGRAM: error: ..." to stderr and returns 2;
 // on --help prints the help and returns 0; returns -1 when the run should go on.
