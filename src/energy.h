@@ -1,5 +1,9 @@
 // Energy accounting (J). The balance kinetic + stored + dissipated - external_work -
-// boundary_work - rolling_force_work stays at its initial value up to the integrator's error.
+// boundary_work - rolling_force_work stays at its initial value up to the integrator's error:
+// O(dt^2) without dissipation; O(dt) with it, because losses are booked on the step's lagged
+// increment (the paper's dashpot rate du^n/dt) while the leapfrog's kinetic energy changes over
+// the centred one. For a damped impact the drift is 1/2 m v0^2 gamma dt (1 + e^2), gamma = c/2m:
+// 6e-4 of the impact energy at 2000 steps a contact (docs/closed-forms.md, tested).
 // rolling_force_work is the work the rolling force does beyond what its spring books
 // (MODEL.md section 4): reported, not hidden.
 #pragma once
