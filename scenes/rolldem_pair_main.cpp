@@ -1,4 +1,5 @@
 // rolldem-pair: the two-body laboratory (contract in README.md and issue 2).
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -47,7 +48,13 @@ int main(int argc, char** argv) {
   add("--force-a-y", c.force_a.y, "constant force applied to A, y, N", finite_number());
   add("--moment-a", c.moment_a, "constant moment applied to A, N m", finite_number());
   add_contact_flags(app, c.contact);
-  add("--dt", c.dt, "time step, s (default: from the stability estimate)", finite_positive());
+  add("--dt", c.dt, "time step, s (default: from --dt-rule)", finite_positive());
+  std::string dt_rule = "auto";
+  app.add_option("--dt-rule", dt_rule,
+                 "time step when --dt is not given: auto (rolldem's stability estimate, with a "
+                 "factor 2 margin and 50 steps a contact) or paper (eq. 38: 0.75 min sqrt(m/k_n))")
+      ->check(CLI::IsMember({"auto", "paper"}))
+      ->capture_default_str();
   add("--t-end", c.t_end, "simulated time, s", finite_non_negative());
   app.add_option("--every", c.every, "write a row every N steps")
       ->check(CLI::Range(1, 1 << 30))
@@ -66,6 +73,11 @@ int main(int argc, char** argv) {
     std::cerr << "rolldem-pair: error: --x-a/--y-a and --x-b/--y-b: the centres coincide "
                  "(allowed: distinct centres)\n";
     return 2;
+  }
+  if (dt_rule == "paper" && c.dt == 0.0) {
+    const MassProperties a = mass_properties(c.mass_model, c.rho, c.r_a, c.thickness);
+    const MassProperties b = mass_properties(c.mass_model, c.rho, c.r_b, c.thickness);
+    c.dt = 0.75 * std::sqrt(std::min(a.m, c.wall ? a.m : b.m) / c.contact.k_n);
   }
   PairLab lab(c);
   const StabilityEstimate& s = lab.stability();

@@ -1,0 +1,52 @@
+// Simulation-level properties: no heap allocation per step in the hot path.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "hex_lattice.h"
+#include "simulation.h"
+
+namespace {
+std::atomic<long> g_allocations{0};
+}  // namespace
+
+void* operator new(std::size_t size) {
+  ++g_allocations;
+  if (void* p = std::malloc(size ? size : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+using namespace rolldem;
+
+namespace {
+
+Simulation compressed_lattice(const ContactParams& p) {
+  Simulation sim(5e-4);
+  sim.grain_contact = sim.wall_contact = p;
+  HexLatticeDef def;
+  def.columns = 20;
+  def.rows = 12;
+  def.compression = 1e-4;
+  def.hold_perimeter = true;
+  add_hex_lattice(sim, def);
+  // A little motion so that contacts slide and rotate.
+  for (std::size_t i = 0; i < sim.grains.size(); ++i)
+    if (!sim.grains.held[i]) sim.grains.omega[i] = (i % 7) - 3.0;
+  sim.dt = 2e-7;
+  return sim;
+}
+
+}  // namespace
+
+TEST(Simulation, NoHeapAllocationPerStep) {
+  Simulation sim = compressed_lattice(ContactParams{});
+  sim.run(50);  // the first steps build the pair list and size every buffer
+  const long before = g_allocations.load();
+  sim.run(500);
+  EXPECT_EQ(g_allocations.load() - before, 0) << "steps allocated on the heap";
+  EXPECT_GT(sim.last_step().active_contacts, 600u);
+}
