@@ -29,6 +29,7 @@ add_library(rolldem_core
   src/contact_law.cpp
   src/grains.cpp
   src/walls.cpp
+  src/plate_friction.cpp
   src/broad_phase.cpp
   src/contact_store.cpp
   src/force_pass.cpp

@@ -19,11 +19,17 @@ void Simulation::step(std::vector<ContactLoads>* record) {
   }
   const ForcePassStats pass =
       force_pass(grains, walls, store_, {&grain_contact, &wall_contact, dt, record});
-  const StepWork work = leapfrog_step(grains, body_force.at(time_), dt);
+  const Vec2 body_acceleration = body_force.at(time_);
+  PlateFrictionStats plate_stats;
+  if (!plates.contacts.empty())
+    plate_stats = apply_plate_friction(grains, plates, body_acceleration.y, dt);
+  const StepWork work = leapfrog_step(grains, body_acceleration, dt);
   for (Wall& w : walls) advance_wall(w, dt);
 
   ledger_.kinetic = work.kinetic_mean;
-  ledger_.dissipated += pass.dissipated;
+  ledger_.dissipated += pass.dissipated + plate_stats.dissipated;
+  last_.plate_load_top = plate_stats.load_top;
+  last_.plate_load_bottom = plate_stats.load_bottom;
   ledger_.rolling_force_work += pass.rolling_force_work;
   ledger_.external_work += work.external;
   ledger_.boundary_work += work.boundary + pass.wall_work;
@@ -40,7 +46,8 @@ void Simulation::run(std::int64_t steps) {
 EnergyLedger Simulation::energy() const {
   EnergyLedger e = ledger_;
   if (steps_ == 0) e.kinetic = kinetic_energy(grains);
-  e.stored = stored_energy(store_, grains, grain_contact, wall_contact);
+  e.stored = stored_energy(store_, grains, grain_contact, wall_contact) +
+             plate_stored_energy(plates);
   return e;
 }
 

@@ -12,6 +12,7 @@
 #include "force_pass.h"
 #include "grains.h"
 #include "integrator.h"
+#include "plate_friction.h"
 #include "stability.h"
 #include "walls.h"
 
@@ -21,6 +22,8 @@ struct StepStats {
   std::size_t active_contacts = 0;
   std::size_t sliding_contacts = 0;
   bool pairs_rebuilt = false;
+  double plate_load_top = 0.0;     // N, vertical force the top plate carries
+  double plate_load_bottom = 0.0;  // N
 };
 
 class Simulation {
@@ -32,6 +35,7 @@ class Simulation {
   ContactParams grain_contact;   // grain-grain law
   ContactParams wall_contact;    // grain-wall law
   BodyForce body_force;          // gravity or a ramped body force
+  PlateFriction plates;          // grains held vertically and sliding on loading plates
   double dt = 0.0;               // s (must be set > 0 before stepping)
 
   // One leapfrog step. `record` (optional) receives every candidate pair's law output.

@@ -23,7 +23,8 @@ struct LinearContact {
   double k_n_tangent = 0.0;
 };
 
-enum class Operator { stiffness, damping };
+// damping_uncapped: only the normal dashpot, the one no Coulomb cap bounds.
+enum class Operator { stiffness, damping, damping_uncapped };
 
 // Loads (on A, on B) for DOF perturbations (x, y, theta) of A and B.
 PairLoads linear_loads(const LinearContact& c, const std::array<double, 6>& q, Operator op) {
@@ -43,6 +44,7 @@ PairLoads linear_loads(const LinearContact& c, const std::array<double, 6>& q, O
   const ContactMechanisms used = mechanisms_used(p);
   ContactLoads l;
   l.f_n = (stiff ? c.k_n_tangent : p.c_n) * -dot(relative, f.n);
+  if (op == Operator::damping_uncapped) return distribute_loads(f, c.r_a, c.wall ? c.r_a : c.r_b, l, p.rolling_force);
   l.f_s = -(stiff ? p.k_s : p.c_s) * f.inc.du_s;
   if (used.rolling_force) l.f_r = -(stiff ? p.k_r : p.c_r) * f.inc.du_r;
   if (used.rolling_moment) l.m_r = -(stiff ? p.k_theta : p.c_theta) * f.inc.dtheta_r;
@@ -189,15 +191,18 @@ StabilityEstimate estimate_stability(const Grains& grains, const Walls& walls,
   const NetworkOperator op(grains, walls, pairs, in);
   e.lambda_stiffness = op.largest_eigenvalue(Operator::stiffness, in);
   e.lambda_damping = op.largest_eigenvalue(Operator::damping, in);
+  e.lambda_damping_uncapped = op.largest_eigenvalue(Operator::damping_uncapped, in);
   e.gershgorin_stiffness = op.gershgorin(Operator::stiffness);
   const double inf = std::numeric_limits<double>::infinity();
   const double lk = e.lambda_stiffness, lc = e.lambda_damping;
   e.dt_springs_only = lk > 0.0 ? 2.0 / std::sqrt(lk) : inf;
   e.dt_dashpots_only = lc > 0.0 ? 2.0 / lc : inf;
-  if (lk > 0.0)
-    e.dt_critical = (std::sqrt(lc * lc + 4.0 * lk) - lc) / lk;
-  else
-    e.dt_critical = e.dt_dashpots_only;
+  // Jury's limit h^2 lk + 2 h l < 4 for the damping eigenvalue l.
+  auto limit = [&](double l) {
+    return lk > 0.0 ? (std::sqrt(l * l + 4.0 * lk) - l) / lk : (l > 0.0 ? 2.0 / l : inf);
+  };
+  e.dt_critical = limit(lc);
+  e.dt_uncapped = limit(e.lambda_damping_uncapped);
   e.dt_paper_eq38 = paper_eq38_dt(grains, in.grain_contact->k_n);
   // Which term sets the limit: compare the two contributions h^2 lk and 2 h lc at the limit.
   const double h = e.dt_critical;

@@ -30,6 +30,11 @@ struct StabilityEstimate {
   double dt_springs_only = 0.0;    // 2 / sqrt(lambda_stiffness), s
   double dt_dashpots_only = 0.0;   // 2 / lambda_damping, s
   double dt_paper_eq38 = 0.0;      // 0.75 min sqrt(m / k_n), s
+  // The limit without the dashpots that sit inside a Coulomb cap (sliding, rolling force,
+  // rolling moment): beyond dt_critical but below this, such a dashpot cannot blow up; it
+  // saturates at its cap and alternates sign (a chatter of amplitude cap dt / I), s.
+  double lambda_damping_uncapped = 0.0;  // largest eigenvalue of M^-1 C_normal, 1/s
+  double dt_uncapped = 0.0;
   std::string limited_by;          // "springs", "dashpots" or "springs and dashpots"
 };
 
