@@ -38,6 +38,9 @@ add_library(rolldem_core
   src/energy.cpp
   src/simulation.cpp
   src/atomic_file.cpp
+  src/nominal_strain.cpp
+  src/vtk_writer.cpp
+  src/progress.cpp
 )
 target_include_directories(rolldem_core PUBLIC src)
 target_link_libraries(rolldem_core PUBLIC box2d::box2d Eigen3::Eigen)
@@ -53,12 +56,17 @@ target_link_libraries(rolldem_cli PUBLIC rolldem_core CLI11::CLI11)
 add_library(rolldem_scenes
   scenes/pair_lab.cpp
   scenes/hex_lattice.cpp
+  scenes/panel.cpp
+  scenes/scene_run.cpp
 )
 target_include_directories(rolldem_scenes PUBLIC scenes)
 target_link_libraries(rolldem_scenes PUBLIC rolldem_cli)
 
 add_executable(rolldem-pair scenes/rolldem_pair_main.cpp)
 target_link_libraries(rolldem-pair PRIVATE rolldem_scenes)
+
+add_executable(rolldem-panel scenes/rolldem_panel_main.cpp)
+target_link_libraries(rolldem-panel PRIVATE rolldem_scenes)
 
 add_executable(rolldem-bench tools/bench_main.cpp)
 target_link_libraries(rolldem-bench PRIVATE rolldem_scenes)

@@ -14,8 +14,9 @@ std::size_t add_hex_lattice(Simulation& sim, const HexLatticeDef& def) {
     const int count = long_column ? def.rows : def.rows - 1;
     const double y0 = def.r + (long_column ? 0.0 : 0.5 * spacing);
     for (int k = 0; k < count; ++k) {
-      const std::size_t i =
-          sim.grains.add({def.r + col * column_gap, y0 + k * spacing}, def.r, mass);
+      Vec2 position{def.r + col * column_gap, y0 + k * spacing};
+      if (def.transpose) position = {position.y, position.x};
+      const std::size_t i = sim.grains.add(position, def.r, mass);
       const bool edge = col == 0 || col == def.columns - 1 || k == 0 || k == count - 1;
       if (def.hold_perimeter && edge) sim.grains.held[i] = hold_all;
       ++added;

@@ -16,6 +16,7 @@ struct HexLatticeDef {
   double thickness = 1.0;       // m, disk mass model only
   double compression = 0.0;     // spacing shrunk by this fraction (closes contacts), -
   bool hold_perimeter = false;  // hold every DOF of the outer grains (confines the packing)
+  bool transpose = false;       // swap x and y: the close-packed lines run horizontally
 };
 
 // Adds the grains to `sim` (positions from the lower-left grain at (r, r)); returns how many.

@@ -40,30 +40,51 @@ CLI::Validator finite_number() {
   return number_check("NUM", [](double v) { return std::isfinite(v); }, "a finite number");
 }
 
+namespace {
+
+struct NumberFlag {
+  const char* flag;
+  double ContactParams::*field;
+  const char* help;
+};
+
+constexpr NumberFlag kNumberFlags[] = {
+    {"--k-n", &ContactParams::k_n, "normal stiffness k_N0, N/m (eqs. 34-35)"},
+    {"--c-n", &ContactParams::c_n, "normal dashpot c_N, N s/m (eq. 34)"},
+    {"--k-s", &ContactParams::k_s, "sliding spring k_s, N/m (eq. 20)"},
+    {"--c-s", &ContactParams::c_s, "sliding dashpot c_s, N s/m (eq. 21)"},
+    {"--mu-s", &ContactParams::mu_s, "sliding friction coefficient mu_s, - (eqs. 22, 27)"},
+    {"--k-r", &ContactParams::k_r, "rolling-force spring k_r, N/m (eq. 20)"},
+    {"--c-r", &ContactParams::c_r, "rolling-force dashpot c_r, N s/m (eq. 21)"},
+    {"--mu-r", &ContactParams::mu_r, "rolling friction force coefficient mu_r, - (eq. 22)"},
+    {"--k-theta", &ContactParams::k_theta, "rolling-moment spring k_theta, N m/rad (eq. 23)"},
+    {"--c-theta", &ContactParams::c_theta, "rolling-moment dashpot c_theta, N m s/rad (eq. 24)"},
+    {"--rolling-eccentricity", &ContactParams::rolling_eccentricity,
+     "e = r mu_theta, cap of the rolling moment |M_r| <= e F_N, m (eq. 25)"},
+};
+
+}  // namespace
+
 void add_contact_flags(CLI::App& app, ContactParams& p) {
   add_choice_option(app, "--normal-law", p.normal_law,
                     {{"linear", NormalLaw::linear}, {"exp", NormalLaw::exponential}},
                     "normal stiffness law: linear (k_N = k_n) or exp (k_N = k_n exp(u/(r_A+r_B)), "
                     "eq. 35)");
-  auto add = [&](const char* flag, double& field, const char* help) {
-    app.add_option(flag, field, help)->check(finite_non_negative())->capture_default_str();
-  };
-  add("--k-n", p.k_n, "normal stiffness k_N0, N/m (eqs. 34-35)");
-  add("--c-n", p.c_n, "normal dashpot c_N, N s/m (eq. 34)");
-  add("--k-s", p.k_s, "sliding spring k_s, N/m (eq. 20)");
-  add("--c-s", p.c_s, "sliding dashpot c_s, N s/m (eq. 21)");
-  add("--mu-s", p.mu_s, "sliding friction coefficient mu_s, - (eqs. 22, 27)");
-  add("--k-r", p.k_r, "rolling-force spring k_r, N/m (eq. 20)");
-  add("--c-r", p.c_r, "rolling-force dashpot c_r, N s/m (eq. 21)");
-  add("--mu-r", p.mu_r, "rolling friction force coefficient mu_r, - (eq. 22)");
-  add("--k-theta", p.k_theta, "rolling-moment spring k_theta, N m/rad (eq. 23)");
-  add("--c-theta", p.c_theta, "rolling-moment dashpot c_theta, N m s/rad (eq. 24)");
-  add("--rolling-eccentricity", p.rolling_eccentricity,
-      "e = r mu_theta, cap of the rolling moment |M_r| <= e F_N, m (eq. 25)");
+  for (const NumberFlag& f : kNumberFlags)
+    app.add_option(f.flag, p.*f.field, f.help)->check(finite_non_negative())->capture_default_str();
   add_choice_option(app, "--rolling-force", p.rolling_force,
                     {{"paper", RollingForceMode::paper}, {"torque", RollingForceMode::torque}},
                     "how the rolling force acts: paper (eq. 36 per grain; breaks momentum "
                     "conservation) or torque (equal and opposite torques only)");
+}
+
+ContactParams apply_given_contact_flags(const CLI::App& app, const ContactParams& parsed,
+                                        ContactParams base) {
+  for (const NumberFlag& f : kNumberFlags)
+    if (app.count(f.flag) > 0) base.*f.field = parsed.*f.field;
+  if (app.count("--normal-law") > 0) base.normal_law = parsed.normal_law;
+  if (app.count("--rolling-force") > 0) base.rolling_force = parsed.rolling_force;
+  return base;
 }
 
 void add_mass_model_flag(CLI::App& app, MassModel& model) {

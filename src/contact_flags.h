@@ -17,6 +17,11 @@ namespace rolldem {
 // --rolling-eccentricity --rolling-force, each checked to be finite and >= 0.
 void add_contact_flags(CLI::App& app, ContactParams& params);
 
+// A scene's own defaults with only the contact flags given on the command line applied on top
+// (`parsed` is the struct add_contact_flags filled).
+ContactParams apply_given_contact_flags(const CLI::App& app, const ContactParams& parsed,
+                                        ContactParams base);
+
 // Adds --mass-model sphere|disk.
 void add_mass_model_flag(CLI::App& app, MassModel& model);
 

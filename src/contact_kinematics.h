@@ -34,13 +34,16 @@ inline ContactFrame disk_disk_frame(const DiskMotion& a, const DiskMotion& b);
 struct WallMotion {
   Vec2 normal;               // unit, pointing to the side where A is
   Vec2 contact_point;        // closest point of the wall to A's centre, m
-  Vec2 point_displacement;   // of the wall's material point at contact_point, m
+  // Displacement over the step of the wall's material point (its rigid extension) that sits at
+  // A's centre: measured against it, A's translation is zero when A moves rigidly with the wall.
+  Vec2 point_displacement;   // m
   double dtheta = 0.0;       // rotation of the wall over the step, rad
 };
 
 // Grain A against a wall, read as a fixed image grain of radius r_A in the wall's frame
 // (the same reading as MODEL.md's r_A + r_B = 2 r_A for the exponential law). With t the
-// tangential displacement of A's centre relative to the wall's material point:
+// tangential displacement of A's centre relative to the wall's material point at A's centre
+// (so t = 0 when A is carried rigidly by a turning wall):
 //   da = r_A (dtheta_A - dtheta_w) + t/2, db = t/2
 // so du_s = r_A (dtheta_A - dtheta_w) + t is the slip of A's contact point on the wall and
 // du_r = r_A (dtheta_A - dtheta_w) its rolling, as against an equal disk.

@@ -70,7 +70,7 @@ ForcePassStats force_pass_impl(Grains& g, Walls& walls, ContactStore& store,
         h = {0.0, 0.0, 0.0, kUnknown};
         continue;
       }
-      const WallMotion wm{wp.normal, wp.point, wall_point_displacement(*wall, wp.point, dt),
+      const WallMotion wm{wp.normal, wp.point, wall_point_displacement(*wall, a.centre, dt),
                           wall->omega * dt};
       frame = disk_wall_frame(a, wm);
       relative_displacement = a.displacement - wm.point_displacement;

@@ -39,6 +39,10 @@ void Simulation::step(std::vector<ContactLoads>* record) {
   ++steps_;
 }
 
+void Simulation::update_pairs() {
+  if (broad_phase_.update(grains, walls)) store_.adopt(broad_phase_.pairs());
+}
+
 void Simulation::run(std::int64_t steps) {
   for (std::int64_t s = 0; s < steps; ++s) step();
 }

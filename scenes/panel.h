@@ -1,0 +1,43 @@
+// The panel in uniaxial compression (section 6.1; MODEL.md section 7): a hexagonal packing of
+// S.G. or L.G. grains between rigid plates. The grains touching a plate are held vertically
+// and follow it (the top one moves down at `rate`, the bottom one stays), and slide on it with
+// Coulomb friction; the sides are free; gravity is off. Load = the vertical force on the top plate.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "simulation.h"
+
+namespace rolldem {
+
+enum class PanelGrains { small, large };
+enum class RollingCase { none, A, B, C };
+
+// Table I with the paper's rolling case: none (k_r = 0, k_theta = 0), A (k_r = 0,
+// k_theta = 2.5), B (k_r = 1e6, k_theta = 2.5), C (k_r = 1e8, k_theta = 2.5). A mechanism a
+// case switches off loses its dashpot too (c_r or c_theta = 0): "no rolling resistance".
+ContactParams panel_contact(RollingCase rolling);
+
+struct PanelDef {
+  PanelGrains grains = PanelGrains::small;
+  bool rows_horizontal = false;  // MODEL.md section 7: close-packed lines vertical by default
+  ContactParams contact = panel_contact(RollingCase::C);
+  double plate_mu = 0.5;         // grain-plate sliding coefficient, -
+  double rate = 0.1;             // top plate speed, m/s
+};
+
+// What the scene built: which grains ride on which plate, and the panel's extent.
+struct Panel {
+  std::vector<std::uint32_t> top, bottom;  // grains held by the top / bottom plate
+  double width = 0.0, height = 0.0;        // m
+};
+
+// Adds the grains and the plate boundary to `sim` (empty on entry).
+Panel build_panel(Simulation& sim, const PanelDef& def);
+
+// The paper's snapshot displacements for a grain size (m): S.G. 0.6, 1.2, 1.8, 3.6 cm; L.G. 1.8 cm.
+std::vector<double> panel_paper_snapshots(PanelGrains grains);
+
+}  // namespace rolldem

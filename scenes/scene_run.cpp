@@ -1,0 +1,244 @@
+#include "scene_run.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <sstream>
+
+#include "atomic_file.h"
+#include "nominal_strain.h"
+#include "progress.h"
+#include "vtk_writer.h"
+
+namespace rolldem {
+
+namespace {
+
+std::string format(const char* fmt, double v) {
+  char b[64];
+  std::snprintf(b, sizeof b, fmt, v);
+  return b;
+}
+
+// Pairs touching now (to within a relative gap `tolerance`), taken as closed contacts.
+std::vector<PairKey> touching_pairs(const Simulation& sim, double tolerance) {
+  std::vector<PairKey> out;
+  const Grains& g = sim.grains;
+  for (const PairKey& key : sim.contacts().keys) {
+    if (key.is_wall()) continue;
+    const double d = std::hypot(g.x[key.a] - g.x[key.b], g.y[key.a] - g.y[key.b]);
+    if (d <= (g.r[key.a] + g.r[key.b]) * (1.0 + tolerance)) out.push_back(key);
+  }
+  return out;
+}
+
+struct Timestep {
+  double dt = 0.0;
+  std::string rule;
+  StabilityEstimate estimate;
+  std::string warning;
+};
+
+Timestep choose_dt(const Simulation& sim, const SceneRunOptions& o) {
+  Timestep t;
+  t.estimate = sim.stability(touching_pairs(sim, 1e-6));
+  if (o.dt > 0.0) {
+    t.dt = o.dt;
+    t.rule = "given";
+  } else if (o.dt_rule == "paper") {
+    t.dt = t.estimate.dt_paper_eq38;
+    t.rule = "paper eq. 38: 0.75 min sqrt(m/k_n)";
+  } else {
+    t.dt = o.dt_safety * t.estimate.dt_uncapped;
+    t.rule = format("auto: %.3g x the limit of springs and normal dashpots", o.dt_safety);
+  }
+  if (t.dt > t.estimate.dt_critical) {
+    char b[400];
+    std::snprintf(b, sizeof b,
+                  "dt %.4g s exceeds the linear stability limit %.4g s (limited by %s): "
+                  "dashpots inside a Coulomb cap saturate at it and alternate sign (bounded); "
+                  "springs and normal dashpot are stable below %.4g s",
+                  t.dt, t.estimate.dt_critical, t.estimate.limited_by.c_str(),
+                  t.estimate.dt_uncapped);
+    t.warning = b;
+  }
+  return t;
+}
+
+std::string snapshot_name(double displacement) {
+  return format("snapshot-%.1fmm", displacement * 1e3);
+}
+
+void write_snapshot(const std::filesystem::path& dir, double displacement, const Grains& g,
+                    const Grains& reference, const StrainReference& strain_ref) {
+  const GrainStrains strain = nominal_strains(g, strain_ref);
+  std::vector<double> moved(g.size());
+  for (std::size_t i = 0; i < g.size(); ++i)
+    moved[i] = std::hypot(g.x[i] - reference.x[i], g.y[i] - reference.y[i]);
+  std::string csv = "id,x,y,r,theta,omega,effective_strain,volumetric_strain,rotation,displacement\n";
+  char line[320];
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    std::snprintf(line, sizeof line, "%zu,%.10g,%.10g,%.6g,%.8g,%.8g,%.8g,%.8g,%.8g,%.8g\n", i,
+                  g.x[i], g.y[i], g.r[i], g.theta[i], g.omega[i], strain.effective[i],
+                  strain.volumetric[i], g.theta[i] - reference.theta[i], moved[i]);
+    csv += line;
+  }
+  const std::string name = snapshot_name(displacement);
+  write_file_atomically(dir / (name + ".csv"), csv);
+  std::vector<double> rotation(g.size());
+  for (std::size_t i = 0; i < g.size(); ++i) rotation[i] = g.theta[i] - reference.theta[i];
+  write_grains_vtk(dir / (name + ".vtk"), g,
+                   {{"effective_strain", &strain.effective},
+                    {"volumetric_strain", &strain.volumetric},
+                    {"rotation", &rotation},
+                    {"displacement", &moved}},
+                   name);
+}
+
+std::filesystem::path tools_dir() {
+  std::error_code ec;
+  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (ec) return "tools";
+  return exe.parent_path().parent_path().parent_path() / "tools";
+}
+
+}  // namespace
+
+SceneRunResult run_scene(Simulation& sim, const SceneProbe& probe, const SceneRunOptions& o,
+                         const std::string& scene_name) {
+  SceneRunResult result;
+  const auto wall_start = std::chrono::steady_clock::now();
+  std::filesystem::create_directories(o.out);
+
+  sim.update_pairs();
+  const Timestep timestep = choose_dt(sim, o);
+  sim.dt = result.dt = timestep.dt;
+  if (!timestep.warning.empty()) std::fprintf(stderr, "%s: note: %s\n", scene_name.c_str(), timestep.warning.c_str());
+  const StrainReference strain_ref = strain_reference(sim.grains, touching_pairs(sim, 1e-3), 1e-3);
+  const Grains reference = sim.grains;
+
+  std::vector<double> snapshots = o.snapshots;
+  std::sort(snapshots.begin(), snapshots.end());
+  std::size_t next_snapshot = 0;
+  std::ostringstream load_csv;
+  load_csv << "displacement,load,load_bottom,kinetic,stored,dissipated,boundary_work,"
+              "rolling_force_work,contacts,sliding_fraction,mean_abs_rotation\n";
+  std::size_t rows = 0;
+  auto flush_load = [&] { write_file_atomically(o.out / "load.csv", load_csv.str()); };
+
+  double next_row = o.load_interval;
+  double load_sum = 0.0;
+  long long load_count = 0;
+  ProgressMeter progress("steps", o.progress && ProgressMeter::stderr_is_terminal());
+  const EnergyLedger e0 = sim.energy();
+  const double e0_total = e0.kinetic + e0.stored;
+  auto done = [&] {
+    return o.steps > 0 ? sim.step_count() >= o.steps : probe.displacement() >= o.until - 1e-15;
+  };
+  std::string failure;
+  try {
+    while (!done()) {
+      sim.step();
+      load_sum += probe.load();
+      ++load_count;
+      const double u = probe.displacement();
+      if (u >= next_row - 1e-15 || done()) {
+        const EnergyLedger e = sim.energy();
+        const double load = load_sum / static_cast<double>(load_count);
+        load_sum = 0.0;
+        load_count = 0;
+        double abs_rotation = 0.0;
+        for (double th : sim.grains.theta) abs_rotation += std::abs(th);
+        abs_rotation /= static_cast<double>(sim.grains.size());
+        const StepStats& s = sim.last_step();
+        char line[512];
+        std::snprintf(line, sizeof line, "%.8g,%.8g,%.8g,%.6g,%.6g,%.6g,%.6g,%.6g,%zu,%.5f,%.6g\n",
+                      u, load, s.plate_load_bottom, e.kinetic, e.stored, e.dissipated,
+                      e.boundary_work, e.rolling_force_work, s.active_contacts,
+                      s.active_contacts ? double(s.sliding_contacts) / s.active_contacts : 0.0,
+                      abs_rotation);
+        load_csv << line;
+        if (load > result.peak_load) {
+          result.peak_load = load;
+          result.peak_displacement = u;
+        }
+        if (++rows % 100 == 0) flush_load();
+        next_row += o.load_interval;
+        // Instability: non-finite state, or kinetic energy beyond all the work put in.
+        const double input = std::abs(e.boundary_work) + std::abs(e.external_work) +
+                             std::abs(e.rolling_force_work) + e0_total;
+        if (!std::isfinite(e.kinetic) || !std::isfinite(load) || e.kinetic > 2.0 * input + 1e-9) {
+          char b[400];
+          std::snprintf(b, sizeof b,
+                        "unstable at step %lld (displacement %.4g m): %s; dt %.4g s, the stability "
+                        "estimate recommends dt <= %.4g s (springs and normal dashpots)",
+                        static_cast<long long>(sim.step_count()), u,
+                        std::isfinite(e.kinetic) ? "kinetic energy exceeds the work put in"
+                                                 : "non-finite state",
+                        sim.dt, timestep.estimate.dt_uncapped);
+          failure = b;
+          break;
+        }
+      }
+      while (next_snapshot < snapshots.size() && u >= snapshots[next_snapshot] - 1e-12) {
+        write_snapshot(o.out, snapshots[next_snapshot], sim.grains, reference, strain_ref);
+        ++next_snapshot;
+      }
+      const double fraction = o.steps > 0 ? double(sim.step_count()) / double(o.steps) : u / o.until;
+      progress.update(std::min(1.0, fraction), sim.step_count());
+    }
+    progress.finish();
+    flush_load();
+  } catch (const std::exception& ex) {
+    progress.finish();
+    result.exit_code = 4;
+    result.message = ex.what();
+    return result;
+  }
+  result.steps = sim.step_count();
+  result.wall_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+
+  const StabilityEstimate& st = timestep.estimate;
+  std::ostringstream json;
+  json << "{\n  \"scene\": \"" << scene_name << "\",\n  \"rolldem_version\": \"0.1.0\",\n"
+       << "  \"parameters\": " << o.parameters_json << ",\n"
+       << "  \"dt\": " << sim.dt << ",\n  \"dt_rule\": \"" << timestep.rule << "\",\n"
+       << "  \"stability\": {\"dt_critical\": " << st.dt_critical << ", \"limited_by\": \""
+       << st.limited_by << "\", \"dt_springs_only\": " << st.dt_springs_only
+       << ", \"dt_uncapped\": " << st.dt_uncapped << ", \"dt_dashpots_only\": "
+       << st.dt_dashpots_only << ", \"dt_paper_eq38\": " << st.dt_paper_eq38 << "},\n"
+       << "  \"warning\": \"" << timestep.warning << "\",\n"
+       << "  \"grains\": " << sim.grains.size() << ",\n  \"steps\": " << result.steps << ",\n"
+       << "  \"wall_seconds\": " << result.wall_seconds << ",\n"
+       << "  \"particle_steps_per_second\": "
+       << double(result.steps) * double(sim.grains.size()) / std::max(result.wall_seconds, 1e-9)
+       << ",\n  \"peak_load\": " << result.peak_load << ",\n  \"peak_displacement\": "
+       << result.peak_displacement << ",\n  \"status\": \"" << (failure.empty() ? "ok" : failure)
+       << "\"\n}\n";
+  try {
+    write_file_atomically(o.out / "run.json", json.str());
+  } catch (const std::exception& ex) {
+    result.exit_code = 4;
+    result.message = ex.what();
+    return result;
+  }
+  if (!failure.empty()) {
+    result.exit_code = 3;
+    result.message = failure;
+    return result;
+  }
+  if (o.pictures) {
+    const std::filesystem::path script = tools_dir() / "plot_scene.py";
+    const std::string python = std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+    const std::string command = python + " '" + script.string() + "' '" + o.out.string() + "' --kind " + o.plot_kind;
+    if (std::system(command.c_str()) != 0)
+      std::fprintf(stderr, "%s: warning: pictures not drawn (%s failed)\n", scene_name.c_str(),
+                   command.c_str());
+  }
+  return result;
+}
+
+}  // namespace rolldem

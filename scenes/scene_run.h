@@ -1,0 +1,48 @@
+// What every scene executable shares: choosing dt, the run loop with its checks, load rows,
+// snapshots (CSV + VTK with nominal strains), run.json and the pictures.
+#pragma once
+
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "simulation.h"
+
+namespace rolldem {
+
+struct SceneRunOptions {
+  double dt = 0.0;               // s; 0: from dt_rule
+  std::string dt_rule = "auto";  // auto | paper
+  double dt_safety = 0.8;        // fraction of the estimated limit used by `auto`
+  double until = 0.0;            // loading displacement to stop at, m
+  long long steps = 0;           // > 0: stop after exactly this many steps instead
+  std::vector<double> snapshots; // displacements with a snapshot, m
+  double load_interval = 5e-5;   // displacement between rows of load.csv, m
+  std::filesystem::path out;     // output folder
+  bool pictures = true;          // run tools/plot_scene.py at the end
+  bool progress = true;          // on stderr when it is a terminal
+  std::string parameters_json;   // the scene's own parameters, a JSON object, for run.json
+  std::string plot_kind = "panel";
+};
+
+// The scene supplies: how far it has loaded, and its load.
+struct SceneProbe {
+  std::function<double()> displacement;  // m
+  std::function<double()> load;          // N, averaged over the load interval
+};
+
+struct SceneRunResult {
+  int exit_code = 0;            // 0 ok, 3 unstable, 4 output failed
+  std::string message;
+  double dt = 0.0;
+  long long steps = 0;
+  double wall_seconds = 0.0;
+  double peak_load = 0.0, peak_displacement = 0.0;
+};
+
+// Runs `sim` (built, dt unset) under `options`, writing into options.out.
+SceneRunResult run_scene(Simulation& sim, const SceneProbe& probe, const SceneRunOptions& options,
+                         const std::string& scene_name);
+
+}  // namespace rolldem

@@ -1,0 +1,97 @@
+#!/usr/bin/env python3
+"""Pictures of a scene's output folder: the load-displacement chart (load.png) and, for every
+snapshot-*.csv, maps of effective strain, volumetric strain and rotation with grains drawn as
+disks coloured by the value (the paper's figures 4-11 for the panel)."""
+import argparse
+import csv
+import glob
+import os
+import re
+import tempfile
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib.collections import EllipseCollection  # noqa: E402
+
+
+def read_columns(path):
+    with open(path, newline="") as f:
+        rows = list(csv.DictReader(f))
+    if not rows:
+        return {}
+    return {k: [float(r[k]) for r in rows] for k in rows[0]}
+
+
+def save(fig, path):
+    """Atomic: draw to a temporary file beside the target, then rename."""
+    fd, tmp = tempfile.mkstemp(suffix=".png", dir=os.path.dirname(os.path.abspath(path)))
+    os.close(fd)
+    fig.savefig(tmp, dpi=110)
+    plt.close(fig)
+    os.replace(tmp, path)
+
+
+def load_chart(folder, title):
+    d = read_columns(os.path.join(folder, "load.csv"))
+    if not d:
+        return
+    fig, ax = plt.subplots(figsize=(7, 4.5), constrained_layout=True)
+    ax.plot([u * 100 for u in d["displacement"]], [f / 1e3 for f in d["load"]], color="C0")
+    ax.set_xlabel("displacement of the top plate (cm)")
+    ax.set_ylabel("load on the top plate (kN)")
+    ax.set_title(title)
+    ax.grid(alpha=0.3)
+    save(fig, os.path.join(folder, "load.png"))
+
+
+FIELDS = [
+    ("effective_strain", "effective strain", "viridis"),
+    ("volumetric_strain", "volumetric strain", "coolwarm"),
+    ("rotation", "rotation (rad)", "coolwarm"),
+]
+
+
+def field_maps(folder, title):
+    for path in sorted(glob.glob(os.path.join(folder, "snapshot-*.csv"))):
+        d = read_columns(path)
+        if not d:
+            continue
+        label = re.sub(r"^snapshot-|\.csv$", "", os.path.basename(path))
+        xy = list(zip(d["x"], d["y"]))
+        size = [2 * r for r in d["r"]]
+        for key, name, cmap in FIELDS:
+            values = d[key]
+            fig, ax = plt.subplots(figsize=(8, 5.5), constrained_layout=True)
+            # Colour limits at the 99th percentile, so a few wild edge grains do not wash it out.
+            ranked = sorted(abs(v) for v in values)
+            bound = ranked[int(0.99 * (len(ranked) - 1))] or 1e-12
+            limits = (-bound, bound) if cmap == "coolwarm" else (0.0, bound)
+            disks = EllipseCollection(size, size, [0] * len(size), units="x", offsets=xy,
+                                      offset_transform=ax.transData, cmap=cmap)
+            disks.set_array(values)
+            disks.set_clim(*limits)
+            ax.add_collection(disks)
+            ax.set_xlim(min(d["x"]) - 0.02, max(d["x"]) + 0.02)
+            ax.set_ylim(min(d["y"]) - 0.02, max(d["y"]) + 0.02)
+            ax.set_aspect("equal")
+            ax.set_xlabel("x (m)")
+            ax.set_ylabel("y (m)")
+            fig.colorbar(disks, ax=ax, shrink=0.8, label=name)
+            ax.set_title(f"{title}: {name} at {label.replace('mm', ' mm')}")
+            save(fig, os.path.join(folder, f"{key.replace('_', '-')}-{label}.png"))
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument("folder")
+    ap.add_argument("--kind", default="panel")
+    args = ap.parse_args()
+    title = os.path.basename(os.path.abspath(args.folder))
+    load_chart(args.folder, title)
+    field_maps(args.folder, title)
+
+
+if __name__ == "__main__":
+    main()
