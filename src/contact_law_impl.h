@@ -77,7 +77,13 @@ inline CappedResult capped_spring_dashpot_inv(SpringDashpot law, double spring, 
   out.capped = true;
   out.value = std::copysign(cap, trial);
   out.spring = std::clamp(trial_spring, -cap, cap);
-  out.dissipated = capped_loss(out.value, increment, spring, out.spring, law.k);
+  // Where the spring followed its law (not clamped), (s_new^2 - s_old^2)/2k = -du (s_old +
+  // s_new)/2 exactly: the same loss without a division in the hot path.
+  const double spring_energy_change =
+      out.spring == trial_spring
+          ? -0.5 * increment * (spring + trial_spring)
+          : spring_energy(out.spring, law.k) - spring_energy(spring, law.k);
+  out.dissipated = -out.value * increment - spring_energy_change;
   return out;
 }
 }  // namespace detail

@@ -39,8 +39,10 @@ ForcePassStats force_pass_impl(Grains& g, Walls& walls, ContactStore& store,
   ForcePassStats stats;
   const double dt = in.dt;
   if (in.record) in.record->assign(store.size(), ContactLoads{});
-  const ContactParams& pg = *in.grain_contact;
-  const ContactParams& pw = *in.wall_contact;
+  // Local copies: the stores into the grain arrays cannot alias them, so what the law derives
+  // from the parameters alone (1/k, 1/dt) stays out of the loop.
+  const ContactParams pg = *in.grain_contact;
+  const ContactParams pw = *in.wall_contact;
   for (std::size_t c = 0; c < store.size(); ++c) {
     const PairKey key = store.keys[c];
     ContactHistory& h = store.history[c];

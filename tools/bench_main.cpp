@@ -9,6 +9,7 @@
 
 #include "contact_flags.h"
 #include "hex_lattice.h"
+#include "panel.h"
 
 using namespace rolldem;
 
@@ -26,11 +27,11 @@ int main(int argc, char** argv) {
   if (const int code = parse_or_exit_code(app, argc, argv); code >= 0) return code;
 
   Simulation sim(5e-4);
-  ContactParams p;  // Table I
-  p.k_r = rolling == "C" ? 1e8 : rolling == "B" ? 1e6 : 0.0;
-  p.k_theta = rolling == "none" ? 0.0 : 2.5;
-  if (rolling == "none") p.c_theta = p.c_r = 0.0;
-  sim.grain_contact = sim.wall_contact = p;
+  const RollingCase rc = rolling == "none" ? RollingCase::none
+                         : rolling == "A"  ? RollingCase::A
+                         : rolling == "B"  ? RollingCase::B
+                                           : RollingCase::C;
+  sim.grain_contact = sim.wall_contact = panel_contact(rc);  // Table I with the rolling case
   HexLatticeDef def;
   def.columns = columns;
   def.rows = rows;
