@@ -37,6 +37,10 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"auto", "paper"}))->capture_default_str();
   app.add_option("--dt-safety", run.dt_safety, "fraction of the estimated limit used by --dt-rule auto")
       ->check(CLI::Range(1e-6, 1.0))->capture_default_str();
+  app.add_option("--moment-dashpot", run.moment_dashpot,
+                 "clamp: c_theta lowered to what the explicit scheme carries at dt (Table I's 0.4 is "
+                 "~1000x critical); paper: keep it (it then saturates at its cap and chatters)")
+      ->check(CLI::IsMember({"clamp", "paper"}))->capture_default_str();
   app.add_option("--until", run.until, "plate displacement to stop at, m (default: the last snapshot)")
       ->check(finite_positive());
   app.add_option("--steps", run.steps, "stop after exactly N steps (benchmarks)")->check(CLI::Range(1LL, 1LL << 50));

@@ -39,11 +39,26 @@ struct Timestep {
   std::string rule;
   StabilityEstimate estimate;
   std::string warning;
+  double c_theta_given = 0.0, c_theta_used = 0.0;  // N m s/rad
 };
 
-Timestep choose_dt(const Simulation& sim, const SceneRunOptions& o) {
+// The largest rolling-moment dashpot the leapfrog carries at dt, by Jury's criterion
+// h^2 lambda_K + 2 h lambda_C <= 4 eta with the moment dashpot's share of lambda_C scaled.
+// lambda_C is linear in the dashpot coefficients, and the moment dashpot dominates it when
+// this matters, so one rescaling and a check suffice.
+double stable_c_theta(const Simulation& sim, double dt, const StabilityEstimate& e) {
+  constexpr double eta = 0.9;
+  const double budget = (4.0 * eta - dt * dt * e.lambda_stiffness) / (2.0 * dt) - e.lambda_damping_uncapped;
+  const double other = e.lambda_damping - e.lambda_damping_uncapped;
+  if (budget <= 0.0 || other <= budget) return sim.grain_contact.c_theta;
+  return sim.grain_contact.c_theta * budget / other;
+}
+
+Timestep choose_dt(Simulation& sim, const SceneRunOptions& o) {
   Timestep t;
-  t.estimate = sim.stability(touching_pairs(sim, 1e-6));
+  const std::vector<PairKey> touching = touching_pairs(sim, 1e-6);
+  t.estimate = sim.stability(touching);
+  t.c_theta_given = t.c_theta_used = sim.grain_contact.c_theta;
   if (o.dt > 0.0) {
     t.dt = o.dt;
     t.rule = "given";
@@ -54,6 +69,17 @@ Timestep choose_dt(const Simulation& sim, const SceneRunOptions& o) {
     t.dt = o.dt_safety * t.estimate.dt_uncapped;
     t.rule = format("auto: %.3g x the limit of springs and normal dashpots", o.dt_safety);
   }
+  if (t.dt > t.estimate.dt_critical && o.moment_dashpot == "clamp" && sim.grain_contact.c_theta > 0.0) {
+    t.c_theta_used = stable_c_theta(sim, t.dt, t.estimate);
+    sim.grain_contact.c_theta = sim.wall_contact.c_theta = t.c_theta_used;
+    t.estimate = sim.stability(touching);
+    char b[300];
+    std::snprintf(b, sizeof b,
+                  "c_theta %.4g N m s/rad is beyond its explicit limit at dt %.4g s; clamped to "
+                  "%.4g (--moment-dashpot paper keeps it)",
+                  t.c_theta_given, t.dt, t.c_theta_used);
+    t.warning = b;
+  }
   if (t.dt > t.estimate.dt_critical) {
     char b[400];
     std::snprintf(b, sizeof b,
@@ -62,7 +88,7 @@ Timestep choose_dt(const Simulation& sim, const SceneRunOptions& o) {
                   "springs and normal dashpot are stable below %.4g s",
                   t.dt, t.estimate.dt_critical, t.estimate.limited_by.c_str(),
                   t.estimate.dt_uncapped);
-    t.warning = b;
+    t.warning += (t.warning.empty() ? "" : "; ") + std::string(b);
   }
   return t;
 }
@@ -211,6 +237,8 @@ SceneRunResult run_scene(Simulation& sim, const SceneProbe& probe, const SceneRu
        << ", \"dt_uncapped\": " << st.dt_uncapped << ", \"dt_dashpots_only\": "
        << st.dt_dashpots_only << ", \"dt_paper_eq38\": " << st.dt_paper_eq38 << "},\n"
        << "  \"warning\": \"" << timestep.warning << "\",\n"
+       << "  \"c_theta_given\": " << timestep.c_theta_given << ",\n  \"c_theta_used\": "
+       << timestep.c_theta_used << ",\n"
        << "  \"grains\": " << sim.grains.size() << ",\n  \"steps\": " << result.steps << ",\n"
        << "  \"wall_seconds\": " << result.wall_seconds << ",\n"
        << "  \"particle_steps_per_second\": "

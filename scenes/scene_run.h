@@ -15,6 +15,9 @@ struct SceneRunOptions {
   double dt = 0.0;               // s; 0: from dt_rule
   std::string dt_rule = "auto";  // auto | paper
   double dt_safety = 0.8;        // fraction of the estimated limit used by `auto`
+  // clamp: lower c_theta to the largest value the explicit scheme carries at dt (an overdamped
+  // moment dashpot relaxes within a step either way); paper: keep it, and let it chatter.
+  std::string moment_dashpot = "clamp";
   double until = 0.0;            // loading displacement to stop at, m
   long long steps = 0;           // > 0: stop after exactly this many steps instead
   std::vector<double> snapshots; // displacements with a snapshot, m
