@@ -158,6 +158,22 @@ SceneRunResult run_scene(Simulation& sim, const SceneProbe& probe, const SceneRu
   double load_sum = 0.0;
   long long load_count = 0;
   ProgressMeter progress("steps", o.progress && ProgressMeter::stderr_is_terminal());
+  // The domain: the initial extent grown by its own size each way; a grain beyond it has left.
+  double x_lo = 1e300, x_hi = -1e300, y_lo = 1e300, y_hi = -1e300;
+  for (std::size_t i = 0; i < sim.grains.size(); ++i) {
+    x_lo = std::min(x_lo, sim.grains.x[i]);
+    x_hi = std::max(x_hi, sim.grains.x[i]);
+    y_lo = std::min(y_lo, sim.grains.y[i]);
+    y_hi = std::max(y_hi, sim.grains.y[i]);
+  }
+  const double reach = std::max(x_hi - x_lo, y_hi - y_lo);
+  auto escaped = [&]() -> long {
+    for (std::size_t i = 0; i < sim.grains.size(); ++i)
+      if (!(sim.grains.x[i] > x_lo - reach && sim.grains.x[i] < x_hi + reach &&
+            sim.grains.y[i] > y_lo - reach && sim.grains.y[i] < y_hi + reach))
+        return static_cast<long>(i);
+    return -1;
+  };
   const EnergyLedger e0 = sim.energy();
   const double e0_total = e0.kinetic + e0.stored;
   auto done = [&] {
@@ -195,15 +211,19 @@ SceneRunResult run_scene(Simulation& sim, const SceneProbe& probe, const SceneRu
         // Instability: non-finite state, or kinetic energy beyond all the work put in.
         const double input = std::abs(e.boundary_work) + std::abs(e.external_work) +
                              std::abs(e.rolling_force_work) + e0_total;
-        if (!std::isfinite(e.kinetic) || !std::isfinite(load) || e.kinetic > 2.0 * input + 1e-9) {
+        const long gone = escaped();
+        if (!std::isfinite(e.kinetic) || !std::isfinite(load) || e.kinetic > 2.0 * input + 1e-9 ||
+            gone >= 0) {
+          const std::string what = !std::isfinite(e.kinetic) || !std::isfinite(load)
+                                       ? "non-finite state"
+                                   : gone >= 0 ? "grain " + std::to_string(gone) + " left the domain"
+                                               : "kinetic energy exceeds the work put in";
           char b[400];
           std::snprintf(b, sizeof b,
                         "unstable at step %lld (displacement %.4g m): %s; dt %.4g s, the stability "
                         "estimate recommends dt <= %.4g s (springs and normal dashpots)",
-                        static_cast<long long>(sim.step_count()), u,
-                        std::isfinite(e.kinetic) ? "kinetic energy exceeds the work put in"
-                                                 : "non-finite state",
-                        sim.dt, timestep.estimate.dt_uncapped);
+                        static_cast<long long>(sim.step_count()), u, what.c_str(), sim.dt,
+                        timestep.estimate.dt_uncapped);
           failure = b;
           break;
         }
