@@ -32,7 +32,8 @@ std::uint32_t slot_of(std::uint32_t body, std::size_t grain_count) {
 
 }  // namespace
 
-BroadPhase::BroadPhase(double skin) : skin_(skin), scale_(b2_aabbExtension / skin) {}
+BroadPhase::BroadPhase(double skin)
+    : skin_(skin), scale_(b2_aabbExtension / skin), tree_(std::make_unique<b2DynamicTree>()) {}
 
 b2AABB BroadPhase::grain_box(const Grains& g, std::size_t i) const {
   return scaled_box(g.x[i] - g.r[i], g.y[i] - g.r[i], g.x[i] + g.r[i], g.y[i] + g.r[i], scale_);
@@ -45,7 +46,7 @@ b2AABB BroadPhase::wall_box(const Wall& w) const {
 
 void BroadPhase::add_proxies(const Grains& grains, const Walls& walls) {
   auto create = [&](const b2AABB& box, std::uint32_t body) {
-    const std::int32_t id = tree_.CreateProxy(box, nullptr);
+    const std::int32_t id = tree_->CreateProxy(box, nullptr);
     if (proxy_body_.size() <= static_cast<std::size_t>(id)) proxy_body_.resize(id + 1);
     proxy_body_[id] = body;
     return id;
@@ -73,10 +74,10 @@ bool BroadPhase::update(const Grains& grains, const Walls& walls) {
   }
   const b2Vec2 no_displacement(0.0f, 0.0f);
   for (std::size_t i = 0; i < grains.size(); ++i)
-    if (tree_.MoveProxy(grain_proxy_[i], grain_box(grains, i), no_displacement))
+    if (tree_->MoveProxy(grain_proxy_[i], grain_box(grains, i), no_displacement))
       moved_bodies_.push_back(static_cast<std::uint32_t>(i));
   for (std::size_t k = 0; k < walls.size(); ++k)
-    if (tree_.MoveProxy(wall_proxy_[k], wall_box(walls[k]), no_displacement))
+    if (tree_->MoveProxy(wall_proxy_[k], wall_box(walls[k]), no_displacement))
       moved_bodies_.push_back(PairKey::wall_bit | static_cast<std::uint32_t>(k));
   if (moved_bodies_.empty()) return false;
   std::sort(moved_bodies_.begin(), moved_bodies_.end());
@@ -92,7 +93,7 @@ bool BroadPhase::update(const Grains& grains, const Walls& walls) {
   found_.clear();
   for (std::uint32_t body : moved_bodies_) {
     query_body_ = body;
-    tree_.Query(this, tree_.GetFatAABB((body & PairKey::wall_bit)
+    tree_->Query(this, tree_->GetFatAABB((body & PairKey::wall_bit)
                                            ? wall_proxy_[body & ~PairKey::wall_bit]
                                            : grain_proxy_[body]));
   }

@@ -9,6 +9,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include <box2d/b2_dynamic_tree.h>
@@ -33,6 +34,11 @@ struct PairKey {
 class BroadPhase {
  public:
   explicit BroadPhase(double skin = 1e-3);  // skin, m (> 0)
+  // Move-only: b2DynamicTree owns its nodes through a raw pointer and has no copy.
+  BroadPhase(const BroadPhase&) = delete;
+  BroadPhase& operator=(const BroadPhase&) = delete;
+  BroadPhase(BroadPhase&&) noexcept = default;
+  BroadPhase& operator=(BroadPhase&&) noexcept = default;
 
   // Brings the tree up to date with the bodies; returns true when the candidate set may have
   // changed (some box was re-inserted), in which case pairs() is rebuilt, sorted.
@@ -52,7 +58,7 @@ class BroadPhase {
 
   double skin_;
   double scale_;  // Box2D length units per metre
-  b2DynamicTree tree_;
+  std::unique_ptr<b2DynamicTree> tree_;
   std::vector<std::int32_t> grain_proxy_, wall_proxy_;
   std::vector<std::uint32_t> proxy_body_;      // proxy id -> body code (grain or wall_bit|k)
   std::vector<std::uint8_t> moved_;            // per body code slot: re-inserted this update

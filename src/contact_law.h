@@ -64,7 +64,7 @@ struct ContactLoads {
   double m_r = 0.0;         // rolling resistance moment M_r, N m
   double k_n_tangent = 0.0; // dF_N/du_N of the spring at this overlap, N/m
   double dissipated = 0.0;  // energy lost this step in dashpots and Coulomb slip, J
-  bool sliding = false;     // the sliding or total cap binds
+  bool sliding = false;     // the sliding or the total cap binds (the rolling cap alone: no)
 };
 
 struct ContactResult {

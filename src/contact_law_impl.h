@@ -119,7 +119,6 @@ template <ContactMechanisms M>
   double f_s = slide.value, spring_s = slide.spring;
   bool capped_s = slide.capped;
   double f_r = 0.0, spring_r = 0.0;
-  bool capped_r = false;
   double dissipated_tangential = slide.dissipated;
 
   if constexpr (M.rolling_force) {
@@ -128,7 +127,6 @@ template <ContactMechanisms M>
                                                                 p.mu_r * normal.f_n, inv_dt);
     f_r = roll.value;
     spring_r = roll.spring;
-    capped_r = roll.capped;
     dissipated_tangential += roll.dissipated;
 
     // Total tangential cap, eqs. 26-27, read for both grains at once: A sees F_s + F_r and B
@@ -153,7 +151,7 @@ template <ContactMechanisms M>
   loads.f_s = f_s;
   loads.f_r = f_r;
   loads.f_t = f_s + f_r;
-  loads.sliding = capped_s || capped_r;
+  loads.sliding = capped_s;  // the sliding or the total cap binds (not the rolling cap alone)
   loads.dissipated += dissipated_tangential;
   out.history.f_s = spring_s;
   out.history.f_r = spring_r;

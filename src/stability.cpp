@@ -189,12 +189,19 @@ StabilityEstimate estimate_stability(const Grains& grains, const Walls& walls,
                                      const StabilityInput& in) {
   StabilityEstimate e;
   const NetworkOperator op(grains, walls, pairs, in);
+  // Power iteration approaches the top of a tightly clustered spectrum from below and stops
+  // short of it: on a 10x10 lattice at k_s/k_n = 0.1 it was 0.46% low after 400 iterations
+  // (a dense eigensolve agrees with the converged value), which put dt 0.23% above the measured
+  // limit. The margin keeps the estimate on the safe side.
+  // The eigenvalues are reported as found; the limits below use them raised by this margin.
+  constexpr double kShortfallMargin = 1.01;
   e.lambda_stiffness = op.largest_eigenvalue(Operator::stiffness, in);
   e.lambda_damping = op.largest_eigenvalue(Operator::damping, in);
   e.lambda_damping_uncapped = op.largest_eigenvalue(Operator::damping_uncapped, in);
   e.gershgorin_stiffness = op.gershgorin(Operator::stiffness);
   const double inf = std::numeric_limits<double>::infinity();
-  const double lk = e.lambda_stiffness, lc = e.lambda_damping;
+  const double lk = kShortfallMargin * e.lambda_stiffness;
+  const double lc = kShortfallMargin * e.lambda_damping;
   e.dt_springs_only = lk > 0.0 ? 2.0 / std::sqrt(lk) : inf;
   e.dt_dashpots_only = lc > 0.0 ? 2.0 / lc : inf;
   // Jury's limit h^2 lk + 2 h l < 4 for the damping eigenvalue l.
@@ -202,7 +209,7 @@ StabilityEstimate estimate_stability(const Grains& grains, const Walls& walls,
     return lk > 0.0 ? (std::sqrt(l * l + 4.0 * lk) - l) / lk : (l > 0.0 ? 2.0 / l : inf);
   };
   e.dt_critical = limit(lc);
-  e.dt_uncapped = limit(e.lambda_damping_uncapped);
+  e.dt_uncapped = limit(kShortfallMargin * e.lambda_damping_uncapped);
   e.dt_paper_eq38 = paper_eq38_dt(grains, in.grain_contact->k_n);
   // Which term sets the limit: compare the two contributions h^2 lk and 2 h lc at the limit.
   const double h = e.dt_critical;

@@ -26,6 +26,8 @@ struct StabilityEstimate {
   double lambda_stiffness = 0.0;   // largest eigenvalue of M^-1 K, 1/s^2
   double lambda_damping = 0.0;     // largest eigenvalue of M^-1 C, 1/s
   double gershgorin_stiffness = 0.0;  // Gershgorin bound on the former (>= it), 1/s^2
+  // The limits (s) use the eigenvalues raised by 1%: power iteration falls short of the top of
+  // a clustered spectrum (measured 0.46% on a lattice), so the margin keeps them safe.
   double dt_critical = 0.0;        // stable limit from both, s
   double dt_springs_only = 0.0;    // 2 / sqrt(lambda_stiffness), s
   double dt_dashpots_only = 0.0;   // 2 / lambda_damping, s

@@ -1,0 +1,105 @@
+// Output files are written whole or not at all.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+#include <unistd.h>
+
+#include "atomic_file.h"
+
+using namespace rolldem;
+namespace fs = std::filesystem;
+
+namespace {
+
+class AtomicFile : public testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("rolldem_atomic_" + std::to_string(::getpid()) + "_" +
+            testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  static std::string read(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+  }
+  // Every entry of the directory (no temporary left behind).
+  std::vector<std::string> entries() const {
+    std::vector<std::string> out;
+    for (const auto& e : fs::directory_iterator(dir_)) out.push_back(e.path().filename().string());
+    std::sort(out.begin(), out.end());
+    return out;
+  }
+
+  fs::path dir_;
+};
+
+}  // namespace
+
+TEST_F(AtomicFile, WritesANewFile) {
+  const fs::path p = dir_ / "out.csv";
+  write_file_atomically(p, "t,x\n0,1\n");
+  EXPECT_EQ(read(p), "t,x\n0,1\n");
+  EXPECT_EQ(entries(), std::vector<std::string>{"out.csv"});
+}
+
+TEST_F(AtomicFile, ReplacesAnExistingFileWhole) {
+  const fs::path p = dir_ / "out.csv";
+  write_file_atomically(p, std::string(10000, 'a'));
+  write_file_atomically(p, "short");
+  EXPECT_EQ(read(p), "short") << "no tail of the old contents";
+  const std::string binary("a\0b\0\xff", 5);
+  write_file_atomically(p, binary);
+  EXPECT_EQ(read(p), binary);
+  write_file_atomically(p, "");
+  EXPECT_EQ(fs::file_size(p), 0u);
+  EXPECT_EQ(entries(), std::vector<std::string>{"out.csv"});
+}
+
+TEST_F(AtomicFile, RefusesAPathInAMissingDirectory) {
+  const fs::path p = dir_ / "no_such_dir" / "out.csv";
+  try {
+    write_file_atomically(p, "data");
+    FAIL() << "no exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(p.string()), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(p));
+  EXPECT_EQ(entries(), std::vector<std::string>{});
+}
+
+TEST_F(AtomicFile, RefusesToReplaceADirectoryAndLeavesNoTemporary) {
+  const fs::path p = dir_ / "taken";
+  fs::create_directory(p);
+  fs::create_directory(p / "inside");
+  try {
+    write_file_atomically(p, "data");
+    FAIL() << "no exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(p.string()), std::string::npos) << e.what();
+  }
+  EXPECT_TRUE(fs::is_directory(p / "inside")) << "the directory is untouched";
+  EXPECT_EQ(entries(), std::vector<std::string>{"taken"}) << "the temporary was removed";
+}
+
+TEST_F(AtomicFile, RefusesAnUnwritableFileSystem) {
+  // /proc takes no new files, even for root (for whom permission bits would not stop a write).
+  const fs::path p = "/proc/rolldem_atomic_file_test.csv";
+  try {
+    write_file_atomically(p, "data");
+    FAIL() << "no exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(p.string()), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(p));
+}

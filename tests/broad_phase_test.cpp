@@ -1,0 +1,281 @@
+// The Box2D broad phase used as a Verlet list: against brute force O(N^2) on moving random
+// configurations, no touching pair (grain-grain or grain-wall) is ever missing, and the
+// candidate list is sorted and unique.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <set>
+#include <vector>
+
+#include <type_traits>
+
+#include <unistd.h>
+
+#include <box2d/b2_common.h>
+
+#include "broad_phase.h"
+#include "simulation.h"
+#include "walls.h"
+
+using namespace rolldem;
+
+namespace {
+
+// Pairs that touch now (overlap >= 0, boundary included), in the broad phase's key order.
+std::vector<PairKey> touching_pairs(const Grains& g, const Walls& walls) {
+  std::vector<PairKey> out;
+  for (std::uint32_t i = 0; i < g.size(); ++i) {
+    for (std::uint32_t j = i + 1; j < g.size(); ++j) {
+      const double dx = g.x[i] - g.x[j], dy = g.y[i] - g.y[j], reach = g.r[i] + g.r[j];
+      if (dx * dx + dy * dy <= reach * reach) out.push_back({i, j});
+    }
+    for (std::uint32_t k = 0; k < walls.size(); ++k)
+      if (closest_point(walls[k], {g.x[i], g.y[i]}).distance <= g.r[i])
+        out.push_back({i, PairKey::wall_bit | k});
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+struct Box {
+  double x0, y0, x1, y1;
+};
+Box box_of(const Grains& g, const Walls& walls, std::uint32_t body) {
+  if (body & PairKey::wall_bit) {
+    const Wall& w = walls[body & ~PairKey::wall_bit];
+    return {std::min(w.p0.x, w.p1.x), std::min(w.p0.y, w.p1.y), std::max(w.p0.x, w.p1.x),
+            std::max(w.p0.y, w.p1.y)};
+  }
+  return {g.x[body] - g.r[body], g.y[body] - g.r[body], g.x[body] + g.r[body], g.y[body] + g.r[body]};
+}
+double box_gap(const Box& a, const Box& b) {
+  return std::max({a.x0 - b.x1, b.x0 - a.x1, a.y0 - b.y1, b.y0 - a.y1});
+}
+
+struct CheckStats {
+  std::size_t touching = 0, candidates = 0;
+};
+
+// Every touching pair is a candidate; candidates are sorted, unique, valid, and near. A fat box
+// is a tight box of some earlier step grown by the skin and still holding today's tight box
+// (Box2D re-inserts it when it is more than 4 skins too big), so it reaches beyond today's tight
+// box by at most 2 skins for a grain (a box of fixed size) and 5 for a wall (a turning segment's
+// box changes size). `slack` covers the float rounding of the boxes.
+CheckStats check_candidates(const BroadPhase& bp, const Grains& g, const Walls& walls,
+                            double slack, const std::string& where) {
+  const std::vector<PairKey>& pairs = bp.pairs();
+  for (std::size_t c = 1; c < pairs.size(); ++c)
+    EXPECT_TRUE(pairs[c - 1] < pairs[c]) << where << ": candidates not sorted and unique at " << c;
+  for (const PairKey& p : pairs) {
+    EXPECT_LT(p.a, g.size()) << where;
+    if (p.is_wall()) {
+      EXPECT_LT(p.wall_index(), walls.size()) << where;
+    } else {
+      EXPECT_LT(p.a, p.b) << where;
+      EXPECT_LT(p.b, g.size()) << where;
+    }
+    const double reach = (2.0 + (p.is_wall() ? 5.0 : 2.0)) * bp.skin();
+    EXPECT_LE(box_gap(box_of(g, walls, p.a), box_of(g, walls, p.b)), reach + slack)
+        << where << ": far candidate " << p.a << "," << (p.b & ~PairKey::wall_bit)
+        << (p.is_wall() ? " (wall)" : "");
+  }
+  const std::vector<PairKey> touching = touching_pairs(g, walls);
+  int reported = 0;
+  for (const PairKey& t : touching) {
+    if (!std::binary_search(pairs.begin(), pairs.end(), t) && reported++ < 5)
+      ADD_FAILURE() << where << ": touching pair " << t.a << "," << (t.b & ~PairKey::wall_bit)
+                    << (t.is_wall() ? " (wall)" : "") << " missing from the candidates";
+  }
+  return {touching.size(), pairs.size()};
+}
+
+MassProperties unit_mass() { return {1.0, 1.0}; }
+
+// A box of segment walls, a few more segments inside, and grains with a spread of radii
+// moving at random, some fast (many skins per step), reflected at the box.
+void run_random_motion(std::uint64_t seed, double skin, int steps) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const double side = 0.15;
+  Grains g;
+  Walls walls;
+  auto segment = [&](Vec2 p0, Vec2 p1, Vec2 v, double omega) {
+    Wall w;
+    w.p0 = p0;
+    w.p1 = p1;
+    w.velocity = v;
+    w.omega = omega;
+    w.pivot = 0.5 * (p0 + p1);
+    walls.push_back(w);
+  };
+  segment({0, 0}, {side, 0}, {}, 0.0);
+  segment({side, 0}, {side, side}, {}, 0.0);
+  segment({side, side}, {0, side}, {}, 0.0);
+  segment({0, side}, {0, 0}, {}, 0.0);
+  // Moving segments inside (velocities in m per step: the step is dt = 1).
+  segment({0.03, 0.04}, {0.07, 0.09}, {0.3 * skin, -0.2 * skin}, 0.004);
+  segment({0.10, 0.02}, {0.10, 0.06}, {-2.0 * skin, 0.0}, 0.0);
+  segment({0.05, 0.12}, {0.12, 0.11}, {0.0, 0.7 * skin}, -0.01);
+
+  std::vector<double> vx, vy;
+  auto add_grains = [&](int count) {
+    for (int k = 0; k < count; ++k) {
+      const double r = 0.001 + 0.004 * unit(rng);
+      g.add({r + (side - 2 * r) * unit(rng), r + (side - 2 * r) * unit(rng)}, r, unit_mass());
+      const bool fast = unit(rng) < 0.1;
+      const double speed = skin * (fast ? 2.0 + 28.0 * unit(rng) : 0.5 * unit(rng));
+      const double angle = 2 * M_PI * unit(rng);
+      vx.push_back(speed * std::cos(angle));
+      vy.push_back(speed * std::sin(angle));
+    }
+  };
+  add_grains(300);
+
+  BroadPhase bp(skin);
+  std::size_t touching = 0, rebuilds = 0;
+  for (int step = 0; step < steps; ++step) {
+    if (step == steps / 3) add_grains(30);  // bodies added mid-run
+    rebuilds += bp.update(g, walls);
+    const CheckStats s = check_candidates(bp, g, walls, 8 * 0x1p-22 * side,
+                                          "seed " + std::to_string(seed) + " step " + std::to_string(step));
+    touching += s.touching;
+    if (testing::Test::HasFailure()) return;
+    for (std::size_t i = 0; i < g.size(); ++i) {
+      if (unit(rng) < 0.02) {  // occasional change of direction
+        const double speed = std::hypot(vx[i], vy[i]), angle = 2 * M_PI * unit(rng);
+        vx[i] = speed * std::cos(angle);
+        vy[i] = speed * std::sin(angle);
+      }
+      g.x[i] += vx[i];
+      g.y[i] += vy[i];
+      if (g.x[i] < g.r[i] || g.x[i] > side - g.r[i]) vx[i] = -vx[i];
+      if (g.y[i] < g.r[i] || g.y[i] > side - g.r[i]) vy[i] = -vy[i];
+    }
+    for (std::size_t k = 4; k < walls.size(); ++k) {
+      advance_wall(walls[k], 1.0);
+      if (step % 60 == 59) {
+        walls[k].velocity = -1.0 * walls[k].velocity;
+        walls[k].omega = -walls[k].omega;
+      }
+    }
+  }
+  // The run was a real test: many contacts met, the list rebuilt often.
+  EXPECT_GT(touching, static_cast<std::size_t>(steps) * 50);
+  EXPECT_GT(rebuilds, static_cast<std::size_t>(steps) / 2);
+}
+
+}  // namespace
+
+TEST(BroadPhase, RandomMotionNeverMissesATouchingPair) {
+  run_random_motion(1, 1e-3, 400);
+  run_random_motion(2, 2e-4, 300);
+}
+
+TEST(BroadPhase, NoUpdateWhenNothingMoves) {
+  Grains g;
+  Walls walls(1);
+  walls[0].p0 = {-1, 0};
+  walls[0].p1 = {1, 0};
+  g.add({0.0, 0.004}, 0.005, unit_mass());
+  g.add({0.0095, 0.004}, 0.005, unit_mass());
+  g.add({0.5, 0.5}, 0.005, unit_mass());
+  BroadPhase bp(1e-3);
+  EXPECT_TRUE(bp.update(g, walls));
+  const std::vector<PairKey> expected{{0, 1}, {0, PairKey::wall_bit}, {1, PairKey::wall_bit}};
+  EXPECT_EQ(bp.pairs(), expected);
+  EXPECT_FALSE(bp.update(g, walls));
+  g.x[1] += 0.5e-3;  // within the skin: no re-insertion
+  EXPECT_FALSE(bp.update(g, walls));
+  EXPECT_EQ(bp.pairs(), expected);
+  g.x[2] = 0.011;  // jumps next to grain 1
+  g.y[2] = 0.012;
+  EXPECT_TRUE(bp.update(g, walls));
+  EXPECT_TRUE(std::binary_search(bp.pairs().begin(), bp.pairs().end(), PairKey{1, 2}));
+}
+
+TEST(BroadPhase, FarFromTheOriginWithASmallSkin) {
+  // At 50 m with a 1 micrometre skin Box2D works at 0.1/skin = 1e5 units per metre, i.e. at
+  // 5e6 units where a float's spacing is 0.5 units = 5 micrometres: five skins. Its 0.1-unit
+  // fattening is lost in the rounding, and the overlaps (a few micrometres and less) are below
+  // the float spacing: only the rounding of the boxes decides. Grains in a chain along x, on a
+  // wall, jiggling by sub-spacing amounts each step.
+  const double skin = 1e-6, scale = b2_aabbExtension / skin;
+  for (Vec2 origin : {Vec2{50.0, 50.0}, Vec2{-50.0, 50.0}, Vec2{37.0, -50.0}}) {
+    std::mt19937_64 rng(42);
+    std::uniform_real_distribution<double> unit(-1.0, 1.0);
+    Grains g;
+    Walls walls(1);
+    // A wall just under the chain, touched by some grains.
+    walls[0].p0 = origin + Vec2{-0.01, -0.001};
+    walls[0].p1 = origin + Vec2{0.2, -0.001};
+    std::vector<double> vx, vy;
+    double x = 0.0;
+    for (int k = 0; k < 60; ++k) {
+      const double r = 0.001 * (1.0 + 0.2 * unit(rng));
+      if (k > 0) x += g.r.back() + r + 3e-6 * unit(rng);
+      g.add(origin + Vec2{x, r - 0.001 + 3e-6 * unit(rng)}, r, unit_mass());
+      vx.push_back(2e-7 * unit(rng));
+      vy.push_back(2e-7 * unit(rng));
+    }
+    BroadPhase bp(skin);
+    std::size_t touching = 0, below_float_resolution = 0;
+    // Float spacing at these coordinates, in metres; Box2D's fattening (one skin) is below it.
+    const float scaled = static_cast<float>(std::abs(origin.x) * scale);
+    const double float_spacing = (std::nextafter(scaled, 2 * scaled) - scaled) / scale;
+    ASSERT_GT(float_spacing, 2.0 * skin);
+    for (int step = 0; step < 600; ++step) {
+      bp.update(g, walls);
+      const CheckStats s = check_candidates(bp, g, walls, 8 * 0x1p-22 * 51.0,
+                                            "origin " + std::to_string(origin.x) + "," +
+                                                std::to_string(origin.y) + " step " + std::to_string(step));
+      touching += s.touching;
+      if (testing::Test::HasFailure()) return;
+      // Witness: many touching pairs overlap by less than one float spacing at these
+      // coordinates, i.e. below what Box2D's float boxes can resolve.
+      for (const PairKey& t : touching_pairs(g, walls)) {
+        if (t.is_wall()) continue;
+        const double overlap = g.r[t.a] + g.r[t.b] - std::hypot(g.x[t.a] - g.x[t.b], g.y[t.a] - g.y[t.b]);
+        if (overlap < float_spacing) ++below_float_resolution;
+      }
+      for (std::size_t i = 0; i < g.size(); ++i) {
+        if (unit(rng) > 0.9) vx[i] = -vx[i];
+        g.x[i] += vx[i];
+        g.y[i] += vy[i];
+        if (std::abs(g.y[i] - (origin.y + g.r[i] - 0.001)) > 4e-6) vy[i] = -vy[i];
+      }
+    }
+    EXPECT_GT(touching, 600u * 10u);
+    EXPECT_GT(below_float_resolution, 600u) << "the configuration does not go below float resolution";
+  }
+}
+
+
+TEST(BroadPhase, MovableButNotCopyable) {
+  // b2DynamicTree owns its node array through a raw pointer and declares no copy: a copy that
+  // shared it would corrupt the original. BroadPhase (and Simulation, which holds one) is
+  // therefore move-only, and a moved-to broad phase keeps finding every touching pair.
+  static_assert(!std::is_copy_constructible_v<BroadPhase>);
+  static_assert(!std::is_copy_assignable_v<BroadPhase>);
+  static_assert(!std::is_copy_constructible_v<Simulation>);
+  static_assert(std::is_move_constructible_v<BroadPhase>);
+  static_assert(std::is_move_constructible_v<Simulation>);
+  Grains g;
+  Walls walls;
+  for (int k = 0; k < 20; ++k) g.add({0.0095 * k, 0.0}, 0.005, unit_mass());
+  BroadPhase original(1e-3);
+  original.update(g, walls);
+  BroadPhase moved(std::move(original));
+  // Every box moves: the row shifts and folds into a zigzag whose neighbours still touch.
+  for (std::size_t k = 0; k < g.size(); ++k) {
+    g.x[k] = 0.3 + 0.0085 * k;
+    g.y[k] = 0.004 * (k % 2);
+  }
+  moved.update(g, walls);
+  const std::vector<PairKey> touching = touching_pairs(g, walls);
+  ASSERT_FALSE(touching.empty());
+  for (const PairKey& t : touching)
+    EXPECT_TRUE(std::binary_search(moved.pairs().begin(), moved.pairs().end(), t))
+        << t.a << "-" << t.b;
+}
