@@ -138,39 +138,33 @@ PassSnapshot run_and_record(Simulation& sim, int warmup) {
   return s;
 }
 
-}  // namespace
-
-// Linear momentum only: with eq. 36's lever arms r_A and r_B (MODEL.md) the torques miss the
-// angular momentum balance by u_N F_s per contact, which the next test pins exactly.
-TEST(ForcePass, TorqueModeConservesLinearMomentum) {
-  const std::vector<GrainSpec> specs = random_cluster(2, 5, 5, {0.3, -0.2});
+// A random cluster in natural memory order, run 20 steps, then one recorded step.
+PassSnapshot cluster_in_mode(Simulation& sim, int seed, Vec2 drift, RollingForceMode mode) {
+  const std::vector<GrainSpec> specs = random_cluster(seed, 5, 5, drift);
   std::vector<std::size_t> order(specs.size());
   for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+  build_sim(sim, specs, order, mode, 1e-7);
+  return run_and_record(sim, 20);
+}
+
+}  // namespace
+
+TEST(ForcePass, TorqueModeMomentumBalance) {
+  // Linear momentum exactly. Angular momentum: eq. 36 puts F_T at lever r_A on A and r_B on B
+  // (MODEL.md), which sum to d + u_N, so each contact's torques exceed the couple of its sliding
+  // force by u_N F_s; nothing else may break the balance.
   Simulation sim(1e-4);
-  build_sim(sim, specs, order, RollingForceMode::torque, 1e-7);
-  const PassSnapshot s = run_and_record(sim, 20);
+  const PassSnapshot s = cluster_in_mode(sim, 2, {0.3, -0.2}, RollingForceMode::torque);
   const Grains& g = sim.grains;
-  double fx = 0, fy = 0, scale = 0;
+  double fx = 0, fy = 0;
   for (std::size_t i = 0; i < g.size(); ++i) {
     fx += g.fx[i];
     fy += g.fy[i];
   }
-  scale = sum_abs_forces(g);
+  const double scale = sum_abs_forces(g);
   ASSERT_GT(scale, 0.0);
   EXPECT_NEAR(fx, 0.0, 1e-13 * scale) << "net force";
   EXPECT_NEAR(fy, 0.0, 1e-13 * scale) << "net force";
-}
-
-TEST(ForcePass, TorqueModeAngularMomentumDefectIsTheLeverArmOfTheOverlap) {
-  // Eq. 36 puts F_T at lever r_A on A and r_B on B, which sum to d + u_N: each contact's torques
-  // exceed the couple of its sliding force by u_N F_s. Nothing else may break the balance.
-  const std::vector<GrainSpec> specs = random_cluster(2, 5, 5, {0.3, -0.2});
-  std::vector<std::size_t> order(specs.size());
-  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
-  Simulation sim(1e-4);
-  build_sim(sim, specs, order, RollingForceMode::torque, 1e-7);
-  const PassSnapshot s = run_and_record(sim, 20);
-  const Grains& g = sim.grains;
   double torque = 0, torque_scale = 0, expected = 0;
   for (std::size_t i = 0; i < g.size(); ++i) {
     const Vec2 c{s.before.x[i], s.before.y[i]};
@@ -188,12 +182,8 @@ TEST(ForcePass, TorqueModeAngularMomentumDefectIsTheLeverArmOfTheOverlap) {
 }
 
 TEST(ForcePass, PaperModeMomentumDefectIsTwiceTheRollingForce) {
-  const std::vector<GrainSpec> specs = random_cluster(3, 5, 5, {0.0, 0.0});
-  std::vector<std::size_t> order(specs.size());
-  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
   Simulation sim(1e-4);
-  build_sim(sim, specs, order, RollingForceMode::paper, 1e-7);
-  const PassSnapshot s = run_and_record(sim, 20);
+  const PassSnapshot s = cluster_in_mode(sim, 3, {0.0, 0.0}, RollingForceMode::paper);
   const Grains& g = sim.grains;
   Vec2 net, defect;
   int rolling = 0;

@@ -227,57 +227,59 @@ struct HeadOn {
   double e_measured = 0;
 };
 
-// Disk-disk: A (r_a) from the left at +va, B (r_b) from the right at -vb; c from the ratio
-// zeta of critical damping. Starts with a gap of a few steps.
-HeadOn head_on_disks(double zeta, int steps_per_contact) {
+// What both geometries share: c from the damping ratio zeta, dt from the contact duration, a
+// gap of `gap_steps` steps of approach placed by `place(cfg, gap)`, and the run.
+template <typename Place>
+HeadOn run_head_on(double zeta, int steps_per_contact, double m_eff, double v0, double gap_steps,
+                   PairLabConfig cfg, Place place) {
   HeadOn h;
-  const double r_a = 0.005, r_b = 0.0075, va = 0.3, vb = 0.2;
-  const Inertia A = sphere(r_a), B = sphere(r_b);
-  h.m_eff = A.m * B.m / (A.m + B.m);
-  h.v0 = va + vb;
+  h.m_eff = m_eff;
+  h.v0 = v0;
   h.c = 2.0 * zeta * std::sqrt(kKn * h.m_eff);
   const ImpactClosedForm f = impact_closed_form(kKn, h.c, h.m_eff, h.v0);
-  PairLabConfig cfg;
-  cfg.r_a = r_a;
-  cfg.r_b = r_b;
   cfg.contact = bare_linear(kKn);
   cfg.contact.c_n = h.c;
   cfg.dt = f.t_unclipped / steps_per_contact;
-  const double gap = 7.3 * h.v0 * cfg.dt;
-  cfg.position_a = {-(r_a + r_b) - gap, 0.0};
-  cfg.position_b = {0.0, 0.0};
-  cfg.velocity_a = {va, 0.0};
-  cfg.velocity_b = {-vb, 0.0};
+  const double gap = gap_steps * h.v0 * cfg.dt;
+  place(cfg, gap);
   cfg.t_end = gap / h.v0 + 1.3 * f.t_unclipped;
   PairLab lab(cfg);
   h.rows = lab.run_all();
+  return h;
+}
+
+// Disk-disk: A (r_a) from the left at +va, B (r_b) from the right at -vb.
+HeadOn head_on_disks(double zeta, int steps_per_contact) {
+  const double r_a = 0.005, r_b = 0.0075, va = 0.3, vb = 0.2;
+  const Inertia A = sphere(r_a), B = sphere(r_b);
+  PairLabConfig cfg;
+  cfg.r_a = r_a;
+  cfg.r_b = r_b;
+  cfg.velocity_a = {va, 0.0};
+  cfg.velocity_b = {-vb, 0.0};
+  HeadOn h = run_head_on(zeta, steps_per_contact, A.m * B.m / (A.m + B.m), va + vb, 7.3, cfg,
+                         [&](PairLabConfig& c, double gap) {
+                           c.position_a = {-(r_a + r_b) - gap, 0.0};
+                           c.position_b = {0.0, 0.0};
+                         });
   const PairLabRow& last = h.rows.back();
   // n = (-1, 0) (from B to A): separation speed (v_A - v_B).n after over approach speed.
   h.e_measured = -(last.vx_a - last.vx_b) / h.v0;
   return h;
 }
 
+// Against the wall y = 0, falling at 0.4 m/s.
 HeadOn head_on_wall(double zeta, int steps_per_contact) {
-  HeadOn h;
   const double r_a = 0.005;
-  const Inertia A = sphere(r_a);
-  h.m_eff = A.m;
-  h.v0 = 0.4;
-  h.c = 2.0 * zeta * std::sqrt(kKn * h.m_eff);
-  const ImpactClosedForm f = impact_closed_form(kKn, h.c, h.m_eff, h.v0);
   PairLabConfig cfg;
   cfg.wall = true;
   cfg.r_a = r_a;
-  cfg.contact = bare_linear(kKn);
-  cfg.contact.c_n = h.c;
-  cfg.dt = f.t_unclipped / steps_per_contact;
-  const double gap = 5.7 * h.v0 * cfg.dt;
-  cfg.position_b = {0.0, 0.0};
-  cfg.position_a = {0.0, r_a + gap};
-  cfg.velocity_a = {0.0, -h.v0};
-  cfg.t_end = gap / h.v0 + 1.3 * f.t_unclipped;
-  PairLab lab(cfg);
-  h.rows = lab.run_all();
+  cfg.velocity_a = {0.0, -0.4};
+  HeadOn h = run_head_on(zeta, steps_per_contact, sphere(r_a).m, 0.4, 5.7, cfg,
+                         [&](PairLabConfig& c, double gap) {
+                           c.position_b = {0.0, 0.0};
+                           c.position_a = {0.0, r_a + gap};
+                         });
   h.e_measured = h.rows.back().vy_a / h.v0;
   return h;
 }
@@ -342,18 +344,23 @@ TEST(PairClosedFormImpact, ClippedClosedFormMatchesOdeReference) {
   }
 }
 
-TEST(PairClosedFormImpact, UndampedDiskDisk) {
-  const HeadOn h = head_on_disks(0.0, 2000);
+// The undamped forms, written out: contact time pi/omega, peak force v0 sqrt(k m_eff), peak
+// overlap v0/omega, e = 1.
+void check_undamped(const HeadOn& h, const std::string& label) {
   const double omega = std::sqrt(kKn / h.m_eff);
-  // The undamped forms, written out: pi/omega, v0 sqrt(k m_eff), e = 1.
   const Interval overlap = positive_interval(h.rows, [](const PairLabRow& r) { return r.u_n; });
-  expect_close("disk-disk undamped contact time pi/omega", overlap.end - overlap.begin, kPi / omega);
-  expect_close("disk-disk undamped peak force v0 sqrt(k m)", peak_force(h.rows), h.v0 * std::sqrt(kKn * h.m_eff));
-  expect_close("disk-disk undamped restitution 1", h.e_measured, 1.0);
-  expect_close("disk-disk undamped peak overlap v0/omega",
+  expect_close(label + " contact time pi/omega", overlap.end - overlap.begin, kPi / omega);
+  expect_close(label + " peak force v0 sqrt(k m)", peak_force(h.rows), h.v0 * std::sqrt(kKn * h.m_eff));
+  expect_close(label + " restitution 1", h.e_measured, 1.0);
+  expect_close(label + " peak overlap v0/omega",
                std::max_element(h.rows.begin(), h.rows.end(),
                                 [](auto& a, auto& b) { return a.u_n < b.u_n; })->u_n,
                h.v0 / omega);
+}
+
+TEST(PairClosedFormImpact, UndampedDiskDisk) {
+  const HeadOn h = head_on_disks(0.0, 2000);
+  check_undamped(h, "disk-disk undamped");
   check_head_on(h, "disk-disk undamped");
 }
 
@@ -365,14 +372,7 @@ TEST(PairClosedFormImpact, DampedClippedDiskDisk) {
   EXPECT_GT(rel_err(h.e_measured, f.e_unclipped), 10 * kTol);
 }
 
-TEST(PairClosedFormImpact, UndampedWall) {
-  const HeadOn h = head_on_wall(0.0, 2000);
-  const double omega = std::sqrt(kKn / h.m_eff);
-  const Interval overlap = positive_interval(h.rows, [](const PairLabRow& r) { return r.u_n; });
-  expect_close("wall undamped contact time pi/omega", overlap.end - overlap.begin, kPi / omega);
-  expect_close("wall undamped peak force v0 sqrt(k m)", peak_force(h.rows), h.v0 * std::sqrt(kKn * h.m_eff));
-  expect_close("wall undamped restitution 1", h.e_measured, 1.0);
-}
+TEST(PairClosedFormImpact, UndampedWall) { check_undamped(head_on_wall(0.0, 2000), "wall undamped"); }
 
 TEST(PairClosedFormImpact, DampedClippedWall) {
   for (double zeta : {0.05, 0.2}) {
