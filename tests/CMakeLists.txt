@@ -5,3 +5,6 @@ file(GLOB ROLLDEM_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_t
 add_executable(rolldem_tests ${ROLLDEM_TEST_SOURCES})
 target_link_libraries(rolldem_tests PRIVATE rolldem_scenes GTest::gtest_main)
 gtest_discover_tests(rolldem_tests DISCOVERY_TIMEOUT 60)
+
+# The executables' command-line contracts.
+add_test(NAME pair_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/pair_cli_test.sh $<TARGET_FILE:rolldem-pair>)
