@@ -33,6 +33,10 @@ std::vector<double> panel_paper_snapshots(PanelGrains grains) {
   return {0.006, 0.012, 0.018, 0.036};
 }
 
+double panel_load(const Simulation& sim, const Panel& panel) {
+  return sim.last_step().plate_load_top + sim.walls[panel.top_wall].force.y;
+}
+
 Panel build_panel(Simulation& sim, const PanelDef& def) {
   HexLatticeDef lattice;
   if (def.grains == PanelGrains::large) {
@@ -43,7 +47,6 @@ Panel build_panel(Simulation& sim, const PanelDef& def) {
   lattice.transpose = def.rows_horizontal;
   add_hex_lattice(sim, lattice);
   sim.grain_contact = def.contact;
-  sim.wall_contact = def.contact;
 
   Grains& g = sim.grains;
   Panel panel;
@@ -57,7 +60,27 @@ Panel build_panel(Simulation& sim, const PanelDef& def) {
   }
   panel.width = x_max - x_min;
   panel.height = y_max - y_min;
-  // The grains that touch a plate line (y_min below, y_max above) ride on it.
+  // The plates themselves: rigid walls along the panel's top and bottom, reaching out a panel
+  // width on either side, so that no grain can cross them; grains touch them with the contact
+  // law, the sliding coefficient being the plate's. The top one moves down with the loading.
+  ContactParams plate_law = def.contact;
+  plate_law.mu_s = def.plate_mu;
+  sim.wall_contact = plate_law;
+  Wall bottom_plate, top_plate;
+  bottom_plate.p0 = {x_min - panel.width, y_min};
+  bottom_plate.p1 = {x_max + panel.width, y_min};
+  bottom_plate.pivot = {0.5 * (x_min + x_max), y_min};
+  top_plate.p0 = {x_min - panel.width, y_max};
+  top_plate.p1 = {x_max + panel.width, y_max};
+  top_plate.pivot = {0.5 * (x_min + x_max), y_max};
+  top_plate.velocity = {0.0, -def.rate};
+  panel.bottom_wall = sim.walls.size();
+  sim.walls.push_back(bottom_plate);
+  panel.top_wall = sim.walls.size();
+  sim.walls.push_back(top_plate);
+
+  // The grains that touch a plate line (y_min below, y_max above) ride on it: held vertically
+  // ("vertical sticking"), sliding on it with Coulomb friction.
   const double touch = 1e-6 * lattice.r;
   sim.plates.law = {def.contact.k_s, def.contact.c_s};
   sim.plates.mu = def.plate_mu;

@@ -1,7 +1,9 @@
 // The panel in uniaxial compression (section 6.1; MODEL.md section 7): a hexagonal packing of
 // S.G. or L.G. grains between rigid plates. The grains touching a plate are held vertically
 // and follow it (the top one moves down at `rate`, the bottom one stays), and slide on it with
-// Coulomb friction; the sides are free; gravity is off. Load = the vertical force on the top plate.
+// Coulomb friction; the plates are also walls that every other grain meets with the contact law
+// (sliding coefficient plate_mu), so nothing crosses them; the sides are free; gravity is off.
+// Load = the vertical force on the top plate: from the held grains and from wall contacts.
 #pragma once
 
 #include <cstdint>
@@ -32,7 +34,11 @@ struct PanelDef {
 struct Panel {
   std::vector<std::uint32_t> top, bottom;  // grains held by the top / bottom plate
   double width = 0.0, height = 0.0;        // m
+  std::size_t bottom_wall = 0, top_wall = 1;  // indices in Simulation::walls
 };
+
+// The vertical force the top plate carries (N): the held grains' support plus the wall contacts.
+double panel_load(const Simulation& sim, const Panel& panel);
 
 // Adds the grains and the plate boundary to `sim` (empty on entry).
 Panel build_panel(Simulation& sim, const PanelDef& def);

@@ -86,7 +86,7 @@ int main(int argc, char** argv) {
   Simulation sim(0.1 * (def.grains == PanelGrains::large ? 0.010 : 0.005));
   const Panel panel = build_panel(sim, def);
   const SceneProbe probe{[&] { return def.rate * sim.time(); },
-                         [&] { return sim.last_step().plate_load_top; }};
+                         [&] { return panel_load(sim, panel); }};
   std::fprintf(stderr, "rolldem-panel: %zu grains, %.1f x %.1f cm, %zu + %zu on the plates\n",
                sim.grains.size(), 100 * panel.width, 100 * panel.height, panel.top.size(),
                panel.bottom.size());

@@ -1,0 +1,127 @@
+// The panel scene: its geometry and boundaries as the paper states them, and a golden
+// regression of a short S.G. run against a stored reference (tests/data/panel_golden.csv).
+// Regenerate the reference after an intended change of the numbers with
+//   ROLLDEM_REGENERATE_GOLDEN=1 build/bin/rolldem_tests --gtest_filter='Panel.Golden*'
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "atomic_file.h"
+#include "panel.h"
+
+using namespace rolldem;
+
+namespace {
+
+struct Built {
+  Simulation sim{5e-4};
+  Panel panel;
+};
+
+void build(Built& b, const PanelDef& def) { b.panel = build_panel(b.sim, def); }
+
+}  // namespace
+
+TEST(Panel, SmallGrainsGeometryAndBoundaries) {
+  Built b;
+  PanelDef def;
+  build(b, def);
+  EXPECT_EQ(b.sim.grains.size(), 4950u);
+  EXPECT_NEAR(b.panel.width, 0.867, 0.0005);
+  EXPECT_NEAR(b.panel.height, 0.50, 1e-9);
+  // The long columns' end grains touch the plates: 50 on each.
+  EXPECT_EQ(b.panel.top.size(), 50u);
+  EXPECT_EQ(b.panel.bottom.size(), 50u);
+  for (std::uint32_t i : b.panel.top) {
+    EXPECT_EQ(b.sim.grains.held[i], hold_y);
+    EXPECT_DOUBLE_EQ(b.sim.grains.vy[i], -def.rate);
+  }
+  for (std::uint32_t i : b.panel.bottom) EXPECT_EQ(b.sim.grains.vy[i], 0.0);
+  EXPECT_EQ(b.sim.plates.contacts.size(), 100u);
+  EXPECT_DOUBLE_EQ(b.sim.plates.mu, 0.5);
+  // The plates are walls as well, the top one moving with the loading.
+  ASSERT_EQ(b.sim.walls.size(), 2u);
+  EXPECT_DOUBLE_EQ(b.sim.walls[b.panel.top_wall].velocity.y, -def.rate);
+  EXPECT_DOUBLE_EQ(b.sim.wall_contact.mu_s, def.plate_mu);
+}
+
+TEST(Panel, LargeGrainsAndRowsOrientation) {
+  Built large;
+  PanelDef def;
+  def.grains = PanelGrains::large;
+  build(large, def);
+  EXPECT_EQ(large.sim.grains.size(), 1225u);
+  // 49 gaps of sqrt(3) r plus a diameter: 86.87 cm, the paper's "same profile".
+  EXPECT_NEAR(large.panel.width, 49 * std::sqrt(3.0) * 0.010 + 0.020, 1e-9);
+  Built rows;
+  PanelDef r;
+  r.rows_horizontal = true;
+  build(rows, r);
+  EXPECT_NEAR(rows.panel.width, 0.50, 1e-9);
+  EXPECT_NEAR(rows.panel.height, 0.867, 0.0005);
+  // Rows horizontal: a whole row of 50 rests on each plate.
+  EXPECT_EQ(rows.panel.bottom.size(), 50u);
+}
+
+TEST(Panel, RollingCasesSwitchMechanismsOff) {
+  EXPECT_FALSE(mechanisms_used(panel_contact(RollingCase::none)).rolling_force);
+  EXPECT_FALSE(mechanisms_used(panel_contact(RollingCase::none)).rolling_moment);
+  EXPECT_FALSE(mechanisms_used(panel_contact(RollingCase::A)).rolling_force);
+  EXPECT_TRUE(mechanisms_used(panel_contact(RollingCase::A)).rolling_moment);
+  EXPECT_EQ(panel_contact(RollingCase::B).k_r, 1e6);
+  EXPECT_EQ(panel_contact(RollingCase::C).k_r, 1e8);
+  EXPECT_EQ(panel_contact(RollingCase::C).k_theta, 2.5);
+}
+
+TEST(Panel, GoldenShortRun) {
+  // S.G., case C, 2000 steps of 8e-7 s at 0.3 m/s (0.48 mm), c_theta clamped to 6.4e-4 as the
+  // scene does at this dt. Compared: the top-plate load every 250 steps and every 97th grain's
+  // final state, to 1e-9 relative (the run is deterministic; the tolerance only absorbs
+  // different but valid compilers' contractions).
+  Built b;
+  PanelDef def;
+  def.rate = 0.3;
+  def.contact.c_theta = 6.4e-4;
+  build(b, def);
+  b.sim.dt = 8e-7;
+  std::vector<double> values;
+  for (int s = 1; s <= 2000; ++s) {
+    b.sim.step();
+    if (s % 250 == 0) values.push_back(panel_load(b.sim, b.panel));
+  }
+  const Grains& g = b.sim.grains;
+  for (std::size_t i = 0; i < g.size(); i += 97)
+    for (double v : {g.x[i], g.y[i], g.theta[i], g.vx[i], g.vy[i], g.omega[i]}) values.push_back(v);
+
+  const std::string path = std::string(ROLLDEM_TEST_DATA) + "/panel_golden.csv";
+  if (std::getenv("ROLLDEM_REGENERATE_GOLDEN")) {
+    std::ostringstream out;
+    out.precision(17);
+    for (double v : values) out << v << "\n";
+    write_file_atomically(path, out.str());
+    GTEST_SKIP() << "regenerated " << path;
+  }
+  std::ifstream in(path);
+  ASSERT_TRUE(in) << "missing " << path << " (regenerate with ROLLDEM_REGENERATE_GOLDEN=1)";
+  std::vector<double> reference;
+  for (double v; in >> v;) reference.push_back(v);
+  ASSERT_EQ(reference.size(), values.size());
+  int worst = 0;
+  double worst_error = 0.0;
+  for (std::size_t k = 0; k < values.size(); ++k) {
+    const double scale = std::max({std::abs(reference[k]), 1e-12});
+    const double error = std::abs(values[k] - reference[k]) / scale;
+    if (error > worst_error) {
+      worst_error = error;
+      worst = static_cast<int>(k);
+    }
+  }
+  EXPECT_LE(worst_error, 1e-9) << "value " << worst << ": " << values[worst] << " vs "
+                               << reference[worst];
+  EXPECT_GT(values[0], 0.0) << "the plate carries load";
+}
