@@ -15,6 +15,7 @@ find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(GTest REQUIRED)
 find_package(benchmark QUIET)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 # Tune for this machine's CPU (FMA, AVX2): about 13% faster force pass here, but the binaries
@@ -43,7 +44,7 @@ add_library(rolldem_core
   src/progress.cpp
 )
 target_include_directories(rolldem_core PUBLIC src)
-target_link_libraries(rolldem_core PUBLIC box2d::box2d Eigen3::Eigen)
+target_link_libraries(rolldem_core PUBLIC box2d::box2d Eigen3::Eigen OpenMP::OpenMP_CXX)
 
 # Command-line front ends share the parameter flags.
 add_library(rolldem_cli
@@ -60,6 +61,7 @@ add_library(rolldem_scenes
   scenes/scene_run.cpp
 )
 target_include_directories(rolldem_scenes PUBLIC scenes)
+target_compile_definitions(rolldem_scenes PRIVATE ROLLDEM_TOOLS_DIR="${CMAKE_SOURCE_DIR}/tools")
 target_link_libraries(rolldem_scenes PUBLIC rolldem_cli)
 
 add_executable(rolldem-pair scenes/rolldem_pair_main.cpp)

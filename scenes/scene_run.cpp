@@ -123,12 +123,8 @@ void write_snapshot(const std::filesystem::path& dir, double displacement, const
                    name);
 }
 
-std::filesystem::path tools_dir() {
-  std::error_code ec;
-  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
-  if (ec) return "tools";
-  return exe.parent_path().parent_path().parent_path() / "tools";
-}
+// tools/ of the source tree this was built from (set by CMake).
+std::filesystem::path tools_dir() { return ROLLDEM_TOOLS_DIR; }
 
 }  // namespace
 

@@ -3,11 +3,8 @@
 import argparse
 import csv
 import os
-import tempfile
 
-import matplotlib
-
-matplotlib.use("Agg")
+from plot_common import save_png
 import matplotlib.pyplot as plt  # noqa: E402
 
 
@@ -44,11 +41,7 @@ def main():
     ax[1, 1].set_xlabel("t (s)")
     ax[1, 1].legend()
     fig.suptitle(os.path.basename(args.csv))
-    # Atomic: draw to a temporary file beside the target, then rename.
-    fd, tmp = tempfile.mkstemp(suffix=".png", dir=os.path.dirname(os.path.abspath(args.out)))
-    os.close(fd)
-    fig.savefig(tmp, dpi=110)
-    os.replace(tmp, args.out)
+    save_png(fig, args.out)
 
 
 if __name__ == "__main__":

@@ -7,11 +7,8 @@ import csv
 import glob
 import os
 import re
-import tempfile
 
-import matplotlib
-
-matplotlib.use("Agg")
+from plot_common import save_png
 import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.collections import EllipseCollection  # noqa: E402
 
@@ -24,15 +21,6 @@ def read_columns(path):
     return {k: [float(r[k]) for r in rows] for k in rows[0]}
 
 
-def save(fig, path):
-    """Atomic: draw to a temporary file beside the target, then rename."""
-    fd, tmp = tempfile.mkstemp(suffix=".png", dir=os.path.dirname(os.path.abspath(path)))
-    os.close(fd)
-    fig.savefig(tmp, dpi=110)
-    plt.close(fig)
-    os.replace(tmp, path)
-
-
 def load_chart(folder, title):
     d = read_columns(os.path.join(folder, "load.csv"))
     if not d:
@@ -43,7 +31,7 @@ def load_chart(folder, title):
     ax.set_ylabel("load on the top plate (kN)")
     ax.set_title(title)
     ax.grid(alpha=0.3)
-    save(fig, os.path.join(folder, "load.png"))
+    save_png(fig, os.path.join(folder, "load.png"))
 
 
 FIELDS = [
@@ -80,7 +68,7 @@ def field_maps(folder, title):
             ax.set_ylabel("y (m)")
             fig.colorbar(disks, ax=ax, shrink=0.8, label=name)
             ax.set_title(f"{title}: {name} at {label.replace('mm', ' mm')}")
-            save(fig, os.path.join(folder, f"{key.replace('_', '-')}-{label}.png"))
+            save_png(fig, os.path.join(folder, f"{key.replace('_', '-')}-{label}.png"))
 
 
 def main():

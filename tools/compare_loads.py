@@ -1,0 +1,34 @@
+#!/usr/bin/env python3
+"""Overlay the load-displacement curves of several scene output folders on one chart.
+Usage: compare_loads.py --out chart.png LABEL=FOLDER [LABEL=FOLDER ...] [--title T]"""
+import argparse
+import csv
+import os
+
+from plot_common import save_png
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument("runs", nargs="+", help="LABEL=FOLDER")
+    ap.add_argument("--out", required=True)
+    ap.add_argument("--title", default="")
+    args = ap.parse_args()
+    fig, ax = plt.subplots(figsize=(7.5, 4.8), constrained_layout=True)
+    for run in args.runs:
+        label, folder = run.split("=", 1)
+        with open(os.path.join(folder, "load.csv"), newline="") as f:
+            rows = list(csv.DictReader(f))
+        ax.plot([float(r["displacement"]) * 1e3 for r in rows],
+                [float(r["load"]) / 1e3 for r in rows], label=label)
+    ax.set_xlabel("displacement of the top plate (mm)")
+    ax.set_ylabel("load on the top plate (kN)")
+    ax.set_title(args.title)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    save_png(fig, args.out, dpi=100)
+
+
+if __name__ == "__main__":
+    main()
