@@ -58,6 +58,7 @@ add_library(rolldem_scenes
   scenes/pair_lab.cpp
   scenes/hex_lattice.cpp
   scenes/panel.cpp
+  scenes/random_packing.cpp
   scenes/scene_run.cpp
 )
 target_include_directories(rolldem_scenes PUBLIC scenes)

@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "hex_lattice.h"
+#include "random_packing.h"
 
 namespace rolldem {
 
@@ -30,6 +31,7 @@ ContactParams panel_contact(RollingCase rolling) {
 
 std::vector<double> panel_paper_snapshots(PanelGrains grains) {
   if (grains == PanelGrains::large) return {0.018};
+  if (grains == PanelGrains::random) return {0.012, 0.12, 0.30, 0.432};
   return {0.006, 0.012, 0.018, 0.036};
 }
 
@@ -38,14 +40,23 @@ double panel_load(const Simulation& sim, const Panel& panel) {
 }
 
 Panel build_panel(Simulation& sim, const PanelDef& def) {
-  HexLatticeDef lattice;
-  if (def.grains == PanelGrains::large) {
-    lattice.columns = 50;
-    lattice.rows = 25;
-    lattice.r = 0.010;
+  double r_min = 0.005;
+  if (def.grains == PanelGrains::random) {
+    RandomPackingDef packing;
+    packing.seed = def.seed;
+    add_random_packing(sim, packing);
+    r_min = *std::min_element(packing.radii.begin(), packing.radii.end());
+  } else {
+    HexLatticeDef lattice;
+    if (def.grains == PanelGrains::large) {
+      lattice.columns = 50;
+      lattice.rows = 25;
+      lattice.r = 0.010;
+    }
+    lattice.transpose = def.rows_horizontal;
+    add_hex_lattice(sim, lattice);
+    r_min = lattice.r;
   }
-  lattice.transpose = def.rows_horizontal;
-  add_hex_lattice(sim, lattice);
   sim.grain_contact = def.contact;
 
   Grains& g = sim.grains;
@@ -81,7 +92,7 @@ Panel build_panel(Simulation& sim, const PanelDef& def) {
 
   // The grains that touch a plate line (y_min below, y_max above) ride on it: held vertically
   // ("vertical sticking"), sliding on it with Coulomb friction.
-  const double touch = 1e-6 * lattice.r;
+  const double touch = 1e-6 * r_min;
   sim.plates.law = {def.contact.k_s, def.contact.c_s};
   sim.plates.mu = def.plate_mu;
   for (std::size_t i = 0; i < g.size(); ++i) {

@@ -1,5 +1,5 @@
 // The panel in uniaxial compression (section 6.1; MODEL.md section 7): a hexagonal packing of
-// S.G. or L.G. grains between rigid plates. The grains touching a plate are held vertically
+// S.G. or L.G. grains, or the R.G. random packing, between rigid plates. The grains touching a plate are held vertically
 // and follow it (the top one moves down at `rate`, the bottom one stays), and slide on it with
 // Coulomb friction; the plates are also walls that every other grain meets with the contact law
 // (sliding coefficient plate_mu), so nothing crosses them; the sides are free; gravity is off.
@@ -14,7 +14,7 @@
 
 namespace rolldem {
 
-enum class PanelGrains { small, large };
+enum class PanelGrains { small, large, random };
 enum class RollingCase { none, A, B, C };
 
 // Table I with the paper's rolling case: none (k_r = 0, k_theta = 0), A (k_r = 0,
@@ -28,6 +28,7 @@ struct PanelDef {
   ContactParams contact = panel_contact(RollingCase::C);
   double plate_mu = 0.5;         // grain-plate sliding coefficient, -
   double rate = 0.1;             // top plate speed, m/s
+  std::uint64_t seed = 1;        // R.G. packing (scenes/random_packing.h)
 };
 
 // What the scene built: which grains ride on which plate, and the panel's extent.
@@ -43,7 +44,8 @@ double panel_load(const Simulation& sim, const Panel& panel);
 // Adds the grains and the plate boundary to `sim` (empty on entry).
 Panel build_panel(Simulation& sim, const PanelDef& def);
 
-// The paper's snapshot displacements for a grain size (m): S.G. 0.6, 1.2, 1.8, 3.6 cm; L.G. 1.8 cm.
+// The paper's snapshot displacements (m): S.G. 0.6, 1.2, 1.8, 3.6 cm; L.G. 1.8 cm; R.G. 1.2, 12,
+// 30, 43.2 cm.
 std::vector<double> panel_paper_snapshots(PanelGrains grains);
 
 }  // namespace rolldem

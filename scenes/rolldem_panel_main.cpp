@@ -18,8 +18,11 @@ int main(int argc, char** argv) {
                "rolldem-panel"};
   PanelDef def;
   std::string grains = "small", orientation = "columns", rolling = "C";
-  app.add_option("--grains", grains, "small (S.G., 4950 grains r = 5 mm) or large (L.G., 1225 grains r = 10 mm)")
-      ->check(CLI::IsMember({"small", "large"}))->capture_default_str();
+  app.add_option("--grains", grains,
+                 "small (S.G., 4950 grains r = 5 mm), large (L.G., 1225 grains r = 10 mm) or random "
+                 "(R.G., 3679 grains r = 4.35/5.8/7.25 mm, 80 x 60 cm, packed from --seed)")
+      ->check(CLI::IsMember({"small", "large", "random"}))->capture_default_str();
+  app.add_option("--seed", def.seed, "seed of the R.G. packing")->capture_default_str();
   app.add_option("--orientation", orientation,
                  "close-packed lines vertical (columns, 86.7 cm wide x 50 cm tall) or horizontal (rows)")
       ->check(CLI::IsMember({"columns", "rows"}))->capture_default_str();
@@ -54,7 +57,13 @@ int main(int argc, char** argv) {
   app.add_flag("--no-pictures", no_pictures, "skip the PNG charts");
   if (const int code = parse_or_exit_code(app, argc, argv); code >= 0) return code;
 
-  def.grains = grains == "large" ? PanelGrains::large : PanelGrains::small;
+  def.grains = grains == "large"    ? PanelGrains::large
+               : grains == "random" ? PanelGrains::random
+                                    : PanelGrains::small;
+  if (def.grains == PanelGrains::random && orientation == "rows") {
+    std::fprintf(stderr, "rolldem-panel: error: --orientation: rows applies to the lattices only (allowed with --grains random: columns)\n");
+    return 2;
+  }
   def.rows_horizontal = orientation == "rows";
   const RollingCase rc = rolling == "none" ? RollingCase::none
                          : rolling == "A"  ? RollingCase::A
@@ -83,7 +92,7 @@ int main(int argc, char** argv) {
        << def.plate_mu << ", \"rate\": " << def.rate << ", \"until\": " << run.until << "}";
   run.parameters_json = json.str();
 
-  Simulation sim(0.1 * (def.grains == PanelGrains::large ? 0.010 : 0.005));
+  Simulation sim(0.1 * (def.grains == PanelGrains::large ? 0.010 : 0.00435));
   const Panel panel = build_panel(sim, def);
   const SceneProbe probe{[&] { return def.rate * sim.time(); },
                          [&] { return panel_load(sim, panel); }};

@@ -22,6 +22,9 @@ std::string format(const char* fmt, double v) {
   return b;
 }
 
+// A gap below this fraction of the radius sum counts as a contact of the initial network.
+constexpr double kNearContact = 1e-2;
+
 // Pairs touching now (to within a relative gap `tolerance`), taken as closed contacts.
 std::vector<PairKey> touching_pairs(const Simulation& sim, double tolerance) {
   std::vector<PairKey> out;
@@ -56,7 +59,8 @@ double stable_c_theta(const Simulation& sim, double dt, const StabilityEstimate&
 
 Timestep choose_dt(Simulation& sim, const SceneRunOptions& o) {
   Timestep t;
-  const std::vector<PairKey> touching = touching_pairs(sim, 1e-6);
+  // Pairs within 1% of touching count as contacts: a random packing starts with micron gaps.
+  const std::vector<PairKey> touching = touching_pairs(sim, kNearContact);
   t.estimate = sim.stability(touching);
   t.c_theta_given = t.c_theta_used = sim.grain_contact.c_theta;
   if (o.dt > 0.0) {
@@ -138,7 +142,13 @@ SceneRunResult run_scene(Simulation& sim, const SceneProbe& probe, const SceneRu
   const Timestep timestep = choose_dt(sim, o);
   sim.dt = result.dt = timestep.dt;
   if (!timestep.warning.empty()) std::fprintf(stderr, "%s: note: %s\n", scene_name.c_str(), timestep.warning.c_str());
-  const StrainReference strain_ref = strain_reference(sim.grains, touching_pairs(sim, 1e-3), 1e-3);
+  const StrainReference strain_ref =
+      strain_reference(sim.grains, touching_pairs(sim, kNearContact), kNearContact);
+  if (!std::isfinite(sim.dt)) {
+    result.exit_code = 2;
+    result.message = "no contact in the initial configuration to estimate a time step from (give --dt)";
+    return result;
+  }
   const Grains reference = sim.grains;
 
   std::vector<double> snapshots = o.snapshots;
