@@ -1,6 +1,7 @@
 // The force pass: for every candidate pair, geometry -> law -> loads on both bodies.
 #pragma once
 
+#include <cstdint>
 #include <vector>
 
 #include "contact_kinematics.h"
@@ -61,6 +62,44 @@ struct ForcePassStats {
   std::size_t sliding = 0;       // of which a friction cap binds
 };
 
+// Buffers of the threaded force pass, kept from step to step so that a step allocates nothing
+// (Simulation owns one). The store is cut into one block of contacts per thread, at grain
+// boundaries (block k holds the contacts whose A is one of its grains), and the pass runs in
+// three phases whose results do not depend on where the blocks are cut:
+//  1. per contact, each thread over its block (then, done early, over the ends of the blocks
+//     still in progress): kinematics, law, history update, and the loads on each side into
+//     `side` (zero for an open contact), the energy terms into `tally`;
+//  2. per grain, each thread over the grains of its block: the grain adds the loads of its
+//     contacts in the order of the store (the adjacency below), as a serial scatter would;
+//  3. a relay over the blocks in order: each thread continues the step's energy sums and the
+//     walls' reactions over its block where the block before left them, so that they too are
+//     summed contact after contact in the order of the store.
+// Every number is therefore the same, bit for bit, for any thread count, and the same as the
+// serial pass before the threads. The adjacency depends only on the candidate pairs: it is
+// rebuilt when invalidate() was called (Simulation does so whenever its store adopts new pairs)
+// or the sizes no longer match.
+struct ForcePassWorkspace {
+  void invalidate() { adjacency_valid = false; }
+
+  // Internals of force_pass (force_pass.cpp).
+  struct SideLoads {
+    double fx = 0.0, fy = 0.0, moment = 0.0;  // on one body of a contact, N, N, N m
+  };
+  struct Tally {
+    double dissipated = 0.0;    // J
+    double rolling_work = 0.0;  // rolling_force_excess_work, J
+  };
+  // Grain -> its contacts: the entries of grain i are entries[offsets[i] .. offsets[i + 1]),
+  // each 2 c + side (side 0: the grain is the contact's A, 1: its B), ascending in c.
+  std::vector<std::uint32_t> offsets, entries;
+  std::vector<std::uint32_t> wall_contacts;  // contacts with a wall, ascending
+  std::size_t adjacency_contacts = 0;        // store size the adjacency was built for
+  bool adjacency_valid = false;
+  std::vector<SideLoads> side;               // 2 per contact: A's loads, then B's
+  std::vector<Tally> tally;                  // per contact
+  std::vector<std::uint8_t> state;           // per contact: 1 when closed
+};
+
 struct ForcePassInput {
   const ContactParams* grain_contact = nullptr;  // grain-grain law
   const ContactParams* wall_contact = nullptr;   // grain-wall law
@@ -68,10 +107,16 @@ struct ForcePassInput {
   // When set, receives the law's loads of every candidate pair (zero when open), in the
   // order of the store. For the pair lab and tests; the hot path passes nullptr.
   std::vector<ContactLoads>* record = nullptr;
+  // OpenMP threads for the pass, 1 to 64 (values outside are clamped). Every result, bit for
+  // bit, is the same whatever the number: each sum is formed in the order of the store (above).
+  int threads = 1;
+  // Buffers kept between calls; nullptr: the pass uses (and allocates) its own.
+  ForcePassWorkspace* workspace = nullptr;
 };
 
 // Adds contact loads to grains.fx/fy/moment (which the caller clears) and to walls' force and
 // moment; updates the histories. Velocities are those of the half step before the positions.
+// Every load and statistic is the sum, in the order of the store, of the contacts' shares.
 ForcePassStats force_pass(Grains& grains, Walls& walls, ContactStore& store,
                           const ForcePassInput& input);
 

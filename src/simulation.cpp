@@ -10,7 +10,10 @@ Simulation::Simulation(double skin) : broad_phase_(skin) {}
 void Simulation::step(std::vector<ContactLoads>* record) {
   if (!(dt > 0.0)) throw std::logic_error("Simulation::dt must be > 0 before stepping");
   last_.pairs_rebuilt = broad_phase_.update(grains, walls);
-  if (last_.pairs_rebuilt) store_.adopt(broad_phase_.pairs());
+  if (last_.pairs_rebuilt) {
+    store_.adopt(broad_phase_.pairs());
+    force_workspace_.invalidate();
+  }
 
   grains.clear_loads();
   for (Wall& w : walls) {
@@ -18,7 +21,8 @@ void Simulation::step(std::vector<ContactLoads>* record) {
     w.moment = 0.0;
   }
   const ForcePassStats pass =
-      force_pass(grains, walls, store_, {&grain_contact, &wall_contact, dt, record});
+      force_pass(grains, walls, store_,
+                 {&grain_contact, &wall_contact, dt, record, threads, &force_workspace_});
   const Vec2 body_acceleration = body_force.at(time_);
   PlateFrictionStats plate_stats;
   if (!plates.contacts.empty())
@@ -40,7 +44,10 @@ void Simulation::step(std::vector<ContactLoads>* record) {
 }
 
 void Simulation::update_pairs() {
-  if (broad_phase_.update(grains, walls)) store_.adopt(broad_phase_.pairs());
+  if (broad_phase_.update(grains, walls)) {
+    store_.adopt(broad_phase_.pairs());
+    force_workspace_.invalidate();
+  }
 }
 
 void Simulation::run(std::int64_t steps) {

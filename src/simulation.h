@@ -37,6 +37,9 @@ class Simulation {
   BodyForce body_force;          // gravity or a ramped body force
   PlateFriction plates;          // grains held vertically and sliding on loading plates
   double dt = 0.0;               // s (must be set > 0 before stepping)
+  // OpenMP threads for the force pass, 1 (serial) to 64. Results are identical bit for bit
+  // whatever the number (force_pass.h); the broad phase and the leapfrog stay serial.
+  int threads = 1;
 
   // One leapfrog step. `record` (optional) receives every candidate pair's law output.
   void step(std::vector<ContactLoads>* record = nullptr);
@@ -59,6 +62,7 @@ class Simulation {
  private:
   BroadPhase broad_phase_;
   ContactStore store_;
+  ForcePassWorkspace force_workspace_;  // invalidated whenever store_ adopts new pairs
   EnergyLedger ledger_;
   StepStats last_;
   double time_ = 0.0;

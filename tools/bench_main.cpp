@@ -1,9 +1,12 @@
 // rolldem-bench: force pass + broad phase + integration on the panel's dense hexagonal
 // packing (4950 grains, pre-compressed, perimeter held so every contact stays closed).
-// Prints the median over repeats of ns per particle-step and per contact-step.
+// Prints the median over repeats of ns per particle-step and per contact-step. --threads N runs
+// the force pass on N OpenMP threads (the results do not depend on N).
 #include <algorithm>
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <string>
 #include <vector>
 
@@ -13,9 +16,30 @@
 
 using namespace rolldem;
 
+namespace {
+
+// FNV-1a over the bits of the grains' state and the contact histories: the same digest means the
+// same state, bit for bit (it does not depend on --threads).
+std::uint64_t state_digest(const Simulation& sim) {
+  std::uint64_t hash = 0xcbf29ce484222325ull;
+  const auto add = [&](double v) {
+    unsigned char bytes[sizeof v];
+    std::memcpy(bytes, &v, sizeof v);
+    for (unsigned char b : bytes) hash = (hash ^ b) * 0x100000001b3ull;
+  };
+  const Grains& g = sim.grains;
+  for (const std::vector<double>* field : {&g.x, &g.y, &g.theta, &g.vx, &g.vy, &g.omega})
+    for (double v : *field) add(v);
+  for (const ContactHistory& h : sim.contacts().history)
+    for (double v : {h.f_s, h.f_r, h.m_s, h.u_n_prev}) add(v);
+  return hash;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   CLI::App app{"rolldem-bench: speed of one step on the dense S.G. panel packing", "rolldem-bench"};
-  int steps = 2000, repeats = 7, columns = 100, rows = 50;
+  int steps = 2000, repeats = 7, columns = 100, rows = 50, threads = 1;
   std::string rolling = "C";
   double compression = 1e-4;
   app.add_option("--steps", steps, "steps per repeat")->check(CLI::Range(1, 1 << 30))->capture_default_str();
@@ -24,6 +48,7 @@ int main(int argc, char** argv) {
   app.add_option("--rows", rows, "grains in a long column")->check(CLI::Range(2, 1 << 20))->capture_default_str();
   app.add_option("--rolling", rolling, "the paper's rolling case")->check(CLI::IsMember({"none", "A", "B", "C"}))->capture_default_str();
   app.add_option("--compression", compression, "spacing shrink that closes the contacts, -")->check(finite_positive())->capture_default_str();
+  app.add_option("--threads", threads, "OpenMP threads of the force pass")->check(CLI::Range(1, 1024))->capture_default_str();
   if (const int code = parse_or_exit_code(app, argc, argv); code >= 0) return code;
 
   Simulation sim(5e-4);
@@ -31,6 +56,7 @@ int main(int argc, char** argv) {
                          : rolling == "A"  ? RollingCase::A
                          : rolling == "B"  ? RollingCase::B
                                            : RollingCase::C;
+  sim.threads = threads;
   sim.grain_contact = sim.wall_contact = panel_contact(rc);  // Table I with the rolling case
   HexLatticeDef def;
   def.columns = columns;
@@ -56,8 +82,11 @@ int main(int argc, char** argv) {
     return v[v.size() / 2];
   };
   const double np = median(ns_particle), nc = median(ns_contact);
-  std::printf("grains %zu, closed contacts %zu, candidate pairs %zu, rolling %s, dt %.4g s\n", n,
-              sim.last_step().active_contacts, sim.contacts().size(), rolling.c_str(), sim.dt);
+  std::printf("grains %zu, closed contacts %zu, candidate pairs %zu, rolling %s, dt %.4g s, threads %d\n",
+              n, sim.last_step().active_contacts, sim.contacts().size(), rolling.c_str(), sim.dt,
+              threads);
+  std::printf("state digest after %lld steps: %016llx\n", static_cast<long long>(sim.step_count()),
+              static_cast<unsigned long long>(state_digest(sim)));
   std::printf("median of %d x %d steps: %.2f ns/particle-step, %.2f ns/contact-step, %.3g particle-steps/s\n",
               repeats, steps, np, nc, 1e9 / np);
   return 0;

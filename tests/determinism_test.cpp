@@ -1,0 +1,386 @@
+// The threaded force pass gives the same bits whatever the number of threads: every per-grain
+// sum, wall reaction and statistic is formed in the order of the contact store, the order of
+// the plain serial scatter (checked against one written out here).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <limits>
+#include <random>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "force_pass.h"
+#include "hex_lattice.h"
+#include "simulation.h"
+
+using namespace rolldem;
+
+namespace {
+
+// FNV-1a over the bytes of each value: equal digests mean equal bits.
+class Digest {
+ public:
+  template <typename T>
+  void add(const T& value) {
+    unsigned char bytes[sizeof(T)];
+    std::memcpy(bytes, &value, sizeof(T));
+    for (unsigned char b : bytes) hash_ = (hash_ ^ b) * 0x100000001b3ull;
+  }
+  template <typename T>
+  void add_all(const std::vector<T>& values) {
+    add(values.size());
+    for (const T& v : values) add(v);
+  }
+  std::uint64_t value() const { return hash_; }
+
+ private:
+  std::uint64_t hash_ = 0xcbf29ce484222325ull;
+};
+
+// One digest per part of the state, so that a failure says which part differs.
+using Digests = std::vector<std::pair<std::string, std::uint64_t>>;
+
+Digests digests(const Simulation& sim) {
+  const Grains& g = sim.grains;
+  Digests out;
+  const auto field = [&](const char* name, const std::vector<double>& v) {
+    Digest d;
+    d.add_all(v);
+    out.emplace_back(name, d.value());
+  };
+  field("x", g.x);
+  field("y", g.y);
+  field("theta", g.theta);
+  field("vx", g.vx);
+  field("vy", g.vy);
+  field("omega", g.omega);
+  field("fx", g.fx);
+  field("fy", g.fy);
+  field("moment", g.moment);
+  Digest keys, history;
+  const ContactStore& store = sim.contacts();
+  for (std::size_t c = 0; c < store.size(); ++c) {
+    keys.add(store.keys[c].packed());
+    const ContactHistory& h = store.history[c];
+    history.add(h.f_s);
+    history.add(h.f_r);
+    history.add(h.m_s);
+    history.add(h.u_n_prev);
+  }
+  out.emplace_back("pair keys", keys.value());
+  out.emplace_back("contact histories", history.value());
+  Digest walls;
+  for (const Wall& w : sim.walls) {
+    walls.add(w.force);
+    walls.add(w.moment);
+  }
+  out.emplace_back("wall reactions", walls.value());
+  const EnergyLedger e = sim.energy();
+  Digest ledger;
+  for (double v : {e.kinetic, e.stored, e.dissipated, e.external_work, e.boundary_work,
+                   e.rolling_force_work})
+    ledger.add(v);
+  ledger.add(sim.last_step().active_contacts);
+  ledger.add(sim.last_step().sliding_contacts);
+  out.emplace_back("energy ledger and counts", ledger.value());
+  return out;
+}
+
+// The law's output of every pair, field by field (the struct has padding).
+std::uint64_t record_digest(const std::vector<ContactLoads>& record) {
+  Digest d;
+  d.add(record.size());
+  for (const ContactLoads& l : record) {
+    for (double v : {l.f_n, l.f_s, l.f_r, l.f_t, l.m_r, l.k_n_tangent, l.dissipated}) d.add(v);
+    d.add(l.sliding);
+  }
+  return d.value();
+}
+
+void expect_same(const Digests& reference, const Digests& got, int threads) {
+  ASSERT_EQ(reference.size(), got.size());
+  for (std::size_t k = 0; k < reference.size(); ++k)
+    EXPECT_EQ(reference[k].second, got[k].second)
+        << reference[k].first << " differs with " << threads << " threads";
+}
+
+// The compressed hex lattice of the simulation tests, larger (about 2700 contacts, so that
+// every thread gets several chunks), perimeter held, shaken by random spins and velocities.
+Simulation shaken_lattice(const ContactParams& p, int threads) {
+  Simulation sim(5e-4);
+  sim.grain_contact = sim.wall_contact = p;
+  sim.threads = threads;
+  HexLatticeDef def;
+  def.columns = 40;
+  def.rows = 24;
+  def.compression = 1e-4;
+  def.hold_perimeter = true;
+  add_hex_lattice(sim, def);
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  for (std::size_t i = 0; i < sim.grains.size(); ++i) {
+    if (sim.grains.held[i]) continue;
+    sim.grains.omega[i] = 300.0 * unit(rng);
+    sim.grains.vx[i] = unit(rng);
+    sim.grains.vy[i] = unit(rng);
+  }
+  sim.dt = 2e-7;
+  return sim;
+}
+
+// Grains of mixed sizes on a jittered grid, none touching, thrown about in a box whose floor
+// slides and whose right side turns, under gravity: contacts open, close and slide, grains
+// reach the walls, and the skin is small so that the pair list is rebuilt many times.
+Simulation loose_box(int threads) {
+  Simulation sim(2e-4);
+  sim.threads = threads;
+  const double side = 0.2022;
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  for (int row = 0; row < 20; ++row)
+    for (int col = 0; col < 20; ++col) {
+      const double r = 0.0049 + 0.0001 * unit(rng);
+      const Vec2 centre{0.0051 + 0.0101 * col + 2e-5 * unit(rng),
+                        0.0051 + 0.0101 * row + 2e-5 * unit(rng)};
+      const std::size_t i =
+          sim.grains.add(centre, r, mass_properties(MassModel::sphere, 2000.0, r, 1.0));
+      sim.grains.vx[i] = 3.0 * unit(rng);
+      sim.grains.vy[i] = 3.0 * unit(rng);
+      sim.grains.omega[i] = 200.0 * unit(rng);
+    }
+  const auto wall = [&](Vec2 p0, Vec2 p1) {
+    Wall w;
+    w.p0 = p0;
+    w.p1 = p1;
+    w.pivot = p0;
+    sim.walls.push_back(w);
+    return sim.walls.size() - 1;
+  };
+  sim.walls[wall({0.0, 0.0}, {side, 0.0})].velocity = {0.1, 0.0};  // sliding floor
+  sim.walls[wall({side, 0.0}, {side, side})].omega = 0.5;           // turning about its foot
+  wall({side, side}, {0.0, side});
+  wall({0.0, side}, {0.0, 0.0});
+  sim.body_force.magnitude = 9.81;
+  sim.dt = 1e-7;
+  return sim;
+}
+
+// The serial force pass as it was before the threads: one loop over the store, each contact's
+// loads scattered onto its grains and wall at once (Table I's law, all mechanisms).
+ForcePassStats serial_scatter(Grains& g, Walls& walls, ContactStore& store, const ContactParams& p,
+                              double dt) {
+  const double unknown = std::numeric_limits<double>::quiet_NaN();
+  ForcePassStats stats;
+  const auto motion = [&](std::size_t i) {
+    return DiskMotion{{g.x[i], g.y[i]}, {g.vx[i] * dt, g.vy[i] * dt}, g.omega[i] * dt, g.r[i]};
+  };
+  for (std::size_t c = 0; c < store.size(); ++c) {
+    const PairKey key = store.keys[c];
+    ContactHistory& h = store.history[c];
+    const DiskMotion a = motion(key.a);
+    ContactFrame frame;
+    Vec2 relative;
+    DiskMotion b;
+    Wall* wall = nullptr;
+    if (!key.is_wall()) {
+      const Vec2 branch = a.centre - Vec2{g.x[key.b], g.y[key.b]};
+      const double reach = a.r + g.r[key.b];
+      if (dot(branch, branch) >= reach * reach && !(h.u_n_prev > 0.0)) {
+        h = {0.0, 0.0, 0.0, unknown};
+        continue;
+      }
+      b = motion(key.b);
+      frame = disk_disk_frame(a, b);
+      relative = a.displacement - b.displacement;
+    } else {
+      wall = &walls[key.wall_index()];
+      const WallPoint wp = closest_point(*wall, a.centre);
+      if (wp.distance >= a.r && !(h.u_n_prev > 0.0)) {
+        h = {0.0, 0.0, 0.0, unknown};
+        continue;
+      }
+      const WallMotion wm{wp.normal, wp.point, wall_point_displacement(*wall, a.centre, dt),
+                          wall->omega * dt};
+      frame = disk_wall_frame(a, wm);
+      relative = a.displacement - wm.point_displacement;
+      b.r = a.r;
+    }
+    if (std::isnan(h.u_n_prev)) h.u_n_prev = frame.inc.u_n + dot(relative, frame.n);
+    const ContactResult result = contact_law(p, frame.inc, h, dt);
+    h = result.history;
+    stats.dissipated += result.loads.dissipated;
+    if (frame.inc.u_n <= 0.0) {
+      h.u_n_prev = unknown;
+      continue;
+    }
+    ++stats.active;
+    stats.sliding += result.loads.sliding;
+    stats.rolling_force_work += rolling_force_excess_work(frame, a, b, wall != nullptr,
+                                                          result.loads.f_r, p.rolling_force);
+    const PairLoads loads = distribute_loads(frame, a.r, b.r, result.loads, p.rolling_force);
+    g.fx[key.a] += loads.force_a.x;
+    g.fy[key.a] += loads.force_a.y;
+    g.moment[key.a] += loads.moment_a;
+    if (!wall) {
+      g.fx[key.b] += loads.force_b.x;
+      g.fy[key.b] += loads.force_b.y;
+      g.moment[key.b] += loads.moment_b;
+    } else {
+      const double about_pivot = cross(a.centre - wall->pivot, loads.force_a) + loads.moment_a;
+      wall->force = wall->force - loads.force_a;
+      wall->moment -= about_pivot;
+      stats.wall_work += (dot(loads.force_a, wall->velocity) + about_pivot * wall->omega) * dt;
+    }
+  }
+  return stats;
+}
+
+}  // namespace
+
+TEST(Determinism, ThreadedPassEqualsTheSerialScatterBitForBit) {
+  // A jittered packing of unequal grains on a floor that slides, every pair within reach a
+  // candidate (some new, some closed, some open), one pass on 1 to 64 threads.
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  Grains grains;
+  for (int col = 0; col < 30; ++col)
+    for (int row = 0; row < 30; ++row) {
+      const double r = 0.005 * (1.0 + 2e-3 * unit(rng));
+      const std::size_t i = grains.add(
+          {0.005 + 0.00999 * col + 3e-6 * unit(rng), 0.005 + 0.00999 * row + 3e-6 * unit(rng)},
+          r, mass_properties(MassModel::sphere, 2000.0, r, 1.0));
+      grains.vx[i] = 0.05 * unit(rng);
+      grains.vy[i] = 0.05 * unit(rng);
+      grains.omega[i] = 20.0 * unit(rng);
+    }
+  Walls walls(1);
+  walls[0].p0 = {-0.01, 0.0};
+  walls[0].p1 = {0.31, 0.0};
+  walls[0].velocity = {0.02, 0.0};
+  std::vector<PairKey> keys;
+  for (std::uint32_t i = 0; i < grains.size(); ++i) {
+    for (std::uint32_t j = i + 1; j < grains.size(); ++j) {
+      const double dx = grains.x[i] - grains.x[j], dy = grains.y[i] - grains.y[j];
+      const double reach = grains.r[i] + grains.r[j] + 1e-4;
+      if (dx * dx + dy * dy < reach * reach) keys.push_back({i, j});
+    }
+    if (grains.y[i] < grains.r[i] + 1e-4) keys.push_back({i, PairKey::wall_bit});
+  }
+  ContactStore initial;
+  initial.adopt(keys);
+  // Half the pairs with a history (springs up to beyond their caps), as after some steps; the
+  // others new (previous overlap unknown).
+  for (std::size_t c = 0; c < initial.size(); c += 2)
+    initial.history[c] = {2000.0 * unit(rng), 50.0 * unit(rng), 0.2 * unit(rng), 1e-5 * unit(rng)};
+  const ContactParams p;  // Table I
+  const double dt = 2e-7;
+
+  Grains g_ref = grains;
+  Walls w_ref = walls;
+  ContactStore s_ref = initial;
+  g_ref.clear_loads();
+  const ForcePassStats want = serial_scatter(g_ref, w_ref, s_ref, p, dt);
+  ASSERT_GT(want.active, 1000u);
+  ASSERT_LT(want.active, s_ref.size()) << "some candidate pairs should be open";
+  ASSERT_GT(want.sliding, 0u);
+  ASSERT_NE(w_ref[0].force.y, 0.0);
+
+  const auto bits = [](double v) {
+    std::uint64_t u;
+    std::memcpy(&u, &v, sizeof u);
+    return u;
+  };
+  // 0 counts as 1; 64 (the most) cuts the store into blocks of about 30 contacts.
+  for (int threads : {0, 1, 2, 3, 4, 64}) {
+    Grains g = grains;
+    Walls w = walls;
+    ContactStore s = initial;
+    g.clear_loads();
+    ForcePassWorkspace workspace;
+    ForcePassInput in{&p, &p, dt};
+    in.threads = threads;
+    in.workspace = &workspace;
+    const ForcePassStats got = force_pass(g, w, s, in);
+    int mismatches = 0;
+    for (std::size_t i = 0; i < g.size(); ++i)
+      mismatches += bits(g.fx[i]) != bits(g_ref.fx[i]) || bits(g.fy[i]) != bits(g_ref.fy[i]) ||
+                    bits(g.moment[i]) != bits(g_ref.moment[i]);
+    for (std::size_t c = 0; c < s.size(); ++c) {
+      const ContactHistory &h = s.history[c], &r = s_ref.history[c];
+      mismatches += bits(h.f_s) != bits(r.f_s) || bits(h.f_r) != bits(r.f_r) ||
+                    bits(h.m_s) != bits(r.m_s) || bits(h.u_n_prev) != bits(r.u_n_prev);
+    }
+    EXPECT_EQ(mismatches, 0) << "grains or histories differ on " << threads << " threads";
+    EXPECT_EQ(bits(w[0].force.x), bits(w_ref[0].force.x)) << threads << " threads";
+    EXPECT_EQ(bits(w[0].force.y), bits(w_ref[0].force.y)) << threads << " threads";
+    EXPECT_EQ(bits(w[0].moment), bits(w_ref[0].moment)) << threads << " threads";
+    EXPECT_EQ(bits(got.dissipated), bits(want.dissipated)) << threads << " threads";
+    EXPECT_EQ(bits(got.rolling_force_work), bits(want.rolling_force_work)) << threads << " threads";
+    EXPECT_EQ(bits(got.wall_work), bits(want.wall_work)) << threads << " threads";
+    EXPECT_EQ(got.active, want.active);
+    EXPECT_EQ(got.sliding, want.sliding);
+  }
+}
+
+TEST(Determinism, ShakenLatticeSameBitsOnOneTwoAndThreeThreads) {
+  ContactParams all;  // Table I: sliding, rolling force and rolling moment
+  ContactParams plain = all;
+  plain.mu_r = 0.0;
+  plain.rolling_eccentricity = 0.0;  // compiled without the rolling mechanisms
+  for (const ContactParams& p : {all, plain}) {
+    Digests reference;
+    for (int threads : {1, 2, 3}) {
+      Simulation sim = shaken_lattice(p, threads);
+      std::size_t sliding = 0, most_active = 0, least_active = ~std::size_t{0};
+      for (int s = 0; s < 250; ++s) {
+        sim.step();
+        sliding += sim.last_step().sliding_contacts;
+        most_active = std::max(most_active, sim.last_step().active_contacts);
+        least_active = std::min(least_active, sim.last_step().active_contacts);
+      }
+      ASSERT_GT(most_active, 2000u);
+      ASSERT_GT(sliding, 0u) << "the shaking should make some contacts slide";
+      ASSERT_LT(least_active, most_active) << "the shaking should open some contacts";
+      const Digests got = digests(sim);
+      if (threads == 1)
+        reference = got;
+      else
+        expect_same(reference, got, threads);
+    }
+  }
+}
+
+TEST(Determinism, LooseBoxWithWallsSameBitsOnOneTwoAndThreeThreads) {
+  Digests reference;
+  std::vector<ContactLoads> reference_record;
+  for (int threads : {1, 2, 3}) {
+    Simulation sim = loose_box(threads);
+    int rebuilds = 0, wall_loaded = 0;
+    std::size_t most_active = 0;
+    for (int s = 0; s < 1500; ++s) {
+      sim.step();
+      rebuilds += sim.last_step().pairs_rebuilt;
+      most_active = std::max(most_active, sim.last_step().active_contacts);
+      for (const Wall& w : sim.walls) wall_loaded += w.force.x != 0.0 || w.force.y != 0.0;
+    }
+    std::vector<ContactLoads> record;
+    sim.step(&record);
+    ASSERT_GT(rebuilds, 10) << "the pair list should be rebuilt as the grains move";
+    ASSERT_GT(most_active, 10u);
+    ASSERT_GT(wall_loaded, 100) << "grains should press on the walls";
+    const Digests got = digests(sim);
+    if (threads == 1) {
+      reference = got;
+      reference_record = record;
+      continue;
+    }
+    expect_same(reference, got, threads);
+    ASSERT_EQ(record.size(), reference_record.size());
+    EXPECT_EQ(record_digest(record), record_digest(reference_record))
+        << "recorded loads differ with " << threads << " threads";
+  }
+}
