@@ -51,6 +51,9 @@ int main(int argc, char** argv) {
       ->check(finite_positive())->delimiter(',');
   app.add_option("--load-interval", run.load_interval, "displacement between rows of load.csv, m")
       ->check(finite_positive())->capture_default_str();
+  int threads = 1;
+  app.add_option("--threads", threads, "threads of the force pass (results identical for any count)")
+      ->check(CLI::Range(1, 64))->capture_default_str();
   std::string out;
   app.add_option("--out", out, "output folder (default: out/panel-<grains>-<rolling>)");
   bool no_pictures = false;
@@ -94,6 +97,7 @@ int main(int argc, char** argv) {
 
   Simulation sim(0.1 * (def.grains == PanelGrains::large ? 0.010 : 0.00435));
   const Panel panel = build_panel(sim, def);
+  sim.threads = threads;
   const SceneProbe probe{[&] { return def.rate * sim.time(); },
                          [&] { return panel_load(sim, panel); }};
   std::fprintf(stderr, "rolldem-panel: %zu grains, %.1f x %.1f cm, %zu + %zu on the plates\n",
