@@ -284,6 +284,14 @@ HeadOn head_on_wall(double zeta, int steps_per_contact) {
   return h;
 }
 
+// The Coulomb cap binds at every step of the contact: F_T = -mu F_N (the slip is along +x).
+void expect_sliding_throughout(const std::vector<PairLabRow>& rows, double mu) {
+  for (const PairLabRow& row : rows)
+    if (row.f_n > 0.0) {
+      ASSERT_NEAR(row.f_t, -mu * row.f_n, 1e-12 * row.f_n) << "t = " << row.t;
+    }
+}
+
 void check_head_on(const HeadOn& h, const std::string& label) {
   const ImpactClosedForm f = impact_closed_form(kKn, h.c, h.m_eff, h.v0);
   const Interval overlap = positive_interval(h.rows, [](const PairLabRow& r) { return r.u_n; });
@@ -435,10 +443,7 @@ TEST(PairClosedFormOblique, WallSlidingThroughout) {
   const PairLabRow& last = s.rows.back();
   ASSERT_GT(last.vy_a, 0.0);
   ASSERT_GT(v_t - mu * (1 + f.restitution) * v_n * (1 + A.m * r * r / A.I), 0.0);
-  for (const PairLabRow& row : s.rows)
-    if (row.f_n > 0.0) {
-      ASSERT_NEAR(row.f_t, -mu * row.f_n, 1e-12 * row.f_n) << "t = " << row.t;
-    }
+  expect_sliding_throughout(s.rows, mu);
   const double impulse = (1.0 + f.restitution) * v_n;  // J_n / m
   expect_close("wall sliding rebound normal velocity e v_n", last.vy_a, f.restitution * v_n);
   expect_close("wall sliding dv_t = -mu (1+e) v_n", last.vx_a - v_t, -mu * impulse);
@@ -567,10 +572,7 @@ TEST(PairClosedFormOblique, DiskDiskSlidingThroughout) {
   cfg.t_end = 1.2 * f.t_unclipped;
   PairLab lab(cfg);
   const std::vector<PairLabRow> rows = lab.run_all();
-  for (const PairLabRow& row : rows)
-    if (row.f_n > 0.0) {
-      ASSERT_NEAR(row.f_t, -mu * row.f_n, 1e-12 * row.f_n) << "t = " << row.t;
-    }
+  expect_sliding_throughout(rows, mu);
   const PairLabRow& last = rows.back();
   const double j_n = m_eff * (1.0 + f.restitution) * v_n;
   expect_close("disk-disk sliding omega_A' = -mu r J_n/I", last.omega_a, -mu * r * j_n / A.I);
@@ -605,10 +607,7 @@ TEST(PairClosedFormSpin, SpinningDiskHitsWall) {
   PairLab lab(cfg);
   const std::vector<PairLabRow> rows = lab.run_all();
   // Sliding throughout needs r omega0 > mu (1 + e) v_n (1 + m r^2/I) = 0.7 m/s.
-  for (const PairLabRow& row : rows)
-    if (row.f_n > 0.0) {
-      ASSERT_NEAR(row.f_t, -mu * row.f_n, 1e-12 * row.f_n) << "t = " << row.t;
-    }
+  expect_sliding_throughout(rows, mu);
   const PairLabRow& last = rows.back();
   const double e = 1.0;  // undamped normal
   expect_close("spin rebound v_n' = v_n", last.vy_a, e * v_n);
