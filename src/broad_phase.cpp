@@ -61,7 +61,7 @@ void BroadPhase::add_proxies(const Grains& grains, const Walls& walls) {
   }
 }
 
-bool BroadPhase::update(const Grains& grains, const Walls& walls) {
+bool BroadPhase::update(const Grains& grains, const Walls& walls, int threads) {
   moved_bodies_.clear();
   const bool grown = grain_proxy_.size() < grains.size() || wall_proxy_.size() < walls.size();
   if (grown) {
@@ -73,8 +73,15 @@ bool BroadPhase::update(const Grains& grains, const Walls& walls) {
     for (std::uint32_t k = 0; k < walls.size(); ++k) moved_bodies_.push_back(PairKey::wall_bit | k);
   }
   const b2Vec2 no_displacement(0.0f, 0.0f);
-  for (std::size_t i = 0; i < grains.size(); ++i)
-    if (tree_->MoveProxy(grain_proxy_[i], grain_box(grains, i), no_displacement))
+  // Most steps move no box: find the few grains that left theirs in parallel, then let Box2D
+  // re-insert those (MoveProxy applies the same test again).
+  const std::ptrdiff_t n_grains = static_cast<std::ptrdiff_t>(grains.size());
+  outside_.resize(grains.size());
+#pragma omp parallel for schedule(static) num_threads(std::clamp(threads, 1, 64)) if (threads > 1)
+  for (std::ptrdiff_t i = 0; i < n_grains; ++i)
+    outside_[i] = !tree_box_still_valid(tree_->GetFatAABB(grain_proxy_[i]), grain_box(grains, i));
+  for (std::ptrdiff_t i = 0; i < n_grains; ++i)
+    if (outside_[i] && tree_->MoveProxy(grain_proxy_[i], grain_box(grains, i), no_displacement))
       moved_bodies_.push_back(static_cast<std::uint32_t>(i));
   for (std::size_t k = 0; k < walls.size(); ++k)
     if (tree_->MoveProxy(wall_proxy_[k], wall_box(walls[k]), no_displacement))

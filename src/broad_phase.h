@@ -12,6 +12,7 @@
 #include <memory>
 #include <vector>
 
+#include <box2d/b2_common.h>
 #include <box2d/b2_dynamic_tree.h>
 
 #include "grains.h"
@@ -31,6 +32,18 @@ struct PairKey {
   friend bool operator<(PairKey l, PairKey r) { return l.packed() < r.packed(); }
 };
 
+// Box2D's own test in b2DynamicTree::MoveProxy (2.4.1, no displacement hint) of whether a proxy
+// whose tree box is `tree_box` and whose tight box is now `tight` stays where it is: the tree box
+// still contains the tight box, and is not larger than the tight box fattened five times over.
+// Evaluated with the same float operations, so the answer is Box2D's.
+inline bool tree_box_still_valid(const b2AABB& tree_box, const b2AABB& tight) {
+  const b2Vec2 margin(b2_aabbExtension, b2_aabbExtension);
+  b2AABB huge;
+  huge.lowerBound = (tight.lowerBound - margin) - 4.0f * margin;
+  huge.upperBound = (tight.upperBound + margin) + 4.0f * margin;
+  return tree_box.Contains(tight) && huge.Contains(tree_box);
+}
+
 class BroadPhase {
  public:
   explicit BroadPhase(double skin = 1e-3);  // skin, m (> 0)
@@ -41,8 +54,10 @@ class BroadPhase {
   BroadPhase& operator=(BroadPhase&&) noexcept = default;
 
   // Brings the tree up to date with the bodies; returns true when the candidate set may have
-  // changed (some box was re-inserted), in which case pairs() is rebuilt, sorted.
-  bool update(const Grains& grains, const Walls& walls);
+  // changed (some box was re-inserted), in which case pairs() is rebuilt, sorted. The test of
+  // which grains left their boxes runs on `threads` OpenMP threads (1 to 64); the re-insertions
+  // and queries that follow are serial, so the result does not depend on the count.
+  bool update(const Grains& grains, const Walls& walls, int threads = 1);
   const std::vector<PairKey>& pairs() const { return pairs_; }
 
   double skin() const { return skin_; }
@@ -62,6 +77,7 @@ class BroadPhase {
   std::vector<std::int32_t> grain_proxy_, wall_proxy_;
   std::vector<std::uint32_t> proxy_body_;      // proxy id -> body code (grain or wall_bit|k)
   std::vector<std::uint8_t> moved_;            // per body code slot: re-inserted this update
+  std::vector<std::uint8_t> outside_;          // per grain: its box left its tree box
   std::vector<std::uint32_t> moved_bodies_;
   std::vector<PairKey> pairs_, found_, merged_;
   std::uint32_t query_body_ = 0;

@@ -28,23 +28,35 @@ inline double advance_dof(double v_old, double inertia, double contact_load, dou
 
 }  // namespace
 
-StepWork leapfrog_step(Grains& g, Vec2 body_acceleration, double dt) {
-  StepWork work;
+StepWork leapfrog_step(Grains& g, Vec2 body_acceleration, double dt, int threads) {
   const std::size_t n = g.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::uint8_t held = g.held[i];
-    const double m = g.m[i];
-    g.vx[i] = advance_dof(g.vx[i], m, g.fx[i], g.fx_ext[i] + m * body_acceleration.x,
-                          held & hold_x, dt, work);
-    g.vy[i] = advance_dof(g.vy[i], m, g.fy[i], g.fy_ext[i] + m * body_acceleration.y,
-                          held & hold_y, dt, work);
-    g.omega[i] = advance_dof(g.omega[i], g.I[i], g.moment[i], g.moment_ext[i],
-                             held & hold_theta, dt, work);
-    g.x[i] += dt * g.vx[i];
-    g.y[i] += dt * g.vy[i];
-    g.theta[i] += dt * g.omega[i];
+  StepWork chunk_work[kWorkChunks];
+#pragma omp parallel for schedule(static) num_threads(std::clamp(threads, 1, 64)) if (threads > 1)
+  for (int k = 0; k < kWorkChunks; ++k) {
+    StepWork work;
+    const std::size_t end = n * static_cast<std::size_t>(k + 1) / kWorkChunks;
+    for (std::size_t i = n * static_cast<std::size_t>(k) / kWorkChunks; i < end; ++i) {
+      const std::uint8_t held = g.held[i];
+      const double m = g.m[i];
+      g.vx[i] = advance_dof(g.vx[i], m, g.fx[i], g.fx_ext[i] + m * body_acceleration.x,
+                            held & hold_x, dt, work);
+      g.vy[i] = advance_dof(g.vy[i], m, g.fy[i], g.fy_ext[i] + m * body_acceleration.y,
+                            held & hold_y, dt, work);
+      g.omega[i] = advance_dof(g.omega[i], g.I[i], g.moment[i], g.moment_ext[i],
+                               held & hold_theta, dt, work);
+      g.x[i] += dt * g.vx[i];
+      g.y[i] += dt * g.vy[i];
+      g.theta[i] += dt * g.omega[i];
+    }
+    chunk_work[k] = work;
   }
-  return work;
+  StepWork total;
+  for (const StepWork& w : chunk_work) {
+    total.kinetic_mean += w.kinetic_mean;
+    total.external += w.external;
+    total.boundary += w.boundary;
+  }
+  return total;
 }
 
 }  // namespace rolldem

@@ -26,7 +26,11 @@ struct StepWork {
 };
 
 // Advances every grain by one step using grains.fx/fy/moment (contact loads) plus the
-// applied loads and the body force.
-StepWork leapfrog_step(Grains& grains, Vec2 body_acceleration, double dt);
+// applied loads and the body force, on `threads` OpenMP threads (1 to 64). The grains are cut
+// into kWorkChunks ranges that depend on the grain count alone; each range sums its work grain
+// after grain and the ranges' sums are added in order, so every number is the same, bit for
+// bit, for any thread count.
+StepWork leapfrog_step(Grains& grains, Vec2 body_acceleration, double dt, int threads = 1);
+inline constexpr int kWorkChunks = 64;
 
 }  // namespace rolldem

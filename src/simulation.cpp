@@ -9,7 +9,7 @@ Simulation::Simulation(double skin) : broad_phase_(skin) {}
 
 void Simulation::step(std::vector<ContactLoads>* record) {
   if (!(dt > 0.0)) throw std::logic_error("Simulation::dt must be > 0 before stepping");
-  last_.pairs_rebuilt = broad_phase_.update(grains, walls);
+  last_.pairs_rebuilt = broad_phase_.update(grains, walls, threads);
   if (last_.pairs_rebuilt) {
     store_.adopt(broad_phase_.pairs());
     force_workspace_.invalidate();
@@ -27,7 +27,7 @@ void Simulation::step(std::vector<ContactLoads>* record) {
   PlateFrictionStats plate_stats;
   if (!plates.contacts.empty())
     plate_stats = apply_plate_friction(grains, plates, body_acceleration.y, dt);
-  const StepWork work = leapfrog_step(grains, body_acceleration, dt);
+  const StepWork work = leapfrog_step(grains, body_acceleration, dt, threads);
   for (Wall& w : walls) advance_wall(w, dt);
 
   ledger_.kinetic = work.kinetic_mean;
@@ -44,7 +44,7 @@ void Simulation::step(std::vector<ContactLoads>* record) {
 }
 
 void Simulation::update_pairs() {
-  if (broad_phase_.update(grains, walls)) {
+  if (broad_phase_.update(grains, walls, threads)) {
     store_.adopt(broad_phase_.pairs());
     force_workspace_.invalidate();
   }

@@ -279,3 +279,37 @@ TEST(BroadPhase, MovableButNotCopyable) {
     EXPECT_TRUE(std::binary_search(moved.pairs().begin(), moved.pairs().end(), t))
         << t.a << "-" << t.b;
 }
+
+// The parallel pre-test of BroadPhase::update must give Box2D's own answer: on random moves of
+// a box, small and large, and across edge cases where a box sits on its tree box's boundary,
+// tree_box_still_valid agrees with b2DynamicTree::MoveProxy every time.
+TEST(BroadPhase, PreTestAgreesWithMoveProxy) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> unit(-1.0f, 1.0f);
+  b2DynamicTree tree;
+  const auto box_at = [](float x, float y, float half) {
+    b2AABB b;
+    b.lowerBound.Set(x - half, y - half);
+    b.upperBound.Set(x + half, y + half);
+    return b;
+  };
+  const std::int32_t id = tree.CreateProxy(box_at(0.0f, 0.0f, 0.05f), nullptr);
+  float x = 0.0f, y = 0.0f, half = 0.05f;
+  int moved = 0, stayed = 0;
+  for (int trial = 0; trial < 200000; ++trial) {
+    // Moves from a tiny fraction of the margin up to its size, and radius changes that make the
+    // tree box "huge" for the new one.
+    const float scale = std::pow(10.0f, -4.0f + 4.0f * std::abs(unit(rng)));
+    x += scale * b2_aabbExtension * unit(rng);
+    y += scale * b2_aabbExtension * unit(rng);
+    if (trial % 97 == 0) half = 0.05f * (1.0f + std::abs(unit(rng)));
+    b2AABB tight = box_at(x, y, half);
+    if (trial % 13 == 0) tight.lowerBound.x = tree.GetFatAABB(id).lowerBound.x;  // on the edge
+    const bool predicted_stay = tree_box_still_valid(tree.GetFatAABB(id), tight);
+    const bool box2d_moved = tree.MoveProxy(id, tight, b2Vec2(0.0f, 0.0f));
+    ASSERT_EQ(predicted_stay, !box2d_moved) << "trial " << trial;
+    (box2d_moved ? moved : stayed) += 1;
+  }
+  EXPECT_GT(moved, 1000);
+  EXPECT_GT(stayed, 1000);
+}
