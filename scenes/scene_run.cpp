@@ -77,12 +77,14 @@ Timestep choose_dt(Simulation& sim, const SceneRunOptions& o) {
     t.c_theta_used = stable_c_theta(sim, t.dt, t.estimate);
     sim.grain_contact.c_theta = sim.wall_contact.c_theta = t.c_theta_used;
     t.estimate = sim.stability(touching);
-    char b[300];
-    std::snprintf(b, sizeof b,
-                  "c_theta %.4g N m s/rad is beyond its explicit limit at dt %.4g s; clamped to "
-                  "%.4g (--moment-dashpot paper keeps it)",
-                  t.c_theta_given, t.dt, t.c_theta_used);
-    t.warning = b;
+    if (t.c_theta_used < t.c_theta_given) {
+      char b[300];
+      std::snprintf(b, sizeof b,
+                    "c_theta %.4g N m s/rad is beyond its explicit limit at dt %.4g s; clamped to "
+                    "%.4g (--moment-dashpot paper keeps it)",
+                    t.c_theta_given, t.dt, t.c_theta_used);
+      t.warning = b;
+    }
   }
   if (t.dt > t.estimate.dt_critical) {
     char b[400];
@@ -164,7 +166,11 @@ SceneRunResult run_scene(Simulation& sim, const SceneProbe& probe, const SceneRu
   double load_sum = 0.0;
   long long load_count = 0;
   ProgressMeter progress("steps", o.progress && ProgressMeter::stderr_is_terminal());
-  // The domain: the initial extent grown by its own size each way; a grain beyond it has left.
+  // A grain thrown out of the assembly is physics (an elastic panel that buckles releases its
+  // energy as flying grains); a grain farther from its start than the energy put in could have
+  // carried it is a blow-up. With all the energy E in the grain of mass m, its speed stays
+  // below sqrt(2 E / m), so by time t it is within L + t sqrt(2 E_max / m) of where it started
+  // (L: the assembly's size, a margin for the initial arrangement).
   double x_lo = 1e300, x_hi = -1e300, y_lo = 1e300, y_hi = -1e300;
   for (std::size_t i = 0; i < sim.grains.size(); ++i) {
     x_lo = std::min(x_lo, sim.grains.x[i]);
@@ -172,12 +178,16 @@ SceneRunResult run_scene(Simulation& sim, const SceneProbe& probe, const SceneRu
     y_lo = std::min(y_lo, sim.grains.y[i]);
     y_hi = std::max(y_hi, sim.grains.y[i]);
   }
-  const double reach = std::max(x_hi - x_lo, y_hi - y_lo);
-  auto escaped = [&]() -> long {
-    for (std::size_t i = 0; i < sim.grains.size(); ++i)
-      if (!(sim.grains.x[i] > x_lo - reach && sim.grains.x[i] < x_hi + reach &&
-            sim.grains.y[i] > y_lo - reach && sim.grains.y[i] < y_hi + reach))
-        return static_cast<long>(i);
+  const double assembly_size = std::max(x_hi - x_lo, y_hi - y_lo);
+  const double start_time = sim.time();
+  double energy_max = 0.0;  // largest energy put in so far, J
+  auto beyond_energy_reach = [&]() -> long {
+    const double t = sim.time() - start_time;
+    for (std::size_t i = 0; i < sim.grains.size(); ++i) {
+      const double reach = assembly_size + t * std::sqrt(2.0 * energy_max / sim.grains.m[i]);
+      const double dx = sim.grains.x[i] - reference.x[i], dy = sim.grains.y[i] - reference.y[i];
+      if (!(dx * dx + dy * dy <= reach * reach)) return static_cast<long>(i);
+    }
     return -1;
   };
   const EnergyLedger e0 = sim.energy();
@@ -217,12 +227,14 @@ SceneRunResult run_scene(Simulation& sim, const SceneProbe& probe, const SceneRu
         // Instability: non-finite state, or kinetic energy beyond all the work put in.
         const double input = std::abs(e.boundary_work) + std::abs(e.external_work) +
                              std::abs(e.rolling_force_work) + e0_total;
-        const long gone = escaped();
+        energy_max = std::max(energy_max, input);
+        const long gone = beyond_energy_reach();
         if (!std::isfinite(e.kinetic) || !std::isfinite(load) || e.kinetic > 2.0 * input + 1e-9 ||
             gone >= 0) {
           const std::string what = !std::isfinite(e.kinetic) || !std::isfinite(load)
                                        ? "non-finite state"
-                                   : gone >= 0 ? "grain " + std::to_string(gone) + " left the domain"
+                                   : gone >= 0 ? "grain " + std::to_string(gone) +
+                                                     " is farther than the work put in can carry it"
                                                : "kinetic energy exceeds the work put in";
           char b[400];
           std::snprintf(b, sizeof b,

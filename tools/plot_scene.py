@@ -41,6 +41,15 @@ FIELDS = [
 ]
 
 
+def view_limits(values, margin=0.02):
+    """The span of the bulk of the grains (1st to 99th percentile, widened by a quarter each
+    way), so that the few grains a collapse throws far out do not shrink the picture."""
+    ranked = sorted(values)
+    lo, hi = ranked[int(0.01 * (len(ranked) - 1))], ranked[int(0.99 * (len(ranked) - 1))]
+    spread = hi - lo
+    return (max(ranked[0], lo - 0.25 * spread) - margin, min(ranked[-1], hi + 0.25 * spread) + margin)
+
+
 def field_maps(folder, title):
     for path in sorted(glob.glob(os.path.join(folder, "snapshot-*.csv"))):
         d = read_columns(path)
@@ -49,6 +58,9 @@ def field_maps(folder, title):
         label = re.sub(r"^snapshot-|\.csv$", "", os.path.basename(path))
         xy = list(zip(d["x"], d["y"]))
         size = [2 * r for r in d["r"]]
+        x_view, y_view = view_limits(d["x"]), view_limits(d["y"])
+        outside = sum(1 for x, y in xy if not (x_view[0] <= x <= x_view[1] and y_view[0] <= y <= y_view[1]))
+        note = f" ({outside} grains outside the view)" if outside else ""
         for key, name, cmap in FIELDS:
             values = d[key]
             fig, ax = plt.subplots(figsize=(8, 5.5), constrained_layout=True)
@@ -61,13 +73,13 @@ def field_maps(folder, title):
             disks.set_array(values)
             disks.set_clim(*limits)
             ax.add_collection(disks)
-            ax.set_xlim(min(d["x"]) - 0.02, max(d["x"]) + 0.02)
-            ax.set_ylim(min(d["y"]) - 0.02, max(d["y"]) + 0.02)
+            ax.set_xlim(*x_view)
+            ax.set_ylim(*y_view)
             ax.set_aspect("equal")
             ax.set_xlabel("x (m)")
             ax.set_ylabel("y (m)")
             fig.colorbar(disks, ax=ax, shrink=0.8, label=name)
-            ax.set_title(f"{title}: {name} at {label.replace('mm', ' mm')}")
+            ax.set_title(f"{title}: {name} at {label.replace('mm', ' mm')}{note}", fontsize=10)
             save_png(fig, os.path.join(folder, f"{key.replace('_', '-')}-{label}.png"))
 
 
