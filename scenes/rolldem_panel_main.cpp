@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include <omp.h>
+
 #include "contact_flags.h"
 #include "panel.h"
 #include "scene_run.h"
@@ -30,6 +32,11 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"none", "A", "B", "C"}))->capture_default_str();
   ContactParams parsed = def.contact;
   add_contact_flags(app, parsed);
+  double local_damping = 0.0;
+  app.add_option("--local-damping", local_damping,
+                 "Cundall's local damping alpha, -: each free DOF's load gains -alpha |F| sign(v) "
+                 "(quasi-static device, not in the paper; 0.7 is PFC's default)")
+      ->check(CLI::Range(0.0, 0.99))->capture_default_str();
   app.add_option("--plate-mu", def.plate_mu, "sliding coefficient of the boundary grains on the plates, -")
       ->check(finite_non_negative())->capture_default_str();
   app.add_option("--rate", def.rate, "speed of the top plate, m/s")->check(finite_positive())->capture_default_str();
@@ -51,9 +58,10 @@ int main(int argc, char** argv) {
       ->check(finite_positive())->delimiter(',');
   app.add_option("--load-interval", run.load_interval, "displacement between rows of load.csv, m")
       ->check(finite_positive())->capture_default_str();
-  int threads = 1;
-  app.add_option("--threads", threads, "threads of the force pass (results identical for any count)")
-      ->check(CLI::Range(1, 64))->capture_default_str();
+  int threads = 0;
+  app.add_option("--threads", threads,
+                 "OpenMP threads, 0 = one per core (results identical bit for bit for any count)")
+      ->check(CLI::Range(0, 64))->capture_default_str();
   std::string out;
   app.add_option("--out", out, "output folder (default: out/panel-<grains>-<rolling>)");
   bool no_pictures = false;
@@ -92,12 +100,13 @@ int main(int argc, char** argv) {
        << ", \"mu_r\": " << p.mu_r << ", \"k_theta\": " << p.k_theta << ", \"c_theta\": " << p.c_theta
        << ", \"rolling_eccentricity\": " << p.rolling_eccentricity << ", \"rolling_force\": \""
        << (p.rolling_force == RollingForceMode::paper ? "paper" : "torque") << "\", \"plate_mu\": "
-       << def.plate_mu << ", \"rate\": " << def.rate << ", \"until\": " << run.until << "}";
+       << def.plate_mu << ", \"local_damping\": " << local_damping << ", \"rate\": " << def.rate << ", \"until\": " << run.until << "}";
   run.parameters_json = json.str();
 
   Simulation sim(0.1 * (def.grains == PanelGrains::large ? 0.010 : 0.00435));
   const Panel panel = build_panel(sim, def);
-  sim.threads = threads;
+  sim.local_damping.alpha = local_damping;
+  sim.threads = threads > 0 ? threads : std::min(64, omp_get_num_procs());
   const SceneProbe probe{[&] { return def.rate * sim.time(); },
                          [&] { return panel_load(sim, panel); }};
   std::fprintf(stderr, "rolldem-panel: %zu grains, %.1f x %.1f cm, %zu + %zu on the plates\n",

@@ -164,3 +164,52 @@ TEST(Leapfrog, HeldDofsKeepTheirVelocity) {
   EXPECT_EQ(h.vx[0], 0.0);
   EXPECT_DOUBLE_EQ(h.y[0], 1.0 - 0.01 * dt);
 }
+
+// Local damping: a grain pushed along its motion accelerates at (1 - alpha) F / m, pushed
+// against it at (1 + alpha) F / m; held DOFs are untouched; and the damped energy is exactly
+// what the kinetic energy misses of the work put in.
+TEST(Leapfrog, LocalDampingScalesTheLoadByItsSignAgainstTheMotion) {
+  const double dt = 1e-4, alpha = 0.7, m_r = 0.005;
+  Grains g;
+  g.add({0.0, 0.0}, m_r, mass_properties(MassModel::sphere, 2000.0, m_r, 1.0));
+  const double m = g.m[0];
+  g.vx[0] = 0.1;   // pushed along its motion
+  g.vy[0] = -0.1;  // pushed against it
+  g.fx[0] = 2.0;
+  g.fy[0] = 2.0;
+  g.held[0] = hold_theta;
+  g.omega[0] = 3.0;
+  g.moment[0] = 1e-3;
+  const StepWork w = leapfrog_step(g, {0.0, 0.0}, dt, 1, LocalDamping{alpha});
+  EXPECT_DOUBLE_EQ(g.vx[0], 0.1 + dt * (1.0 - alpha) * 2.0 / m);
+  EXPECT_DOUBLE_EQ(g.vy[0], -0.1 + dt * (1.0 + alpha) * 2.0 / m);
+  EXPECT_EQ(g.omega[0], 3.0);
+  // Damping work over the centred displacement, both DOFs lose energy.
+  const double damped = alpha * 2.0 * 0.5 * (0.1 + g.vx[0]) * dt -
+                        alpha * 2.0 * 0.5 * (-0.1 + g.vy[0]) * dt;
+  EXPECT_NEAR(w.damped, damped, 1e-15);
+  EXPECT_GT(w.damped, 0.0);
+}
+
+TEST(Leapfrog, LocalDampingBooksWhatTheMotionLoses) {
+  // A grain on a linear spring to the origin (its load set by hand each step), damped: the
+  // kinetic energy plus the spring's energy plus the damped energy stays at its start.
+  const double dt = 1e-5, k = 1e3, alpha = 0.3, r = 0.005;
+  Grains g;
+  g.add({0.01, 0.0}, r, mass_properties(MassModel::sphere, 2000.0, r, 1.0));
+  const double m = g.m[0];
+  double damped = 0.0;
+  // Start the half-step velocity so that the centred kinetic energy is consistent.
+  g.vx[0] = 0.5 * dt * (-k * g.x[0]) / m;
+  double kinetic = 0.0;
+  for (int n = 0; n < 20000; ++n) {
+    g.fx[0] = -k * g.x[0];
+    const StepWork w = leapfrog_step(g, {0.0, 0.0}, dt, 1, LocalDamping{alpha});
+    damped += w.damped;
+    kinetic = w.kinetic_mean;
+  }
+  const double spring = 0.5 * k * g.x[0] * g.x[0];
+  const double start = 0.5 * k * 0.01 * 0.01;
+  EXPECT_LT(kinetic + spring, 0.2 * start);  // damped out
+  EXPECT_NEAR(kinetic + spring + damped, start, 0.02 * start);
+}
