@@ -27,7 +27,7 @@ struct PanelDef {
   bool rows_horizontal = false;  // MODEL.md section 7: close-packed lines vertical by default
   ContactParams contact = panel_contact(RollingCase::C);
   double plate_mu = 0.5;         // grain-plate sliding coefficient, -
-  double rate = 0.1;             // top plate speed, m/s
+  double rate = 0.3;             // top plate speed, m/s
   std::uint64_t seed = 1;        // R.G. packing (scenes/random_packing.h)
 };
 

@@ -32,11 +32,6 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"none", "A", "B", "C"}))->capture_default_str();
   ContactParams parsed = def.contact;
   add_contact_flags(app, parsed);
-  double local_damping = 0.0;
-  app.add_option("--local-damping", local_damping,
-                 "Cundall's local damping alpha, -: each free DOF's load gains -alpha |F| sign(v) "
-                 "(quasi-static device, not in the paper; 0.7 is PFC's default)")
-      ->check(CLI::Range(0.0, 0.99))->capture_default_str();
   app.add_option("--plate-mu", def.plate_mu, "sliding coefficient of the boundary grains on the plates, -")
       ->check(finite_non_negative())->capture_default_str();
   app.add_option("--rate", def.rate, "speed of the top plate, m/s")->check(finite_positive())->capture_default_str();
@@ -100,12 +95,11 @@ int main(int argc, char** argv) {
        << ", \"mu_r\": " << p.mu_r << ", \"k_theta\": " << p.k_theta << ", \"c_theta\": " << p.c_theta
        << ", \"rolling_eccentricity\": " << p.rolling_eccentricity << ", \"rolling_force\": \""
        << (p.rolling_force == RollingForceMode::paper ? "paper" : "torque") << "\", \"plate_mu\": "
-       << def.plate_mu << ", \"local_damping\": " << local_damping << ", \"rate\": " << def.rate << ", \"until\": " << run.until << "}";
+       << def.plate_mu << ", \"rate\": " << def.rate << ", \"until\": " << run.until << "}";
   run.parameters_json = json.str();
 
   Simulation sim(0.1 * (def.grains == PanelGrains::large ? 0.010 : 0.00435));
   const Panel panel = build_panel(sim, def);
-  sim.local_damping.alpha = local_damping;
   sim.threads = threads > 0 ? threads : std::min(64, omp_get_num_procs());
   const SceneProbe probe{[&] { return def.rate * sim.time(); },
                          [&] { return panel_load(sim, panel); }};

@@ -1,7 +1,6 @@
 #include "integrator.h"
 
 #include <algorithm>
-#include <cmath>
 
 namespace rolldem {
 
@@ -14,16 +13,8 @@ namespace {
 
 // One degree of freedom: returns the new velocity and books the work.
 inline double advance_dof(double v_old, double inertia, double contact_load, double applied_load,
-                          bool held, double alpha, double dt, StepWork& work) {
-  double v_new = v_old;
-  if (!held) {
-    const double load = contact_load + applied_load;
-    const double damping_load = v_old > 0.0 ? -alpha * std::abs(load)
-                                : v_old < 0.0 ? alpha * std::abs(load)
-                                              : 0.0;
-    v_new = v_old + dt * (load + damping_load) / inertia;
-    work.damped -= damping_load * 0.5 * (v_old + v_new) * dt;
-  }
+                          bool held, double dt, StepWork& work) {
+  const double v_new = held ? v_old : v_old + dt * (contact_load + applied_load) / inertia;
   const double mean_displacement = 0.5 * (v_old + v_new) * dt;
   work.external += applied_load * mean_displacement;
   if (held) {
@@ -37,9 +28,7 @@ inline double advance_dof(double v_old, double inertia, double contact_load, dou
 
 }  // namespace
 
-StepWork leapfrog_step(Grains& g, Vec2 body_acceleration, double dt, int threads,
-                       LocalDamping damping) {
-  const double alpha = damping.alpha;
+StepWork leapfrog_step(Grains& g, Vec2 body_acceleration, double dt, int threads) {
   const std::size_t n = g.size();
   StepWork chunk_work[kWorkChunks];
 #pragma omp parallel for schedule(static) num_threads(std::clamp(threads, 1, 64)) if (threads > 1)
@@ -50,11 +39,11 @@ StepWork leapfrog_step(Grains& g, Vec2 body_acceleration, double dt, int threads
       const std::uint8_t held = g.held[i];
       const double m = g.m[i];
       g.vx[i] = advance_dof(g.vx[i], m, g.fx[i], g.fx_ext[i] + m * body_acceleration.x,
-                            held & hold_x, alpha, dt, work);
+                            held & hold_x, dt, work);
       g.vy[i] = advance_dof(g.vy[i], m, g.fy[i], g.fy_ext[i] + m * body_acceleration.y,
-                            held & hold_y, alpha, dt, work);
+                            held & hold_y, dt, work);
       g.omega[i] = advance_dof(g.omega[i], g.I[i], g.moment[i], g.moment_ext[i],
-                               held & hold_theta, alpha, dt, work);
+                               held & hold_theta, dt, work);
       g.x[i] += dt * g.vx[i];
       g.y[i] += dt * g.vy[i];
       g.theta[i] += dt * g.omega[i];
@@ -66,7 +55,6 @@ StepWork leapfrog_step(Grains& g, Vec2 body_acceleration, double dt, int threads
     total.kinetic_mean += w.kinetic_mean;
     total.external += w.external;
     total.boundary += w.boundary;
-    total.damped += w.damped;
   }
   return total;
 }

@@ -23,15 +23,6 @@ struct StepWork {
   double kinetic_mean = 0.0;  // (KE^{n-1/2} + KE^{n+1/2}) / 2
   double external = 0.0;      // work of body forces and applied loads
   double boundary = 0.0;      // work of the supports of held degrees of freedom
-  double damped = 0.0;        // energy taken out by the local damping (>= 0)
-};
-
-// Cundall's local (non-viscous) damping, the usual device of quasi-static DEM (PFC's default is
-// 0.7): on every free degree of freedom the load F gains -alpha |F| sign(v), v the velocity of
-// the half step before. It damps the accelerating motion whatever its frequency and leaves
-// steady motion alone; it is not in the paper's model (alpha = 0 by default).
-struct LocalDamping {
-  double alpha = 0.0;  // 0 <= alpha < 1, -
 };
 
 // Advances every grain by one step using grains.fx/fy/moment (contact loads) plus the
@@ -39,8 +30,7 @@ struct LocalDamping {
 // into kWorkChunks ranges that depend on the grain count alone; each range sums its work grain
 // after grain and the ranges' sums are added in order, so every number is the same, bit for
 // bit, for any thread count.
-StepWork leapfrog_step(Grains& grains, Vec2 body_acceleration, double dt, int threads = 1,
-                       LocalDamping damping = {});
+StepWork leapfrog_step(Grains& grains, Vec2 body_acceleration, double dt, int threads = 1);
 inline constexpr int kWorkChunks = 64;
 
 }  // namespace rolldem

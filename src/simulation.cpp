@@ -27,11 +27,11 @@ void Simulation::step(std::vector<ContactLoads>* record) {
   PlateFrictionStats plate_stats;
   if (!plates.contacts.empty())
     plate_stats = apply_plate_friction(grains, plates, body_acceleration.y, dt);
-  const StepWork work = leapfrog_step(grains, body_acceleration, dt, threads, local_damping);
+  const StepWork work = leapfrog_step(grains, body_acceleration, dt, threads);
   for (Wall& w : walls) advance_wall(w, dt);
 
   ledger_.kinetic = work.kinetic_mean;
-  ledger_.dissipated += pass.dissipated + plate_stats.dissipated + work.damped;
+  ledger_.dissipated += pass.dissipated + plate_stats.dissipated;
   last_.plate_load_top = plate_stats.load_top;
   last_.plate_load_bottom = plate_stats.load_bottom;
   ledger_.rolling_force_work += pass.rolling_force_work;

@@ -36,7 +36,6 @@ class Simulation {
   ContactParams wall_contact;    // grain-wall law
   BodyForce body_force;          // gravity or a ramped body force
   PlateFriction plates;          // grains held vertically and sliding on loading plates
-  LocalDamping local_damping;    // Cundall's non-viscous damping (integrator.h); off by default
   double dt = 0.0;               // s (must be set > 0 before stepping)
   // OpenMP threads for the force pass, 1 (serial) to 64. Results are identical bit for bit
   // whatever the number (force_pass.h, integrator.h, broad_phase.h).
