@@ -42,13 +42,16 @@ add_library(rolldem_core
   src/nominal_strain.cpp
   src/vtk_writer.cpp
   src/progress.cpp
+  src/plot_script.cpp
 )
 target_include_directories(rolldem_core PUBLIC src)
+target_compile_definitions(rolldem_core PRIVATE ROLLDEM_TOOLS_DIR="${CMAKE_SOURCE_DIR}/tools")
 target_link_libraries(rolldem_core PUBLIC box2d::box2d Eigen3::Eigen OpenMP::OpenMP_CXX)
 
-# Command-line front ends share the parameter flags.
+# Command-line front ends share the parameter flags and the configuration files.
 add_library(rolldem_cli
   src/contact_flags.cpp
+  src/config_file.cpp
 )
 target_include_directories(rolldem_cli PUBLIC src)
 target_link_libraries(rolldem_cli PUBLIC rolldem_core CLI11::CLI11)
@@ -62,7 +65,6 @@ add_library(rolldem_scenes
   scenes/scene_run.cpp
 )
 target_include_directories(rolldem_scenes PUBLIC scenes)
-target_compile_definitions(rolldem_scenes PRIVATE ROLLDEM_TOOLS_DIR="${CMAKE_SOURCE_DIR}/tools")
 target_link_libraries(rolldem_scenes PUBLIC rolldem_cli)
 
 add_executable(rolldem-pair scenes/rolldem_pair_main.cpp)

@@ -65,7 +65,8 @@ int main(int argc, char** argv) {
   app.add_flag("--allow-unstable", allow_unstable,
                "accept a --dt above the estimated stability limit");
   bool report = false;
-  app.add_flag("--stability", report, "print the stability estimate to stderr and exit");
+  app.add_flag("--stability", report, "print the stability estimate to stderr and exit")->configurable(false);
+  ConfigFile config(app);
   if (const int code = parse_or_exit_code(app, argc, argv); code >= 0) return code;
   c.wall = body_b == "wall";
 
@@ -80,6 +81,8 @@ int main(int argc, char** argv) {
     c.dt = 0.75 * std::sqrt(std::min(a.m, c.wall ? a.m : b.m) / c.contact.k_n);
   }
   PairLab lab(c);
+  config.resolve("--dt", lab.dt());
+  if (const int code = config.print_exit_code(); code >= 0) return code;
   const StabilityEstimate& s = lab.stability();
   if (report) {
     std::fprintf(stderr,

@@ -58,6 +58,7 @@ int main(int argc, char** argv) {
   app.add_option("--out", out, "output folder (default: out/panel-<grains>-<rolling>)");
   bool no_pictures = false;
   app.add_flag("--no-pictures", no_pictures, "skip the PNG charts");
+  ConfigFile config(app);
   if (const int code = parse_or_exit_code(app, argc, argv); code >= 0) return code;
 
   def.grains = grains == "large"    ? PanelGrains::large
@@ -80,6 +81,11 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "rolldem-panel: error: --snapshots: %g m is beyond --until %g m (allowed: <= --until)\n", s, run.until);
       return 2;
     }
+  resolve_contact_flags(config, def.contact);
+  config.resolve("--until", run.until);
+  config.resolve("--snapshots", run.snapshots);
+  if (const int code = config.print_exit_code(); code >= 0) return code;
+  run.config_toml = config.effective();
   run.out = out.empty() ? "out/panel-" + grains + "-" + rolling : out;
   run.pictures = !no_pictures;
   const ContactParams& p = def.contact;

@@ -4,11 +4,11 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <sstream>
 
 #include "atomic_file.h"
 #include "nominal_strain.h"
+#include "plot_script.h"
 #include "progress.h"
 #include "vtk_writer.h"
 
@@ -127,9 +127,6 @@ void write_snapshot(const std::filesystem::path& dir, double displacement, const
                    name);
 }
 
-// tools/ of the source tree this was built from (set by CMake).
-std::filesystem::path tools_dir() { return ROLLDEM_TOOLS_DIR; }
-
 }  // namespace
 
 SceneRunResult run_scene(Simulation& sim, const SceneProbe& probe, const SceneRunOptions& o,
@@ -137,6 +134,15 @@ SceneRunResult run_scene(Simulation& sim, const SceneProbe& probe, const SceneRu
   SceneRunResult result;
   const auto wall_start = std::chrono::steady_clock::now();
   std::filesystem::create_directories(o.out);
+  if (!o.config_toml.empty()) {
+    try {
+      write_file_atomically(o.out / "config.toml", o.config_toml);
+    } catch (const std::exception& ex) {
+      result.exit_code = 4;
+      result.message = ex.what();
+      return result;
+    }
+  }
 
   sim.update_pairs();
   const Timestep timestep = choose_dt(sim, o);
@@ -284,14 +290,7 @@ SceneRunResult run_scene(Simulation& sim, const SceneProbe& probe, const SceneRu
     result.message = failure;
     return result;
   }
-  if (o.pictures) {
-    const std::filesystem::path script = tools_dir() / "plot_scene.py";
-    const std::string python = std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-    const std::string command = python + " '" + script.string() + "' '" + o.out.string() + "' --kind " + o.plot_kind;
-    if (std::system(command.c_str()) != 0)
-      std::fprintf(stderr, "%s: warning: pictures not drawn (%s failed)\n", scene_name.c_str(),
-                   command.c_str());
-  }
+  if (o.pictures) run_plot_script("plot_scene.py", {o.out.string(), "--kind", o.plot_kind}, scene_name);
   return result;
 }
 

@@ -1,5 +1,5 @@
 // What every scene executable shares: choosing dt, the run loop with its checks, load rows,
-// snapshots (CSV + VTK with nominal strains), run.json and the pictures.
+// snapshots (CSV + VTK with nominal strains), config.toml, run.json and the pictures.
 #pragma once
 
 #include <filesystem>
@@ -26,6 +26,7 @@ struct SceneRunOptions {
   bool pictures = true;          // run tools/plot_scene.py at the end
   bool progress = true;          // on stderr when it is a terminal
   std::string parameters_json;   // the scene's own parameters, a JSON object, for run.json
+  std::string config_toml;       // the effective configuration, written first as config.toml
   std::string plot_kind = "panel";
 };
 

@@ -63,17 +63,27 @@ constexpr NumberFlag kNumberFlags[] = {
      "e = r mu_theta, cap of the rolling moment |M_r| <= e F_N, m (eq. 25)"},
 };
 
+const std::vector<std::pair<std::string, NormalLaw>> kNormalLaws{{"linear", NormalLaw::linear},
+                                                                  {"exp", NormalLaw::exponential}};
+const std::vector<std::pair<std::string, RollingForceMode>> kRollingForceModes{
+    {"paper", RollingForceMode::paper}, {"torque", RollingForceMode::torque}};
+
+template <typename Enum>
+std::string choice_name(const std::vector<std::pair<std::string, Enum>>& choices, Enum value) {
+  for (const auto& [name, v] : choices)
+    if (v == value) return name;
+  return {};
+}
+
 }  // namespace
 
 void add_contact_flags(CLI::App& app, ContactParams& p) {
-  add_choice_option(app, "--normal-law", p.normal_law,
-                    {{"linear", NormalLaw::linear}, {"exp", NormalLaw::exponential}},
+  add_choice_option(app, "--normal-law", p.normal_law, kNormalLaws,
                     "normal stiffness law: linear (k_N = k_n) or exp (k_N = k_n exp(u/(r_A+r_B)), "
                     "eq. 35)");
   for (const NumberFlag& f : kNumberFlags)
     app.add_option(f.flag, p.*f.field, f.help)->check(finite_non_negative())->capture_default_str();
-  add_choice_option(app, "--rolling-force", p.rolling_force,
-                    {{"paper", RollingForceMode::paper}, {"torque", RollingForceMode::torque}},
+  add_choice_option(app, "--rolling-force", p.rolling_force, kRollingForceModes,
                     "how the rolling force acts: paper (eq. 36 per grain; breaks momentum "
                     "conservation) or torque (equal and opposite torques only)");
 }
@@ -85,6 +95,12 @@ ContactParams apply_given_contact_flags(const CLI::App& app, const ContactParams
   if (app.count("--normal-law") > 0) base.normal_law = parsed.normal_law;
   if (app.count("--rolling-force") > 0) base.rolling_force = parsed.rolling_force;
   return base;
+}
+
+void resolve_contact_flags(ConfigFile& config, const ContactParams& p) {
+  for (const NumberFlag& f : kNumberFlags) config.resolve(f.flag, p.*f.field);
+  config.resolve("--normal-law", choice_name(kNormalLaws, p.normal_law));
+  config.resolve("--rolling-force", choice_name(kRollingForceModes, p.rolling_force));
 }
 
 void add_mass_model_flag(CLI::App& app, MassModel& model) {

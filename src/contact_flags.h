@@ -8,6 +8,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "config_file.h"
 #include "contact_law.h"
 #include "grains.h"
 
@@ -21,6 +22,10 @@ void add_contact_flags(CLI::App& app, ContactParams& params);
 // (`parsed` is the struct add_contact_flags filled).
 ContactParams apply_given_contact_flags(const CLI::App& app, const ContactParams& parsed,
                                         ContactParams base);
+
+// Records the contact parameters a run uses as the effective values of the contact flags that
+// were not given (the configuration then repeats the run whatever the scene's defaults).
+void resolve_contact_flags(ConfigFile& config, const ContactParams& params);
 
 // Adds --mass-model sphere|disk.
 void add_mass_model_flag(CLI::App& app, MassModel& model);
