@@ -73,6 +73,21 @@ target_link_libraries(rolldem-pair PRIVATE rolldem_scenes)
 add_executable(rolldem-panel scenes/rolldem_panel_main.cpp)
 target_link_libraries(rolldem-panel PRIVATE rolldem_scenes)
 
+# Parameter sweeps: runs of a scene executable as separate processes.
+add_library(rolldem_sweep
+  tools/sweep/sweep_axes.cpp
+  tools/sweep/run_folder.cpp
+  tools/sweep/run_status.cpp
+  tools/sweep/process_pool.cpp
+  tools/sweep/sweep_runner.cpp
+  tools/sweep/sweep_summary.cpp
+)
+target_include_directories(rolldem_sweep PUBLIC tools/sweep)
+target_link_libraries(rolldem_sweep PUBLIC rolldem_cli)
+
+add_executable(rolldem-sweep tools/sweep/sweep_main.cpp)
+target_link_libraries(rolldem-sweep PRIVATE rolldem_sweep)
+
 add_executable(rolldem-bench tools/bench_main.cpp)
 target_link_libraries(rolldem-bench PRIVATE rolldem_scenes)
 

@@ -2,10 +2,8 @@
 """Overlay the load-displacement curves of several scene output folders on one chart.
 Usage: compare_loads.py --out chart.png LABEL=FOLDER [LABEL=FOLDER ...] [--title T]"""
 import argparse
-import csv
-import os
 
-from plot_common import save_png
+from plot_common import load_curve, save_png
 import matplotlib.pyplot as plt  # noqa: E402
 
 
@@ -18,10 +16,7 @@ def main():
     fig, ax = plt.subplots(figsize=(7.5, 4.8), constrained_layout=True)
     for run in args.runs:
         label, folder = run.split("=", 1)
-        with open(os.path.join(folder, "load.csv"), newline="") as f:
-            rows = list(csv.DictReader(f))
-        ax.plot([float(r["displacement"]) * 1e3 for r in rows],
-                [float(r["load"]) / 1e3 for r in rows], label=label)
+        ax.plot(*load_curve(folder), label=label)
     ax.set_xlabel("displacement of the top plate (mm)")
     ax.set_ylabel("load on the top plate (kN)")
     ax.set_title(args.title)

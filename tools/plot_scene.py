@@ -3,22 +3,12 @@
 snapshot-*.csv, maps of effective strain, volumetric strain and rotation with grains drawn as
 disks coloured by the value (the paper's figures 4-11 for the panel)."""
 import argparse
-import csv
 import glob
 import os
 import re
 
-from plot_common import save_png
+from plot_common import draw_grains, percentile_bound, read_columns, save_png
 import matplotlib.pyplot as plt  # noqa: E402
-from matplotlib.collections import EllipseCollection  # noqa: E402
-
-
-def read_columns(path):
-    with open(path, newline="") as f:
-        rows = list(csv.DictReader(f))
-    if not rows:
-        return {}
-    return {k: [float(r[k]) for r in rows] for k in rows[0]}
 
 
 def load_chart(folder, title):
@@ -47,23 +37,12 @@ def field_maps(folder, title):
         if not d:
             continue
         label = re.sub(r"^snapshot-|\.csv$", "", os.path.basename(path))
-        xy = list(zip(d["x"], d["y"]))
-        size = [2 * r for r in d["r"]]
         for key, name, cmap in FIELDS:
             values = d[key]
             fig, ax = plt.subplots(figsize=(8, 5.5), constrained_layout=True)
-            # Colour limits at the 99th percentile, so a few wild edge grains do not wash it out.
-            ranked = sorted(abs(v) for v in values)
-            bound = ranked[int(0.99 * (len(ranked) - 1))] or 1e-12
+            bound = percentile_bound(values)
             limits = (-bound, bound) if cmap == "coolwarm" else (0.0, bound)
-            disks = EllipseCollection(size, size, [0] * len(size), units="x", offsets=xy,
-                                      offset_transform=ax.transData, cmap=cmap)
-            disks.set_array(values)
-            disks.set_clim(*limits)
-            ax.add_collection(disks)
-            ax.set_xlim(min(d["x"]) - 0.02, max(d["x"]) + 0.02)
-            ax.set_ylim(min(d["y"]) - 0.02, max(d["y"]) + 0.02)
-            ax.set_aspect("equal")
+            disks = draw_grains(ax, d, values, cmap, limits)
             ax.set_xlabel("x (m)")
             ax.set_ylabel("y (m)")
             fig.colorbar(disks, ax=ax, shrink=0.8, label=name)
