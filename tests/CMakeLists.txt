@@ -8,4 +8,7 @@ gtest_discover_tests(rolldem_tests DISCOVERY_TIMEOUT 60)
 
 # The executables' command-line contracts.
 add_test(NAME pair_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/pair_cli_test.sh $<TARGET_FILE:rolldem-pair>)
+add_test(NAME config_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/config_cli_test.sh $<TARGET_FILE:rolldem-panel> $<TARGET_FILE:rolldem-pair>)
+add_test(NAME sweep_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep_cli_test.sh $<TARGET_FILE:rolldem-sweep>)
+add_test(NAME plot_sweep COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plot_sweep_test.sh $<TARGET_FILE:rolldem-sweep>)
 target_compile_definitions(rolldem_tests PRIVATE ROLLDEM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
