@@ -6,6 +6,8 @@
 #include <cstdlib>
 #include <stdexcept>
 
+#include "config_file.h"
+
 namespace rolldem {
 
 namespace {
@@ -34,8 +36,8 @@ std::vector<std::string> split(const std::string& text, char separator) {
   return parts;
 }
 
-// start:stop:count, evenly spaced, both ends included; written to 12 significant digits so
-// that 0.3:0.7:5 gives 0.4, not 0.40000000000000002.
+// start:stop:count, evenly spaced, both ends included; rounded to 12 significant digits and
+// written shortest, so that 0.3:0.7:5 gives 0.4 (not 0.40000000000000002) and 1e6:3e6:3 2e+06.
 std::vector<std::string> range_values(const std::string& text, const std::string& where) {
   const std::vector<std::string> parts = split(text, ':');
   if (parts.size() != 3) throw std::invalid_argument(where + ": '" + text + "' is not a range (allowed: start:stop:count)");
@@ -49,7 +51,7 @@ std::vector<std::string> range_values(const std::string& text, const std::string
     const double v = start + (stop - start) * static_cast<double>(i) / static_cast<double>(count - 1);
     char b[32];
     std::snprintf(b, sizeof b, "%.12g", v);
-    values.push_back(b);
+    values.push_back(exact_number(std::strtod(b, nullptr)));
   }
   return values;
 }
