@@ -4,16 +4,9 @@
 # CSV; flags win over the file; a bad key is a one-line error with exit code 2.
 # Usage: config_cli_test.sh PATH/TO/rolldem-panel PATH/TO/rolldem-pair
 set -u
+source "$(dirname "$0")/cli_check.sh"
 panel="$1"
 pair="$2"
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-failures=0
-passes=0
-check() {  # description command...
-  local what="$1"; shift
-  if "$@"; then passes=$((passes + 1)); else echo "FAIL: $what"; failures=$((failures + 1)); fi
-}
 
 short=(--grains large --rolling B --k-s 1e6 --steps 40 --load-interval 1e-6 --snapshots 1e-5 --no-pictures)
 "$panel" "${short[@]}" --out "$work/a" 2>/dev/null
@@ -37,5 +30,4 @@ check "pair prints its configuration" grep -q '^dt = ' "$work/pair.toml"
 check "same pair CSV from the printed configuration" \
   cmp -s <("$pair" "${impact[@]}") <("$pair" --config "$work/pair.toml")
 
-echo "$passes passed, $failures failed"
-[ "$failures" -eq 0 ]
+finish

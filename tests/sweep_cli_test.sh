@@ -3,17 +3,10 @@
 # (no simulation): exit codes, one-line errors, resume, --emit-jobs run by a shell as GNU parallel
 # would, and collect (the charts: plot_sweep_test.sh). Usage: sweep_cli_test.sh PATH/TO/rolldem-sweep
 set -u
+source "$(dirname "$0")/cli_check.sh"
 sweep="$1"
 fake="$(cd "$(dirname "$0")" && pwd)/data/fake_scene.sh"
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
 export FAKE_SCENE_LOG="$work/runs.log"
-failures=0
-passes=0
-check() {  # description command...
-  local what="$1"; shift
-  if "$@"; then passes=$((passes + 1)); else echo "FAIL: $what"; failures=$((failures + 1)); fi
-}
 expect_error() {  # description args...: exit 2 and one line on stderr
   local what="$1"; shift
   local err; err=$("$sweep" "$@" 2>&1 >/dev/null); local got=$?
@@ -54,5 +47,4 @@ check "nothing left to emit" test ! -s "$work/left.txt"
 check "collect exit 0" test $? -eq 0
 check "collect: three ok rows" test "$(grep -c ',ok,0,' "$work/e/summary.csv")" -eq 3
 
-echo "$passes passed, $failures failed"
-[ "$failures" -eq 0 ]
+finish
