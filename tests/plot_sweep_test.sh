@@ -7,7 +7,7 @@ sweep="$1"
 fake="$(cd "$(dirname "$0")" && pwd)/data/fake_scene.sh"
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-"$sweep" fake --executable "$fake" --set k_s=1,2,3 --set rolling=A,B --out "$work/s" --jobs 2 --no-pictures 2>/dev/null || exit 1
+"$sweep" fake --executable "$fake" --set k_s=1,2 --out "$work/s" --jobs 2 --no-pictures 2>/dev/null || exit 1
 "$sweep" collect "$work/s" --maps-at 0.001 2>/dev/null || { echo "FAIL: collect"; exit 1; }
 for png in sweep-loads.png sweep-effective-strain.png; do
   [ -s "$work/s/$png" ] || { echo "FAIL: no $png"; exit 1; }

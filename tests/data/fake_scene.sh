@@ -3,6 +3,13 @@
 # --fail N (the run's exit code, default 0), --bad (refused like a bad flag: exit 2) and any
 # other --flag VALUE; --print-config prints the flags as a configuration. A run appends its
 # folder to $FAKE_SCENE_LOG and writes what a scene writes: config.toml, load.csv, a snapshot.
+key_of() {  # --k-s -> $key = k_s, without starting a process
+  rest=${1#--}; key=""
+  while [ -n "$rest" ]; do
+    c=${rest%"${rest#?}"}; rest=${rest#?}
+    if [ "$c" = - ]; then key="${key}_"; else key="$key$c"; fi
+  done
+}
 out=""; code=0; print=0; config=""
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -11,7 +18,7 @@ while [ $# -gt 0 ]; do
     --no-pictures) shift ;;
     --bad) echo "fake-scene: error: --bad: refused (allowed: nothing)" >&2; exit 2 ;;
     --fail) code="$2"; config="${config}fail = $2\n"; shift 2 ;;
-    --*) key=$(echo "${1#--}" | tr - _); config="${config}${key} = \"$2\"\n"; shift 2 ;;
+    --*) key_of "$1"; config="${config}${key} = \"$2\"\n"; shift 2 ;;
     *) echo "fake-scene: error: unexpected $1" >&2; exit 2 ;;
   esac
 done
