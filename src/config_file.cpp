@@ -5,6 +5,7 @@
 #include <iostream>
 #include <memory>
 #include <set>
+#include <sstream>
 
 namespace rolldem {
 
@@ -65,8 +66,11 @@ class KeyedToml : public CLI::ConfigTOML {
   explicit KeyedToml(CLI::App& app) : app_(app) {}
 
   std::vector<CLI::ConfigItem> from_config(std::istream& input) const override {
-    std::vector<CLI::ConfigItem> items = CLI::ConfigTOML::from_config(input);
-    std::set<std::string> seen;
+    std::ostringstream text;
+    text << input.rdbuf();
+    refuse_repeated_keys(text.str());
+    std::istringstream again(text.str());
+    std::vector<CLI::ConfigItem> items = CLI::ConfigTOML::from_config(again);
     for (CLI::ConfigItem& item : items) {
       if (!item.parents.empty())
         fail("section [" + item.parents.front() + "]: a configuration has no sections (allowed: key = value lines)");
@@ -79,7 +83,6 @@ class KeyedToml : public CLI::ConfigTOML {
       }
       if (!op->get_configurable())
         fail("key " + key + " is not part of a configuration (allowed: give " + flag_for_key(key) + " on the command line)");
-      if (!seen.insert(key).second) fail("key " + key + " is given twice (allowed: once)");
       item.name = flag_for_key(key).substr(2);
       check_value(*op, key, item.inputs);
     }
@@ -88,6 +91,28 @@ class KeyedToml : public CLI::ConfigTOML {
 
  private:
   [[noreturn]] static void fail(const std::string& message) { throw CLI::ConfigError("--config: " + message); }
+
+  // CLI11 joins a key's consecutive lines into one list; TOML forbids a key twice, and so do we.
+  static void refuse_repeated_keys(const std::string& text) {
+    std::set<std::string> seen;
+    std::istringstream lines(text);
+    bool in_array = false;  // inside a list that spans lines
+    for (std::string line; std::getline(lines, line);) {
+      line = CLI::detail::trim_copy(line);
+      if (in_array) {
+        in_array = line.empty() || line.back() != ']';
+        continue;
+      }
+      if (line.empty() || line.front() == '#' || line.front() == ';' || line.front() == '[') continue;
+      const std::size_t equals = line.find('=');
+      const std::string key = CLI::detail::trim_copy(line.substr(0, equals));
+      if (!seen.insert(key).second) fail("key " + key + " is given twice (allowed: once)");
+      if (equals != std::string::npos) {
+        const std::string value = CLI::detail::trim_copy(line.substr(equals + 1));
+        in_array = !value.empty() && value.front() == '[' && value.back() != ']';
+      }
+    }
+  }
 
   // Runs the option's own conversion and checks on the item, then forgets the result; CLI11
   // applies it afterwards unless the command line gave the flag (which wins).

@@ -104,6 +104,9 @@ TEST(ConfigFile, UnknownKeysWrongTypesAndRangesAreErrorsNamingTheKey) {
   EXPECT_EQ(error_of("out = \"x\"\n"),
             "--config: key out is not part of a configuration (allowed: give --out on the command line)");
   EXPECT_EQ(error_of("k_s = 1\nthreads = 2\nk_s = 2\n"), "--config: key k_s is given twice (allowed: once)");
+  EXPECT_EQ(error_of("snapshots = [0.001]\nsnapshots = [0.002]\n"),
+            "--config: key snapshots is given twice (allowed: once)");
+  EXPECT_EQ(error_of("snapshots = [0.001,\n  0.002]\nk_s = 1\n"), "");
   EXPECT_EQ(error_of("[panel]\nk_s = 1\n"),
             "--config: section [panel]: a configuration has no sections (allowed: key = value lines)");
 }
