@@ -108,7 +108,7 @@ int sweep_main(int argc, char** argv) {
   app.add_option("--set", sets,
                  "KEY=V1,V2,... or KEY=start:stop:count (both ends); KEY is a configuration key, the "
                  "flag without dashes with '_' for '-' (k_s for --k-s)")
-      ->required()->take_all();
+      ->required()->allow_extra_args(false);
   int jobs = 1;
   app.add_option("--jobs", jobs, "runs at once")->check(CLI::Range(1, 1024))->capture_default_str();
   std::string out_text;
