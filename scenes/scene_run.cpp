@@ -134,15 +134,18 @@ SceneRunResult run_scene(Simulation& sim, const SceneProbe& probe, const SceneRu
   SceneRunResult result;
   const auto wall_start = std::chrono::steady_clock::now();
   std::filesystem::create_directories(o.out);
-  if (!o.config_toml.empty()) {
+  // A file that cannot be written ends the run with exit code 4.
+  auto write_output = [&](const char* name, const std::string& text) {
     try {
-      write_file_atomically(o.out / "config.toml", o.config_toml);
+      write_file_atomically(o.out / name, text);
+      return true;
     } catch (const std::exception& ex) {
       result.exit_code = 4;
       result.message = ex.what();
-      return result;
+      return false;
     }
-  }
+  };
+  if (!o.config_toml.empty() && !write_output("config.toml", o.config_toml)) return result;
 
   sim.update_pairs();
   const Timestep timestep = choose_dt(sim, o);
@@ -278,13 +281,7 @@ SceneRunResult run_scene(Simulation& sim, const SceneProbe& probe, const SceneRu
        << ",\n  \"peak_load\": " << result.peak_load << ",\n  \"peak_displacement\": "
        << result.peak_displacement << ",\n  \"status\": \"" << (failure.empty() ? "ok" : failure)
        << "\"\n}\n";
-  try {
-    write_file_atomically(o.out / "run.json", json.str());
-  } catch (const std::exception& ex) {
-    result.exit_code = 4;
-    result.message = ex.what();
-    return result;
-  }
+  if (!write_output("run.json", json.str())) return result;
   if (!failure.empty()) {
     result.exit_code = 3;
     result.message = failure;
