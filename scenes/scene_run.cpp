@@ -4,11 +4,11 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <sstream>
 
 #include "atomic_file.h"
 #include "nominal_strain.h"
+#include "plot_script.h"
 #include "progress.h"
 #include "vtk_writer.h"
 
@@ -129,9 +129,6 @@ void write_snapshot(const std::filesystem::path& dir, double displacement, const
                    name);
 }
 
-// tools/ of the source tree this was built from (set by CMake).
-std::filesystem::path tools_dir() { return ROLLDEM_TOOLS_DIR; }
-
 }  // namespace
 
 SceneRunResult run_scene(Simulation& sim, const SceneProbe& probe, const SceneRunOptions& o,
@@ -139,6 +136,18 @@ SceneRunResult run_scene(Simulation& sim, const SceneProbe& probe, const SceneRu
   SceneRunResult result;
   const auto wall_start = std::chrono::steady_clock::now();
   std::filesystem::create_directories(o.out);
+  // A file that cannot be written ends the run with exit code 4.
+  auto write_output = [&](const char* name, const std::string& text) {
+    try {
+      write_file_atomically(o.out / name, text);
+      return true;
+    } catch (const std::exception& ex) {
+      result.exit_code = 4;
+      result.message = ex.what();
+      return false;
+    }
+  };
+  if (!o.config_toml.empty() && !write_output("config.toml", o.config_toml)) return result;
 
   sim.update_pairs();
   const Timestep timestep = choose_dt(sim, o);
@@ -284,26 +293,13 @@ SceneRunResult run_scene(Simulation& sim, const SceneProbe& probe, const SceneRu
        << ",\n  \"peak_load\": " << result.peak_load << ",\n  \"peak_displacement\": "
        << result.peak_displacement << ",\n  \"status\": \"" << (failure.empty() ? "ok" : failure)
        << "\"\n}\n";
-  try {
-    write_file_atomically(o.out / "run.json", json.str());
-  } catch (const std::exception& ex) {
-    result.exit_code = 4;
-    result.message = ex.what();
-    return result;
-  }
+  if (!write_output("run.json", json.str())) return result;
   if (!failure.empty()) {
     result.exit_code = 3;
     result.message = failure;
     return result;
   }
-  if (o.pictures) {
-    const std::filesystem::path script = tools_dir() / "plot_scene.py";
-    const std::string python = std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-    const std::string command = python + " '" + script.string() + "' '" + o.out.string() + "' --kind " + o.plot_kind;
-    if (std::system(command.c_str()) != 0)
-      std::fprintf(stderr, "%s: warning: pictures not drawn (%s failed)\n", scene_name.c_str(),
-                   command.c_str());
-  }
+  if (o.pictures) run_plot_script("plot_scene.py", {o.out.string(), "--kind", o.plot_kind}, scene_name);
   return result;
 }
 

@@ -3,9 +3,12 @@ include(GoogleTest)
 # Tests mirror src/ (one *_test.cpp per concept) plus the two-body closed forms.
 file(GLOB ROLLDEM_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 add_executable(rolldem_tests ${ROLLDEM_TEST_SOURCES})
-target_link_libraries(rolldem_tests PRIVATE rolldem_scenes GTest::gtest_main)
+target_link_libraries(rolldem_tests PRIVATE rolldem_scenes rolldem_sweep GTest::gtest_main)
 gtest_discover_tests(rolldem_tests DISCOVERY_TIMEOUT 60)
 
 # The executables' command-line contracts.
 add_test(NAME pair_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/pair_cli_test.sh $<TARGET_FILE:rolldem-pair>)
+add_test(NAME config_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/config_cli_test.sh $<TARGET_FILE:rolldem-panel> $<TARGET_FILE:rolldem-pair>)
+add_test(NAME sweep_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep_cli_test.sh $<TARGET_FILE:rolldem-sweep>)
+add_test(NAME plot_sweep COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plot_sweep_test.sh $<TARGET_FILE:rolldem-sweep>)
 target_compile_definitions(rolldem_tests PRIVATE ROLLDEM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")

@@ -1,4 +1,5 @@
 """What rolldem's plotting scripts share."""
+import csv
 import os
 import tempfile
 
@@ -17,3 +18,65 @@ def save_png(fig, path, dpi=110):
     plt.close(fig)
     os.chmod(tmp, 0o644)
     os.replace(tmp, path)
+
+
+def read_columns(path):
+    """A CSV file with a header row as {column: [float, ...]} ({} when it has no rows)."""
+    with open(path, newline="") as f:
+        rows = list(csv.DictReader(f))
+    if not rows:
+        return {}
+    return {k: [float(r[k]) for r in rows] for k in rows[0]}
+
+
+def view_limits(values, margin=0.02):
+    """The span of the bulk of the grains (1st to 99th percentile, widened by a quarter each
+    way, plus `margin` m), so that the few grains a collapse throws far out do not shrink the
+    picture."""
+    ranked = sorted(values)
+    lo, hi = ranked[int(0.01 * (len(ranked) - 1))], ranked[int(0.99 * (len(ranked) - 1))]
+    spread = hi - lo
+    return (max(ranked[0], lo - 0.25 * spread) - margin, min(ranked[-1], hi + 0.25 * spread) + margin)
+
+
+def grains_outside_view(snapshot):
+    """How many grains draw_grains leaves out of the picture."""
+    (x0, x1), (y0, y1) = view_limits(snapshot["x"]), view_limits(snapshot["y"])
+    return sum(1 for x, y in zip(snapshot["x"], snapshot["y"]) if not (x0 <= x <= x1 and y0 <= y <= y1))
+
+
+def draw_grains(ax, snapshot, values, cmap, limits):
+    """The grains of a snapshot (read_columns of snapshot-*.csv) as disks coloured by `values`,
+    on equal axes framing the bulk of the grains (view_limits); returns the collection (for a
+    colour bar)."""
+    from matplotlib.collections import EllipseCollection
+
+    xy = list(zip(snapshot["x"], snapshot["y"]))
+    size = [2 * r for r in snapshot["r"]]
+    disks = EllipseCollection(size, size, [0] * len(size), units="x", offsets=xy,
+                              offset_transform=ax.transData, cmap=cmap)
+    disks.set_array(values)
+    disks.set_clim(*limits)
+    ax.add_collection(disks)
+    ax.set_xlim(*view_limits(snapshot["x"]))
+    ax.set_ylim(*view_limits(snapshot["y"]))
+    ax.set_aspect("equal")
+    return disks
+
+
+def percentile_bound(values, fraction=0.99):
+    """The `fraction` quantile of |values|: colour limits that a few wild edge grains do not
+    wash out."""
+    ranked = sorted(abs(v) for v in values)
+    return ranked[int(fraction * (len(ranked) - 1))] or 1e-12
+
+
+def load_curve(folder):
+    """A run's load.csv as (displacement in mm, load in kN); empty lists when it has none."""
+    path = os.path.join(folder, "load.csv")
+    if not os.path.exists(path):
+        return [], []
+    d = read_columns(path)
+    if not d:
+        return [], []
+    return [u * 1e3 for u in d["displacement"]], [f / 1e3 for f in d["load"]]

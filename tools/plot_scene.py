@@ -3,22 +3,12 @@
 snapshot-*.csv, maps of effective strain, volumetric strain and rotation with grains drawn as
 disks coloured by the value (the paper's figures 4-11 for the panel)."""
 import argparse
-import csv
 import glob
 import os
 import re
 
-from plot_common import save_png
+from plot_common import draw_grains, grains_outside_view, percentile_bound, read_columns, save_png
 import matplotlib.pyplot as plt  # noqa: E402
-from matplotlib.collections import EllipseCollection  # noqa: E402
-
-
-def read_columns(path):
-    with open(path, newline="") as f:
-        rows = list(csv.DictReader(f))
-    if not rows:
-        return {}
-    return {k: [float(r[k]) for r in rows] for k in rows[0]}
 
 
 def load_chart(folder, title):
@@ -41,41 +31,20 @@ FIELDS = [
 ]
 
 
-def view_limits(values, margin=0.02):
-    """The span of the bulk of the grains (1st to 99th percentile, widened by a quarter each
-    way), so that the few grains a collapse throws far out do not shrink the picture."""
-    ranked = sorted(values)
-    lo, hi = ranked[int(0.01 * (len(ranked) - 1))], ranked[int(0.99 * (len(ranked) - 1))]
-    spread = hi - lo
-    return (max(ranked[0], lo - 0.25 * spread) - margin, min(ranked[-1], hi + 0.25 * spread) + margin)
-
-
 def field_maps(folder, title):
     for path in sorted(glob.glob(os.path.join(folder, "snapshot-*.csv"))):
         d = read_columns(path)
         if not d:
             continue
         label = re.sub(r"^snapshot-|\.csv$", "", os.path.basename(path))
-        xy = list(zip(d["x"], d["y"]))
-        size = [2 * r for r in d["r"]]
-        x_view, y_view = view_limits(d["x"]), view_limits(d["y"])
-        outside = sum(1 for x, y in xy if not (x_view[0] <= x <= x_view[1] and y_view[0] <= y <= y_view[1]))
+        outside = grains_outside_view(d)
         note = f" ({outside} grains outside the view)" if outside else ""
         for key, name, cmap in FIELDS:
             values = d[key]
             fig, ax = plt.subplots(figsize=(8, 5.5), constrained_layout=True)
-            # Colour limits at the 99th percentile, so a few wild edge grains do not wash it out.
-            ranked = sorted(abs(v) for v in values)
-            bound = ranked[int(0.99 * (len(ranked) - 1))] or 1e-12
+            bound = percentile_bound(values)
             limits = (-bound, bound) if cmap == "coolwarm" else (0.0, bound)
-            disks = EllipseCollection(size, size, [0] * len(size), units="x", offsets=xy,
-                                      offset_transform=ax.transData, cmap=cmap)
-            disks.set_array(values)
-            disks.set_clim(*limits)
-            ax.add_collection(disks)
-            ax.set_xlim(*x_view)
-            ax.set_ylim(*y_view)
-            ax.set_aspect("equal")
+            disks = draw_grains(ax, d, values, cmap, limits)
             ax.set_xlabel("x (m)")
             ax.set_ylabel("y (m)")
             fig.colorbar(disks, ax=ax, shrink=0.8, label=name)
