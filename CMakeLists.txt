@@ -79,3 +79,6 @@ add_subdirectory(tests)
 
 add_executable(rolldem-box2d-probe tools/box2d_probe.cpp)
 target_link_libraries(rolldem-box2d-probe PRIVATE rolldem_scenes)
+
+# One core's memory bandwidth, for the limit per contact in docs/benchmarks.md.
+add_executable(rolldem-stream tools/stream_probe.cpp)

@@ -1,12 +1,17 @@
 // rolldem-bench: force pass + broad phase + integration on the panel's dense hexagonal
 // packing (4950 grains, pre-compressed, perimeter held so every contact stays closed).
 // Prints the median over repeats of ns per particle-step and per contact-step. --threads N runs
-// the force pass on N OpenMP threads (the results do not depend on N).
+// the force pass on N OpenMP threads (the results do not depend on N). It also prints the peak
+// resident memory (VmHWM) per grain. --write-lammps-data FILE writes the same packing as a
+// LAMMPS data file (atom_style sphere, perimeter grains type 2) and exits: tools/lammps_compare.sh.
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <fstream>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -35,13 +40,56 @@ std::uint64_t state_digest(const Simulation& sim) {
   return hash;
 }
 
+// A field of /proc/self/status in bytes (VmRSS, VmHWM: the peak), 0 where unavailable.
+std::size_t proc_status_bytes(const char* field) {
+  std::ifstream status("/proc/self/status");
+  std::string line;
+  const std::size_t len = std::strlen(field);
+  while (std::getline(status, line))
+    if (line.compare(0, len, field) == 0 && line.size() > len && line[len] == ':')
+      return std::stoull(line.substr(len + 1)) * 1024;  // the kernel writes kB
+  return 0;
+}
+
+// The packing as a LAMMPS data file (units si, atom_style sphere, 2d): grains held by the
+// benchmark (the perimeter) are type 2, the others type 1; the density gives rolldem's mass for a
+// sphere (LAMMPS's 4/3 pi r^3 rho; the input sets the mass again explicitly). The title line
+// carries what the input needs: dt, the mass and the skin.
+bool write_lammps_data(const std::string& path, const Grains& g, const std::vector<double>& x0,
+                       const std::vector<double>& y0, double dt, double skin) {
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  if (!f) return false;
+  double x_lo = x0[0], x_hi = x0[0], y_lo = y0[0], y_hi = y0[0], r_max = 0.0;
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    x_lo = std::min(x_lo, x0[i]);
+    x_hi = std::max(x_hi, x0[i]);
+    y_lo = std::min(y_lo, y0[i]);
+    y_hi = std::max(y_hi, y0[i]);
+    r_max = std::max(r_max, g.r[i]);
+  }
+  const double margin = 4.0 * r_max;
+  std::fprintf(f, "rolldem-bench packing: dt=%.17g mass=%.17g radius=%.17g skin=%.17g grains=%zu\n\n",
+               dt, g.m[0], g.r[0], skin, g.size());
+  std::fprintf(f, "%zu atoms\n2 atom types\n\n", g.size());
+  std::fprintf(f, "%.17g %.17g xlo xhi\n%.17g %.17g ylo yhi\n%.17g %.17g zlo zhi\n\n",
+               x_lo - margin, x_hi + margin, y_lo - margin, y_hi + margin, -margin, margin);
+  std::fprintf(f, "Atoms # sphere\n\n");
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    const double density = g.m[i] / (4.0 / 3.0 * std::numbers::pi * g.r[i] * g.r[i] * g.r[i]);
+    std::fprintf(f, "%zu %d %.17g %.17g %.17g %.17g 0\n", i + 1, g.held[i] ? 2 : 1, 2.0 * g.r[i],
+                 density, x0[i], y0[i]);
+  }
+  return std::fclose(f) == 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"rolldem-bench: speed of one step on the dense S.G. panel packing", "rolldem-bench"};
   int steps = 2000, repeats = 7, columns = 100, rows = 50, threads = 1;
   std::string rolling = "C";
-  double compression = 1e-4;
+  double compression = 1e-4, dt_given = 0.0;
+  std::string lammps_data;
   app.add_option("--steps", steps, "steps per repeat")->check(CLI::Range(1, 1 << 30))->capture_default_str();
   app.add_option("--repeats", repeats, "timed repeats (median reported)")->check(CLI::Range(1, 1000))->capture_default_str();
   app.add_option("--columns", columns, "lattice columns")->check(CLI::Range(2, 1 << 20))->capture_default_str();
@@ -49,6 +97,8 @@ int main(int argc, char** argv) {
   app.add_option("--rolling", rolling, "the paper's rolling case")->check(CLI::IsMember({"none", "A", "B", "C"}))->capture_default_str();
   app.add_option("--compression", compression, "spacing shrink that closes the contacts, -")->check(finite_positive())->capture_default_str();
   app.add_option("--threads", threads, "OpenMP threads of the force pass")->check(CLI::Range(1, 1024))->capture_default_str();
+  app.add_option("--dt", dt_given, "time step, s (default: half the estimated spring limit)")->check(finite_positive());
+  app.add_option("--write-lammps-data", lammps_data, "write the packing as a LAMMPS data file and exit");
   if (const int code = parse_or_exit_code(app, argc, argv); code >= 0) return code;
 
   Simulation sim(5e-4);
@@ -63,11 +113,26 @@ int main(int argc, char** argv) {
   def.rows = rows;
   def.compression = compression;
   def.hold_perimeter = true;
+  sim.grains.reserve(std::size_t(columns) * std::size_t(rows));
   const std::size_t n = add_hex_lattice(sim, def);
+  const std::vector<double> x0 = sim.grains.x, y0 = sim.grains.y;
   sim.dt = 1e-7;
   sim.step();
-  const StabilityEstimate s = sim.stability();
-  sim.dt = 0.5 * s.dt_springs_only;
+  const std::size_t rss_built = proc_status_bytes("VmRSS");
+  if (dt_given > 0.0) {
+    sim.dt = dt_given;
+  } else {
+    const StabilityEstimate s = sim.stability();
+    sim.dt = 0.5 * s.dt_springs_only;
+  }
+  if (!lammps_data.empty()) {
+    if (!write_lammps_data(lammps_data, sim.grains, x0, y0, sim.dt, sim.broad_phase().skin())) {
+      std::fprintf(stderr, "rolldem-bench: cannot write %s\n", lammps_data.c_str());
+      return 1;
+    }
+    std::printf("wrote %s: %zu grains, dt %.17g s\n", lammps_data.c_str(), n, sim.dt);
+    return 0;
+  }
   sim.run(100);  // warm-up
   std::vector<double> ns_particle, ns_contact;
   for (int r = 0; r < repeats; ++r) {
@@ -89,5 +154,11 @@ int main(int argc, char** argv) {
               static_cast<unsigned long long>(state_digest(sim)));
   std::printf("median of %d x %d steps: %.2f ns/particle-step, %.2f ns/contact-step, %.3g particle-steps/s\n",
               repeats, steps, np, nc, 1e9 / np);
+  // Peak resident memory of the whole process (the stability estimate's temporaries included,
+  // unless --dt skipped it) and the resident memory once the first step had built everything.
+  const std::size_t hwm = proc_status_bytes("VmHWM"), rss = proc_status_bytes("VmRSS");
+  std::printf("memory: peak RSS (VmHWM) %.1f MiB = %.0f B/grain; RSS after the first step %.0f B/grain, now %.0f B/grain\n",
+              hwm / 1048576.0, double(hwm) / double(n), double(rss_built) / double(n),
+              double(rss) / double(n));
   return 0;
 }
