@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include <fstream>
 #include <numbers>
 #include <string>
@@ -38,6 +39,14 @@ std::uint64_t state_digest(const Simulation& sim) {
   for (const ContactHistory& h : sim.contacts().history)
     for (double v : {h.f_s, h.f_r, h.m_s, h.u_n_prev}) add(v);
   return hash;
+}
+
+// CPU time of the whole process (all its threads), ns: on a machine shared with other work it
+// counts only the time this process ran, where the wall clock also counts the time it waited.
+double process_cpu_ns() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return 1e9 * double(t.tv_sec) + double(t.tv_nsec);
 }
 
 // A field of /proc/self/status in bytes (VmRSS, VmHWM: the peak), 0 where unavailable.
@@ -115,7 +124,8 @@ int main(int argc, char** argv) {
   def.hold_perimeter = true;
   sim.grains.reserve(std::size_t(columns) * std::size_t(rows));
   const std::size_t n = add_hex_lattice(sim, def);
-  const std::vector<double> x0 = sim.grains.x, y0 = sim.grains.y;
+  std::vector<double> x0, y0;  // the packing as built, for --write-lammps-data only
+  if (!lammps_data.empty()) x0 = sim.grains.x, y0 = sim.grains.y;
   sim.dt = 1e-7;
   sim.step();
   const std::size_t rss_built = proc_status_bytes("VmRSS");
@@ -134,11 +144,13 @@ int main(int argc, char** argv) {
     return 0;
   }
   sim.run(100);  // warm-up
-  std::vector<double> ns_particle, ns_contact;
+  std::vector<double> ns_particle, ns_contact, cpu_particle;
   for (int r = 0; r < repeats; ++r) {
+    const double cpu0 = process_cpu_ns();
     const auto t0 = std::chrono::steady_clock::now();
     sim.run(steps);
     const double ns = std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count();
+    cpu_particle.push_back((process_cpu_ns() - cpu0) / (double(steps) * double(n)));
     ns_particle.push_back(ns / (double(steps) * double(n)));
     ns_contact.push_back(ns / (double(steps) * double(sim.last_step().active_contacts)));
   }
@@ -154,6 +166,9 @@ int main(int argc, char** argv) {
               static_cast<unsigned long long>(state_digest(sim)));
   std::printf("median of %d x %d steps: %.2f ns/particle-step, %.2f ns/contact-step, %.3g particle-steps/s\n",
               repeats, steps, np, nc, 1e9 / np);
+  const double cpu = median(cpu_particle);
+  std::printf("process CPU time: median %.2f ns/particle-step (all threads), %.3g particle-steps per CPU-second; CPU/wall %.0f%%\n",
+              cpu, 1e9 / cpu, 100.0 * cpu / np);
   // Peak resident memory of the whole process (the stability estimate's temporaries included,
   // unless --dt skipped it) and the resident memory once the first step had built everything.
   const std::size_t hwm = proc_status_bytes("VmHWM"), rss = proc_status_bytes("VmRSS");

@@ -101,16 +101,18 @@ run             $steps
 EOF
 
 rate() { python3 -c "print('%.4g' % ($1))"; }
-rolldem_rates=() lammps_rates=()
+rolldem_rates=() lammps_rates=() rolldem_cpu_rates=() lammps_cpu_rates=()
 run_rolldem() {
   local out
   out=$(OMP_NUM_THREADS=1 "$bench" --rolling C --threads 1 --columns "$columns" --rows "$rows" \
           --steps "$steps" --repeats 1)
   grep -q "grains $grains," <<<"$out" || { echo "rolldem-bench: unexpected output: $out" >&2; exit 1; }
-  local r
+  local r c
   r=$(sed -nE 's/.* ([0-9.e+]+) particle-steps\/s.*/\1/p' <<<"$out")
+  c=$(sed -nE 's/.* ([0-9.e+]+) particle-steps per CPU-second.*/\1/p' <<<"$out")
   rolldem_rates+=("$r")
-  echo "  rolldem: $(sed -n 1p <<<"$out" | cut -d, -f2) -> $(rate "$r") particle-steps/s"
+  rolldem_cpu_rates+=("$c")
+  echo "  rolldem: $(sed -n 1p <<<"$out" | cut -d, -f2) -> $(rate "$r") particle-steps/s, $(rate "$c") per CPU-second"
 }
 run_lammps() {
   local log="$work/lammps.log"
@@ -120,12 +122,17 @@ run_lammps() {
   loop=$(grep -E "^Loop time of .* for $steps steps with $grains atoms" "$log" | tail -n 1 |
            awk '{print $4}')
   [[ -n "$loop" ]] || { echo "no loop time for $steps steps in $log" >&2; tail -n 30 "$log" >&2; exit 1; }
-  local r
+  # LAMMPS's "NN% CPU use" of the timed run: the process's CPU time over the loop's wall time.
+  local cpu_share
+  cpu_share=$(sed -nE 's/^([0-9.]+)% CPU use with.*/\1/p' "$log" | tail -n 1)
+  local r c
   r=$(python3 -c "print(repr($grains * $steps / $loop))")
+  c=$(python3 -c "print(repr($grains * $steps / ($loop * $cpu_share / 100.0)))")
   lammps_rates+=("$r")
+  lammps_cpu_rates+=("$c")
   local contacts
   contacts=$(awk '/Step +Atoms/ {getline; c=$4} END {print c}' "$log")
-  echo "  lammps:  $contacts contacts at the end, loop $loop s -> $(rate "$r") particle-steps/s"
+  echo "  lammps:  $contacts contacts at the end, loop $loop s ($cpu_share% CPU) -> $(rate "$r") particle-steps/s, $(rate "$c") per CPU-second"
 }
 
 echo "rolldem vs LAMMPS (LAMMPS $(lmp -h | sed -n 's/^Large-scale[^-]*- //p' | head -n 1)), $grains grains, dt $dt s, $steps steps x $repeats, 1 thread each"
@@ -135,12 +142,16 @@ for ((k = 0; k < repeats; ++k)); do
   if ((k % 2 == 0)); then run_rolldem; run_lammps; else run_lammps; run_rolldem; fi
 done
 echo "load after: $(uptime)"
-python3 - "${rolldem_rates[*]}" "${lammps_rates[*]}" <<'EOF'
+# Wall clock: what a user waits for. Per CPU-second: the same work counted only while each
+# process ran, which the other processes of a shared machine distort far less.
+python3 - "${rolldem_rates[*]}" "${lammps_rates[*]}" "${rolldem_cpu_rates[*]}" "${lammps_cpu_rates[*]}" <<'EOF'
 import statistics, sys
-rolldem = [float(v) for v in sys.argv[1].split()]
-lammps = [float(v) for v in sys.argv[2].split()]
-mr, ml = statistics.median(rolldem), statistics.median(lammps)
-print(f"median particle-steps/s: rolldem {mr:.4g}, LAMMPS {ml:.4g}; ratio rolldem/LAMMPS {mr / ml:.2f}")
+for label, a, b in (("particle-steps per wall second", sys.argv[1], sys.argv[2]),
+                    ("particle-steps per CPU-second", sys.argv[3], sys.argv[4])):
+    rolldem = [float(v) for v in a.split()]
+    lammps = [float(v) for v in b.split()]
+    mr, ml = statistics.median(rolldem), statistics.median(lammps)
+    print(f"median {label}: rolldem {mr:.4g}, LAMMPS {ml:.4g}; ratio rolldem/LAMMPS {mr / ml:.2f}")
 EOF
 # LAMMPS's own split of its last timed run (Pair: the force loop; Neigh: list rebuilds; Modify:
 # the fixes, i.e. the integration).

@@ -2,7 +2,8 @@
 // ns per contact-step beside what the machine can move (docs/benchmarks.md). For each working set
 // (from cache-sized to far beyond the caches) it times a read-only sum, a copy and a triad
 // a = b + s c over double arrays, best of several passes, and prints GB/s (bytes the loop reads
-// plus writes; a write is counted once, as STREAM does).
+// plus writes; a write is counted once, as STREAM does). It first estimates the core's clock from
+// a chain of dependent integer adds (one a cycle; the VM has no cycle counter), best of 5.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -17,8 +18,29 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 
 }  // namespace
 
+// Cycles a second: 8 dependent one-cycle adds an iteration (x86-64; 0 elsewhere).
+double clock_hz() {
+#if defined(__x86_64__)
+  const long iterations = 50'000'000;
+  double best = 1e300;
+  for (int p = 0; p < 5; ++p) {
+    long x = 0;
+    const auto t0 = std::chrono::steady_clock::now();
+    for (long i = 0; i < iterations; ++i)
+      asm volatile("add $1, %0\n\tadd $1, %0\n\tadd $1, %0\n\tadd $1, %0\n\t"
+                   "add $1, %0\n\tadd $1, %0\n\tadd $1, %0\n\tadd $1, %0"
+                   : "+r"(x));
+    best = std::min(best, seconds_since(t0));
+  }
+  return 8.0 * double(iterations) / best;
+#else
+  return 0.0;
+#endif
+}
+
 int main(int argc, char** argv) {
   const int passes = argc > 1 ? std::atoi(argv[1]) : 20;
+  std::printf("clock (dependent adds): %.2f GHz\n", clock_hz() * 1e-9);
   std::printf("working set | sum GB/s | copy GB/s | triad GB/s   (one thread, best of %d)\n", passes);
   for (std::size_t kib : {64u, 256u, 1024u, 4096u, 16384u, 65536u, 262144u}) {
     const std::size_t n = kib * 1024 / sizeof(double) / 3;  // three arrays share the working set
