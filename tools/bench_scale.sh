@@ -14,16 +14,9 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 rounds=2 threads=1
-while [[ $# -gt 0 ]]; do
-  case "$1" in
-    --rounds) rounds="$2"; shift 2 ;;
-    --threads) threads="$2"; shift 2 ;;
-    -h|--help) sed -n '2,13p' "$0"; exit 0 ;;
-    *) echo "bench_scale.sh: unknown argument $1" >&2; exit 2 ;;
-  esac
-done
-bench=build/bin/rolldem-bench
-[[ -x "$bench" ]] || { cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null && cmake --build build -j "$(nproc)" --target rolldem-bench; }
+source tools/bench_lib.sh
+parse_options "rounds threads" "$@"
+ensure_bench
 dt=5.8774956710469827e-07  # 0.5 x the spring limit of the 4950-grain panel (rolldem-bench's default)
 sizes=("44 23" "141 71" "447 224" "1414 708")  # columns rows: 990, 9941, 99905, 1000405 grains
 results=$(mktemp)

@@ -8,17 +8,9 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 rounds=6 steps=2000 repeats=3
-while [[ $# -gt 0 ]]; do
-  case "$1" in
-    --rounds) rounds="$2"; shift 2 ;;
-    --steps) steps="$2"; shift 2 ;;
-    --repeats) repeats="$2"; shift 2 ;;
-    -h|--help) sed -n '2,7p' "$0"; exit 0 ;;
-    *) echo "bench_threads.sh: unknown argument $1" >&2; exit 2 ;;
-  esac
-done
-bench=build/bin/rolldem-bench
-[[ -x "$bench" ]] || { cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null && cmake --build build -j "$(nproc)" --target rolldem-bench; }
+source tools/bench_lib.sh
+parse_options "rounds steps repeats" "$@"
+ensure_bench
 declare -A rates digests
 one() {
   local t=$1 out

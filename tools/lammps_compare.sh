@@ -17,27 +17,13 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 steps=2000 repeats=3 warmup=100 columns=100 rows=50 keep=""
-while [[ $# -gt 0 ]]; do
-  case "$1" in
-    --steps) steps="$2"; shift 2 ;;
-    --repeats) repeats="$2"; shift 2 ;;
-    --warmup) warmup="$2"; shift 2 ;;
-    --columns) columns="$2"; shift 2 ;;
-    --rows) rows="$2"; shift 2 ;;
-    --keep) keep="$2"; shift 2 ;;
-    -h|--help) sed -n '2,16p' "$0"; exit 0 ;;
-    *) echo "lammps_compare.sh: unknown argument $1" >&2; exit 2 ;;
-  esac
-done
+source tools/bench_lib.sh
+parse_options "steps repeats warmup columns rows keep" "$@"
 if [[ "$warmup" != 100 ]]; then
   echo "lammps_compare.sh: rolldem-bench's warm-up is fixed at 100 steps; --warmup only changes LAMMPS's" >&2
 fi
 
-bench=build/bin/rolldem-bench
-if [[ ! -x "$bench" ]]; then
-  cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
-  cmake --build build -j "$(nproc)" --target rolldem-bench
-fi
+ensure_bench
 if ! command -v lmp >/dev/null; then
   echo "lammps_compare.sh: installing the Debian package lammps" >&2
   if [[ $(id -u) -ne 0 ]]; then

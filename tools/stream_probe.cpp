@@ -3,7 +3,8 @@
 // (from cache-sized to far beyond the caches) it times a read-only sum, a copy and a triad
 // a = b + s c over double arrays, best of several passes, and prints GB/s (bytes the loop reads
 // plus writes; a write is counted once, as STREAM does). It first estimates the core's clock from
-// a chain of dependent integer adds (one a cycle; the VM has no cycle counter), best of 5.
+// a chain of dependent integer adds (one a cycle; the VM has no cycle counter), best of 400
+// short runs (a shared machine preempts long ones).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -21,9 +22,9 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 // Cycles a second: 8 dependent one-cycle adds an iteration (x86-64; 0 elsewhere).
 double clock_hz() {
 #if defined(__x86_64__)
-  const long iterations = 50'000'000;
+  const long iterations = 500'000;  // 4 million cycles: a few ms, mostly between preemptions
   double best = 1e300;
-  for (int p = 0; p < 5; ++p) {
+  for (int p = 0; p < 400; ++p) {
     long x = 0;
     const auto t0 = std::chrono::steady_clock::now();
     for (long i = 0; i < iterations; ++i)

@@ -1,0 +1,30 @@
+# Shared by the benchmark scripts in tools/ (sourced, not run).
+
+# parse_options "name1 name2 ..." "$@": sets the shell variable `name` from each `--name value`;
+# -h/--help prints the calling script's header comment (its lines 2 to the first blank one).
+parse_options() {
+  local allowed=" $1 "
+  shift
+  while [[ $# -gt 0 ]]; do
+    if [[ "$1" == -h || "$1" == --help ]]; then
+      sed -n '2,/^$/p' "$0" | sed -n '/^#/p'
+      exit 0
+    fi
+    local name=${1#--}
+    if [[ "$1" != --* || "$allowed" != *" $name "* || $# -lt 2 ]]; then
+      echo "$(basename "$0"): unknown argument or missing value: $1" >&2
+      exit 2
+    fi
+    printf -v "$name" '%s' "$2"
+    shift 2
+  done
+}
+
+# Builds build/bin/rolldem-bench (Release) if it is missing; sets $bench to it.
+ensure_bench() {
+  bench=build/bin/rolldem-bench
+  if [[ ! -x "$bench" ]]; then
+    cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
+    cmake --build build -j "$(nproc)" --target rolldem-bench
+  fi
+}
