@@ -126,10 +126,11 @@ bool BroadPhase::update(const Grains& grains, const Walls& walls, int threads) {
     }
   }
   pairs_.swap(merged_);
-  // A large rebuild (the first one queries every body and finds each pair twice) leaves found_
-  // with room for up to twice the pairs: give it back rather than keep 16 bytes a pair for
-  // nothing. Small rebuilds, the usual ones, keep their buffer and allocate nothing.
-  if (found_.capacity() > pairs_.size() / 4 + 1024) std::vector<PairKey>().swap(found_);
+  // A full rebuild (the first one, or one where every body moved) queries every body and finds
+  // each pair twice: found_ then has room for twice the pairs, 16 bytes a pair kept for nothing.
+  // Give it back; other rebuilds, the usual ones, keep their buffer and allocate nothing.
+  if (found_.capacity() > pairs_.size() + pairs_.size() / 2 + 1024)
+    std::vector<PairKey>().swap(found_);
   return true;
 }
 
