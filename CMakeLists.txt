@@ -38,6 +38,7 @@ add_library(rolldem_core
   src/stability.cpp
   src/energy.cpp
   src/simulation.cpp
+  src/thread_count.cpp
   src/atomic_file.cpp
   src/nominal_strain.cpp
   src/vtk_writer.cpp

@@ -6,11 +6,10 @@
 #include <string>
 #include <vector>
 
-#include <omp.h>
-
 #include "contact_flags.h"
 #include "panel.h"
 #include "scene_run.h"
+#include "thread_count.h"
 
 using namespace rolldem;
 
@@ -55,7 +54,8 @@ int main(int argc, char** argv) {
       ->check(finite_positive())->capture_default_str();
   int threads = 0;
   app.add_option("--threads", threads,
-                 "OpenMP threads, 0 = one per core (results identical bit for bit for any count)")
+                 "OpenMP threads, 0 = one per idle core (cores less the load average); results are "
+                 "identical bit for bit for any count")
       ->check(CLI::Range(0, 64))->capture_default_str();
   std::string out;
   app.add_option("--out", out, "output folder (default: out/panel-<grains>-<rolling>)");
@@ -106,12 +106,12 @@ int main(int argc, char** argv) {
 
   Simulation sim(0.1 * (def.grains == PanelGrains::large ? 0.010 : 0.00435));
   const Panel panel = build_panel(sim, def);
-  sim.threads = threads > 0 ? threads : std::min(64, omp_get_num_procs());
+  sim.threads = threads > 0 ? threads : idle_core_threads();
   const SceneProbe probe{[&] { return def.rate * sim.time(); },
                          [&] { return panel_load(sim, panel); }};
-  std::fprintf(stderr, "rolldem-panel: %zu grains, %.1f x %.1f cm, %zu + %zu on the plates\n",
+  std::fprintf(stderr, "rolldem-panel: %zu grains, %.1f x %.1f cm, %zu + %zu on the plates, %d thread%s\n",
                sim.grains.size(), 100 * panel.width, 100 * panel.height, panel.top.size(),
-               panel.bottom.size());
+               panel.bottom.size(), sim.threads, sim.threads == 1 ? "" : "s");
   const SceneRunResult r = run_scene(sim, probe, run, "rolldem-panel");
   if (r.exit_code != 0) {
     std::fprintf(stderr, "rolldem-panel: %s: %s\n", r.exit_code == 3 ? "unstable" : "error", r.message.c_str());

@@ -279,6 +279,7 @@ SceneRunResult run_scene(Simulation& sim, const SceneProbe& probe, const SceneRu
   json << "{\n  \"scene\": \"" << scene_name << "\",\n  \"rolldem_version\": \"0.1.0\",\n"
        << "  \"parameters\": " << o.parameters_json << ",\n"
        << "  \"dt\": " << sim.dt << ",\n  \"dt_rule\": \"" << timestep.rule << "\",\n"
+       << "  \"threads\": " << sim.threads << ",\n"
        << "  \"stability\": {\"dt_critical\": " << st.dt_critical << ", \"limited_by\": \""
        << st.limited_by << "\", \"dt_springs_only\": " << st.dt_springs_only
        << ", \"dt_uncapped\": " << st.dt_uncapped << ", \"dt_dashpots_only\": "
