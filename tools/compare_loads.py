@@ -12,6 +12,8 @@ def main():
     ap.add_argument("runs", nargs="+", help="LABEL=FOLDER")
     ap.add_argument("--out", required=True)
     ap.add_argument("--title", default="")
+    ap.add_argument("--log", action="store_true", help="logarithmic load axis")
+    ap.add_argument("--until", type=float, help="last displacement shown, mm")
     args = ap.parse_args()
     fig, ax = plt.subplots(figsize=(7.5, 4.8), constrained_layout=True)
     for run in args.runs:
@@ -20,6 +22,11 @@ def main():
     ax.set_xlabel("displacement of the top plate (mm)")
     ax.set_ylabel("load on the top plate (kN)")
     ax.set_title(args.title)
+    if args.log:
+        ax.set_yscale("log")
+        ax.set_ylim(bottom=1.0)  # kN; the collapsed panels carry nothing
+    if args.until:
+        ax.set_xlim(0.0, args.until)
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
     save_png(fig, args.out, dpi=100)
