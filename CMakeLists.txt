@@ -30,6 +30,7 @@ add_library(rolldem_core
   src/contact_law.cpp
   src/grains.cpp
   src/walls.cpp
+  src/footing.cpp
   src/plate_friction.cpp
   src/broad_phase.cpp
   src/contact_store.cpp
@@ -58,6 +59,8 @@ add_library(rolldem_scenes
   scenes/pair_lab.cpp
   scenes/hex_lattice.cpp
   scenes/panel.cpp
+  scenes/slope.cpp
+  scenes/settle.cpp
   scenes/random_packing.cpp
   scenes/scene_run.cpp
 )
@@ -70,6 +73,9 @@ target_link_libraries(rolldem-pair PRIVATE rolldem_scenes)
 
 add_executable(rolldem-panel scenes/rolldem_panel_main.cpp)
 target_link_libraries(rolldem-panel PRIVATE rolldem_scenes)
+
+add_executable(rolldem-slope scenes/rolldem_slope_main.cpp)
+target_link_libraries(rolldem-slope PRIVATE rolldem_scenes)
 
 add_executable(rolldem-bench tools/bench_main.cpp)
 target_link_libraries(rolldem-bench PRIVATE rolldem_scenes)

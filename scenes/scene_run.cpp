@@ -142,13 +142,20 @@ SceneRunResult run_scene(Simulation& sim, const SceneProbe& probe, const SceneRu
   const Timestep timestep = choose_dt(sim, o);
   sim.dt = result.dt = timestep.dt;
   if (!timestep.warning.empty()) std::fprintf(stderr, "%s: note: %s\n", scene_name.c_str(), timestep.warning.c_str());
-  const StrainReference strain_ref =
-      strain_reference(sim.grains, touching_pairs(sim, kNearContact), kNearContact);
   if (!std::isfinite(sim.dt)) {
     result.exit_code = 2;
     result.message = "no contact in the initial configuration to estimate a time step from (give --dt)";
     return result;
   }
+  if (o.before_loading) {
+    result.message = o.before_loading(sim);
+    if (!result.message.empty()) {
+      result.exit_code = 3;
+      return result;
+    }
+  }
+  const StrainReference strain_ref =
+      strain_reference(sim.grains, touching_pairs(sim, kNearContact), kNearContact);
   const Grains reference = sim.grains;
 
   std::vector<double> snapshots = o.snapshots;
@@ -156,7 +163,9 @@ SceneRunResult run_scene(Simulation& sim, const SceneProbe& probe, const SceneRu
   std::size_t next_snapshot = 0;
   std::ostringstream load_csv;
   load_csv << "displacement,load,load_bottom,kinetic,stored,dissipated,boundary_work,"
-              "rolling_force_work,contacts,sliding_fraction,mean_abs_rotation\n";
+              "rolling_force_work,contacts,sliding_fraction,mean_abs_rotation";
+  for (const auto& column : probe.columns) load_csv << ',' << column.first;
+  load_csv << '\n';
   std::size_t rows = 0;
   auto flush_load = [&] { write_file_atomically(o.out / "load.csv", load_csv.str()); };
 
@@ -202,12 +211,17 @@ SceneRunResult run_scene(Simulation& sim, const SceneProbe& probe, const SceneRu
         abs_rotation /= static_cast<double>(sim.grains.size());
         const StepStats& s = sim.last_step();
         char line[512];
-        std::snprintf(line, sizeof line, "%.8g,%.8g,%.8g,%.6g,%.6g,%.6g,%.6g,%.6g,%zu,%.5f,%.6g\n",
+        std::snprintf(line, sizeof line, "%.8g,%.8g,%.8g,%.6g,%.6g,%.6g,%.6g,%.6g,%zu,%.5f,%.6g",
                       u, load, s.plate_load_bottom, e.kinetic, e.stored, e.dissipated,
                       e.boundary_work, e.rolling_force_work, s.active_contacts,
                       s.active_contacts ? double(s.sliding_contacts) / s.active_contacts : 0.0,
                       abs_rotation);
         load_csv << line;
+        for (const auto& column : probe.columns) {
+          std::snprintf(line, sizeof line, ",%.8g", column.second());
+          load_csv << line;
+        }
+        load_csv << '\n';
         if (load > result.peak_load) {
           result.peak_load = load;
           result.peak_displacement = u;

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "simulation.h"
@@ -27,12 +28,18 @@ struct SceneRunOptions {
   bool progress = true;          // on stderr when it is a terminal
   std::string parameters_json;   // the scene's own parameters, a JSON object, for run.json
   std::string plot_kind = "panel";
+  // Runs once dt is set and before loading starts (the reference state of the strains and
+  // displacements is taken after it): e.g. settling under gravity. Returns an empty string, or
+  // why the run cannot go on (exit code 3).
+  std::function<std::string(Simulation&)> before_loading;
 };
 
 // The scene supplies: how far it has loaded, and its load.
 struct SceneProbe {
   std::function<double()> displacement;  // m
   std::function<double()> load;          // N, averaged over the load interval
+  // More columns of load.csv, sampled at each row: name and value.
+  std::vector<std::pair<std::string, std::function<double()>>> columns;
 };
 
 struct SceneRunResult {

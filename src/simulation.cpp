@@ -28,6 +28,7 @@ void Simulation::step(std::vector<ContactLoads>* record) {
   if (!plates.contacts.empty())
     plate_stats = apply_plate_friction(grains, plates, body_acceleration.y, dt);
   const StepWork work = leapfrog_step(grains, body_acceleration, dt);
+  for (const Footing& f : footings) advance_footing_rotation(f, walls[f.wall], dt);
   for (Wall& w : walls) advance_wall(w, dt);
 
   ledger_.kinetic = work.kinetic_mean;
@@ -61,6 +62,8 @@ EnergyLedger Simulation::energy() const {
              plate_stored_energy(plates);
   return e;
 }
+
+void Simulation::restart_ledger() { ledger_ = EnergyLedger{ledger_.kinetic}; }
 
 StabilityEstimate Simulation::stability(const std::vector<PairKey>& extra) const {
   std::vector<PairKey> pairs;

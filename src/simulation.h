@@ -9,6 +9,7 @@
 #include "contact_law.h"
 #include "contact_store.h"
 #include "energy.h"
+#include "footing.h"
 #include "force_pass.h"
 #include "grains.h"
 #include "integrator.h"
@@ -36,6 +37,7 @@ class Simulation {
   ContactParams wall_contact;    // grain-wall law
   BodyForce body_force;          // gravity or a ramped body force
   PlateFriction plates;          // grains held vertically and sliding on loading plates
+  std::vector<Footing> footings; // walls turning freely about their pivot (src/footing.h)
   double dt = 0.0;               // s (must be set > 0 before stepping)
   // OpenMP threads for the force pass, 1 (serial) to 64. Results are identical bit for bit
   // whatever the number (force_pass.h); the broad phase and the leapfrog stay serial.
@@ -55,6 +57,9 @@ class Simulation {
   const BroadPhase& broad_phase() const { return broad_phase_; }
   // Energy ledger at the current step (stored energy computed on demand).
   EnergyLedger energy() const;
+  // Starts the cumulative terms of the ledger (dissipated, works) from zero again, e.g. when
+  // loading starts after a settling phase whose artificial damping the ledger does not book.
+  void restart_ledger();
 
   // Stability of the present network: the closed contacts, plus `extra` pairs taken as closed.
   StabilityEstimate stability(const std::vector<PairKey>& extra = {}) const;

@@ -1,0 +1,165 @@
+// rolldem-slope: the slope loaded by a rotating rigid footing (section 6.2 of the paper).
+#include <algorithm>
+#include <cstdio>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "contact_flags.h"
+#include "scene_run.h"
+#include "settle.h"
+#include "slope.h"
+
+using namespace rolldem;
+
+int main(int argc, char** argv) {
+  CLI::App app{"rolldem-slope: a granular slope loaded by a rigid footing on its crest, free to "
+               "turn about its point A (Li, Chu & Feng 2005, section 6.2). SI units.",
+               "rolldem-slope"};
+  std::string mode_name = "landslide";
+  app.add_option("--mode", mode_name,
+                 "landslide (Table II, gravity, 0.69 m/s), avalanche (no dashpots, body force "
+                 "ramped at 226.4 m/s^3 to 10 m/s^2) or cracking (Table III, b 60.5 H 35.5 L 30 "
+                 "a 20 cm, 6.9 m/s)")
+      ->check(CLI::IsMember({"landslide", "avalanche", "cracking"}))->capture_default_str();
+  // Parsed into a scratch definition; only the flags given replace the mode's defaults.
+  SlopeDef given;
+  app.add_option("--b", given.b, "horizontal run of the slope face, m")->check(finite_positive());
+  app.add_option("--H", given.H, "height of the slope, m")->check(finite_positive());
+  app.add_option("--L", given.L, "crest width behind the face, m")->check(finite_positive());
+  app.add_option("--a", given.a, "footing width, m (<= L)")->check(finite_positive());
+  app.add_option("--rate", given.rate, "downward speed of the footing's point A, m/s")->check(finite_positive());
+  app.add_option("--body-force", given.body_force, "body-force acceleration, downwards, m/s^2")
+      ->check(finite_non_negative());
+  app.add_option("--body-force-ramp", given.body_force_ramp,
+                 "growth rate of the body force from the start of loading, m/s^3 (0: constant)")
+      ->check(finite_non_negative());
+  app.add_option("--footing-inertia", given.footing_inertia,
+                 "moment of inertia of the footing about A, kg m^2 (default: a bar of the mass of "
+                 "the grain row under it)")->check(finite_positive());
+  ContactParams parsed;
+  add_contact_flags(app, parsed);
+  SettleOptions settling;
+  app.add_option("--settle-ratio", settling.kinetic_ratio,
+                 "settled when the kinetic energy falls below this fraction of its peak, - (0: no "
+                 "settling; only under a constant body force)")
+      ->check(CLI::Range(0.0, 1.0))->capture_default_str();
+  app.add_option("--settle-damping", settling.damping_rate,
+                 "background damping rate while settling, 1/s (default 0.05/dt)")->check(finite_positive());
+  SceneRunOptions run;
+  app.add_option("--dt", run.dt, "time step, s (default: from --dt-rule)")->check(finite_positive());
+  app.add_option("--dt-rule", run.dt_rule,
+                 "auto: --dt-safety x rolldem's estimate of the stable limit; paper: eq. 38")
+      ->check(CLI::IsMember({"auto", "paper"}))->capture_default_str();
+  app.add_option("--dt-safety", run.dt_safety, "fraction of the estimated limit used by --dt-rule auto")
+      ->check(CLI::Range(1e-6, 1.0))->capture_default_str();
+  app.add_option("--moment-dashpot", run.moment_dashpot,
+                 "clamp: c_theta lowered to what the explicit scheme carries at dt; paper: keep it")
+      ->check(CLI::IsMember({"clamp", "paper"}))->capture_default_str();
+  app.add_option("--until", run.until, "displacement of A to stop at, m (default: the last snapshot)")
+      ->check(finite_positive());
+  app.add_option("--steps", run.steps, "stop after exactly N loading steps")->check(CLI::Range(1LL, 1LL << 50));
+  app.add_option("--snapshots", run.snapshots, "displacements of A with a snapshot, m (default: the paper's)")
+      ->check(finite_positive())->delimiter(',');
+  app.add_option("--load-interval", run.load_interval, "displacement of A between rows of load.csv, m")
+      ->check(finite_positive())->capture_default_str();
+  int threads = 1;
+  app.add_option("--threads", threads, "threads of the force pass (results identical for any count)")
+      ->check(CLI::Range(1, 64))->capture_default_str();
+  std::string out;
+  app.add_option("--out", out, "output folder (default: out/slope-<mode>)");
+  bool no_pictures = false;
+  app.add_flag("--no-pictures", no_pictures, "skip the PNG charts");
+  if (const int code = parse_or_exit_code(app, argc, argv); code >= 0) return code;
+
+  const SlopeMode mode = mode_name == "avalanche" ? SlopeMode::avalanche
+                         : mode_name == "cracking" ? SlopeMode::cracking
+                                                   : SlopeMode::landslide;
+  SlopeDef def = slope_paper_def(mode);
+  for (auto [flag, field] : {std::pair{"--b", &SlopeDef::b}, {"--H", &SlopeDef::H},
+                             {"--L", &SlopeDef::L}, {"--a", &SlopeDef::a},
+                             {"--rate", &SlopeDef::rate}, {"--body-force", &SlopeDef::body_force},
+                             {"--body-force-ramp", &SlopeDef::body_force_ramp},
+                             {"--footing-inertia", &SlopeDef::footing_inertia}})
+    if (app.count(flag) > 0) def.*field = given.*field;
+  def.contact = apply_given_contact_flags(app, parsed, def.contact);
+  auto refuse = [](const char* line) {
+    std::fprintf(stderr, "rolldem-slope: error: %s\n", line);
+    return 2;
+  };
+  if (def.a > def.L) return refuse("--a: the footing is wider than the crest (allowed: a <= L)");
+  if (def.H < 4.0 * def.r || def.b + def.L < 8.0 * def.r)
+    return refuse("--H, --b, --L: the slope holds too few grains (allowed: H >= 2 cm, b + L >= 4 cm)");
+  if (run.snapshots.empty()) run.snapshots = slope_paper_snapshots(mode);
+  if (run.until == 0.0) run.until = *std::max_element(run.snapshots.begin(), run.snapshots.end());
+  for (double s : run.snapshots)
+    if (s > run.until && run.steps == 0) {
+      std::fprintf(stderr, "rolldem-slope: error: --snapshots: %g m is beyond --until %g m (allowed: <= --until)\n", s, run.until);
+      return 2;
+    }
+  run.out = out.empty() ? "out/slope-" + mode_name : out;
+  run.pictures = !no_pictures;
+  run.plot_kind = "slope";
+
+  Simulation sim(0.1 * def.r);
+  Slope slope = build_slope(sim, def);
+  sim.threads = threads;
+  const bool settles = settling.kinetic_ratio > 0.0 && def.body_force > 0.0 && def.body_force_ramp == 0.0;
+  SettleResult settled;
+  double footing_dt_limit = 0.0;
+  run.before_loading = [&](Simulation& s) -> std::string {
+    if (settles) {
+      settled = settle(s, settling);
+      if (!settled.settled) return settled.message;
+    }
+    const std::vector<double> levers = place_footing(s, slope, def);
+    footing_dt_limit = footing_rotation_dt_limit(s.footings.front(), def.contact.k_n, levers);
+    if (s.dt >= footing_dt_limit) {
+      char b[200];
+      std::snprintf(b, sizeof b, "dt %.4g s is beyond the footing's rotation limit %.4g s (raise --footing-inertia)",
+                    s.dt, footing_dt_limit);
+      return b;
+    }
+    return {};
+  };
+  const Footing& footing = sim.footings.front();
+  const SceneProbe probe{
+      [&] { return footing_displacement(sim, slope); },
+      [&] { return footing_reaction(sim, slope); },
+      {{"footing_rotation", [&] { return sim.walls[slope.footing_wall].theta; }},
+       {"footing_moment", [&] { return sim.walls[slope.footing_wall].moment; }},
+       {"footing_kinetic", [&] { return footing_kinetic_energy(footing, sim.walls[slope.footing_wall]); }},
+       {"external_work", [&] { return sim.energy().external_work; }},
+       {"body_force", [&] { return sim.body_force.at(sim.time()).y; }}}};
+
+  const ContactParams& p = def.contact;
+  std::ostringstream json;
+  json << "{\"mode\": \"" << mode_name << "\", \"b\": " << def.b << ", \"H\": " << def.H
+       << ", \"L\": " << def.L << ", \"a\": " << def.a << ", \"r\": " << def.r
+       << ", \"rho\": " << def.rho << ", \"k_n\": " << p.k_n << ", \"c_n\": " << p.c_n
+       << ", \"k_s\": " << p.k_s << ", \"c_s\": " << p.c_s << ", \"mu_s\": " << p.mu_s
+       << ", \"k_r\": " << p.k_r << ", \"c_r\": " << p.c_r << ", \"mu_r\": " << p.mu_r
+       << ", \"k_theta\": " << p.k_theta << ", \"c_theta\": " << p.c_theta
+       << ", \"rolling_eccentricity\": " << p.rolling_eccentricity << ", \"rolling_force\": \""
+       << (p.rolling_force == RollingForceMode::paper ? "paper" : "torque")
+       << "\", \"rate\": " << def.rate << ", \"body_force\": " << def.body_force
+       << ", \"body_force_ramp\": " << def.body_force_ramp << ", \"footing_inertia\": "
+       << footing.inertia << ", \"paper_grains\": 3710, \"bottom_grains\": " << slope.bottom.size()
+       << ", \"right_grains\": " << slope.right.size() << ", \"until\": " << run.until << "}";
+  run.parameters_json = json.str();
+  std::fprintf(stderr, "rolldem-slope: %s, %zu grains (the paper: 3710), %zu on the bottom, %zu on the right; footing I_A %.3g kg m^2\n",
+               mode_name.c_str(), sim.grains.size(), slope.bottom.size(), slope.right.size(), footing.inertia);
+  const SceneRunResult r = run_scene(sim, probe, run, "rolldem-slope");
+  if (settles && settled.steps > 0)
+    std::fprintf(stderr, "rolldem-slope: settled in %lld steps (%.4g s), kinetic energy %.3g of its peak\n",
+                 settled.steps, settled.seconds,
+                 settled.peak_kinetic > 0 ? settled.final_kinetic / settled.peak_kinetic : 0.0);
+  if (r.exit_code != 0) {
+    std::fprintf(stderr, "rolldem-slope: %s: %s\n", r.exit_code == 3 ? "unstable" : "error", r.message.c_str());
+    return r.exit_code;
+  }
+  std::fprintf(stderr, "rolldem-slope: %lld steps of %.4g s in %.1f s (footing rotation limit %.3g s); peak reaction %.4g N at %.3g mm; wrote %s\n",
+               r.steps, r.dt, r.wall_seconds, footing_dt_limit, r.peak_load, 1e3 * r.peak_displacement,
+               run.out.c_str());
+  return 0;
+}
