@@ -108,6 +108,7 @@ int main(int argc, char** argv) {
   SettleResult settled;
   double footing_dt_limit = 0.0;
   run.before_loading = [&](Simulation& s) -> std::string {
+    s.plates.rolling.c = s.grain_contact.c_theta;  // as run_scene may have clamped it
     if (settles) {
       settled = settle(s, settling);
       if (!settled.settled) return settled.message;

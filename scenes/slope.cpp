@@ -80,6 +80,8 @@ Slope build_slope(Simulation& sim, const SlopeDef& def) {
   // Boundaries: the bottom row on the bottom surface, the last grain of each row at the right.
   sim.plates.law = {def.contact.k_s, def.contact.c_s};
   sim.plates.mu = def.contact.mu_s;
+  sim.plates.rolling = {def.contact.k_theta, def.contact.c_theta};
+  sim.plates.rolling_eccentricity = def.contact.rolling_eccentricity;
   double right_most = -std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < g.size(); ++i) {
     right_most = std::max(right_most, g.x[i]);

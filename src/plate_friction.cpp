@@ -20,13 +20,21 @@ PlateFrictionStats apply_plate_friction(Grains& g, PlateFriction& plates, double
     stats.dissipated += f.dissipated;
     g.fx[i] += f.value;
     g.moment[i] -= c.side * g.r[i] * f.value;  // (side r e_y) x (F e_x)
+    if (plates.rolling_eccentricity > 0.0) {
+      const CappedResult m = capped_spring_dashpot(plates.rolling, c.moment_spring, g.omega[i] * dt,
+                                                   plates.rolling_eccentricity * normal, dt);
+      c.moment_spring = m.spring;
+      stats.dissipated += m.dissipated;
+      g.moment[i] += m.value;
+    }
   }
   return stats;
 }
 
 double plate_stored_energy(const PlateFriction& plates) {
   double sum = 0.0;
-  for (const PlateContact& c : plates.contacts) sum += spring_energy(c.spring, plates.law.k);
+  for (const PlateContact& c : plates.contacts)
+    sum += spring_energy(c.spring, plates.law.k) + spring_energy(c.moment_spring, plates.rolling.k);
   return sum;
 }
 

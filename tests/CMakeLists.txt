@@ -9,3 +9,4 @@ gtest_discover_tests(rolldem_tests DISCOVERY_TIMEOUT 60)
 # The executables' command-line contracts.
 add_test(NAME pair_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/pair_cli_test.sh $<TARGET_FILE:rolldem-pair>)
 target_compile_definitions(rolldem_tests PRIVATE ROLLDEM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+add_test(NAME slope_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slope_cli_test.sh $<TARGET_FILE:rolldem-slope>)

@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Pictures of a scene's output folder: the load-displacement chart (load.png) and, for every
 snapshot-*.csv, maps of effective strain, volumetric strain and rotation with grains drawn as
-disks coloured by the value (the paper's figures 4-11 for the panel)."""
+disks coloured by the value (the paper's figures 4-11 for the panel, 13-16 for the slope).
+--kind slope labels the load as the reaction at the footing's point A and adds its rotation."""
 import argparse
 import csv
 import glob
@@ -21,14 +22,26 @@ def read_columns(path):
     return {k: [float(r[k]) for r in rows] for k in rows[0]}
 
 
-def load_chart(folder, title):
+LOAD_LABELS = {
+    "panel": ("displacement of the top plate (cm)", "load on the top plate (kN)"),
+    "slope": ("displacement of the footing's point A (cm)", "vertical reaction at A (kN)"),
+}
+
+
+def load_chart(folder, title, kind):
     d = read_columns(os.path.join(folder, "load.csv"))
     if not d:
         return
+    x_label, y_label = LOAD_LABELS[kind]
     fig, ax = plt.subplots(figsize=(7, 4.5), constrained_layout=True)
-    ax.plot([u * 100 for u in d["displacement"]], [f / 1e3 for f in d["load"]], color="C0")
-    ax.set_xlabel("displacement of the top plate (cm)")
-    ax.set_ylabel("load on the top plate (kN)")
+    u = [v * 100 for v in d["displacement"]]
+    ax.plot(u, [f / 1e3 for f in d["load"]], color="C0")
+    ax.set_xlabel(x_label)
+    ax.set_ylabel(y_label)
+    if "footing_rotation" in d:
+        turn = ax.twinx()
+        turn.plot(u, d["footing_rotation"], color="C3")
+        turn.set_ylabel("footing rotation (rad, counter-clockwise)", color="C3")
     ax.set_title(title)
     ax.grid(alpha=0.3)
     save_png(fig, os.path.join(folder, "load.png"))
@@ -74,10 +87,10 @@ def field_maps(folder, title):
 def main():
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("folder")
-    ap.add_argument("--kind", default="panel")
+    ap.add_argument("--kind", default="panel", choices=sorted(LOAD_LABELS))
     args = ap.parse_args()
     title = os.path.basename(os.path.abspath(args.folder))
-    load_chart(args.folder, title)
+    load_chart(args.folder, title, args.kind)
     field_maps(args.folder, title)
 
 
