@@ -99,7 +99,8 @@ int main(int argc, char** argv) {
   const Panel panel = build_panel(sim, def);
   sim.threads = threads;
   const SceneProbe probe{[&] { return def.rate * sim.time(); },
-                         [&] { return panel_load(sim, panel); }};
+                         [&] { return panel_load(sim, panel); },
+                         {}};
   std::fprintf(stderr, "rolldem-panel: %zu grains, %.1f x %.1f cm, %zu + %zu on the plates\n",
                sim.grains.size(), 100 * panel.width, 100 * panel.height, panel.top.size(),
                panel.bottom.size());

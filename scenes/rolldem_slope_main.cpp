@@ -100,6 +100,9 @@ int main(int argc, char** argv) {
   run.out = out.empty() ? "out/slope-" + mode_name : out;
   run.pictures = !no_pictures;
   run.plot_kind = "slope";
+  // A collapsing slope's grains may roll far along the bottom: only beyond 4 slope sizes is a
+  // grain taken as flung out by an instability.
+  run.domain_margin = 4.0;
 
   Simulation sim(0.1 * def.r);
   Slope slope = build_slope(sim, def);

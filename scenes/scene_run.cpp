@@ -97,6 +97,14 @@ Timestep choose_dt(Simulation& sim, const SceneRunOptions& o) {
   return t;
 }
 
+// A number for JSON, which has no infinity (a limit without dashpots is infinite): null.
+std::string json_number(double v) {
+  if (!std::isfinite(v)) return "null";
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
 std::string snapshot_name(double displacement) {
   return format("snapshot-%.1fmm", displacement * 1e3);
 }
@@ -125,6 +133,18 @@ void write_snapshot(const std::filesystem::path& dir, double displacement, const
                     {"rotation", &rotation},
                     {"displacement", &moved}},
                    name);
+}
+
+// The configuration at the start of loading (the strains' and displacements' reference), for
+// tools that compare snapshots with it.
+void write_reference(const std::filesystem::path& dir, const Grains& g) {
+  std::string csv = "id,x,y,r,theta\n";
+  char line[160];
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    std::snprintf(line, sizeof line, "%zu,%.10g,%.10g,%.6g,%.8g\n", i, g.x[i], g.y[i], g.r[i], g.theta[i]);
+    csv += line;
+  }
+  write_file_atomically(dir / "reference.csv", csv);
 }
 
 // tools/ of the source tree this was built from (set by CMake).
@@ -157,6 +177,7 @@ SceneRunResult run_scene(Simulation& sim, const SceneProbe& probe, const SceneRu
   const StrainReference strain_ref =
       strain_reference(sim.grains, touching_pairs(sim, kNearContact), kNearContact);
   const Grains reference = sim.grains;
+  write_reference(o.out, reference);
 
   std::vector<double> snapshots = o.snapshots;
   std::sort(snapshots.begin(), snapshots.end());
@@ -173,7 +194,8 @@ SceneRunResult run_scene(Simulation& sim, const SceneProbe& probe, const SceneRu
   double load_sum = 0.0;
   long long load_count = 0;
   ProgressMeter progress("steps", o.progress && ProgressMeter::stderr_is_terminal());
-  // The domain: the initial extent grown by its own size each way; a grain beyond it has left.
+  // The domain: the initial extent grown by domain_margin times its size each way; a grain
+  // beyond it has left.
   double x_lo = 1e300, x_hi = -1e300, y_lo = 1e300, y_hi = -1e300;
   for (std::size_t i = 0; i < sim.grains.size(); ++i) {
     x_lo = std::min(x_lo, sim.grains.x[i]);
@@ -181,7 +203,7 @@ SceneRunResult run_scene(Simulation& sim, const SceneProbe& probe, const SceneRu
     y_lo = std::min(y_lo, sim.grains.y[i]);
     y_hi = std::max(y_hi, sim.grains.y[i]);
   }
-  const double reach = std::max(x_hi - x_lo, y_hi - y_lo);
+  const double reach = o.domain_margin * std::max(x_hi - x_lo, y_hi - y_lo);
   auto escaped = [&]() -> long {
     for (std::size_t i = 0; i < sim.grains.size(); ++i)
       if (!(sim.grains.x[i] > x_lo - reach && sim.grains.x[i] < x_hi + reach &&
@@ -272,10 +294,11 @@ SceneRunResult run_scene(Simulation& sim, const SceneProbe& probe, const SceneRu
   json << "{\n  \"scene\": \"" << scene_name << "\",\n  \"rolldem_version\": \"0.1.0\",\n"
        << "  \"parameters\": " << o.parameters_json << ",\n"
        << "  \"dt\": " << sim.dt << ",\n  \"dt_rule\": \"" << timestep.rule << "\",\n"
-       << "  \"stability\": {\"dt_critical\": " << st.dt_critical << ", \"limited_by\": \""
-       << st.limited_by << "\", \"dt_springs_only\": " << st.dt_springs_only
-       << ", \"dt_uncapped\": " << st.dt_uncapped << ", \"dt_dashpots_only\": "
-       << st.dt_dashpots_only << ", \"dt_paper_eq38\": " << st.dt_paper_eq38 << "},\n"
+       << "  \"stability\": {\"dt_critical\": " << json_number(st.dt_critical)
+       << ", \"limited_by\": \"" << st.limited_by << "\", \"dt_springs_only\": "
+       << json_number(st.dt_springs_only) << ", \"dt_uncapped\": " << json_number(st.dt_uncapped)
+       << ", \"dt_dashpots_only\": " << json_number(st.dt_dashpots_only)
+       << ", \"dt_paper_eq38\": " << json_number(st.dt_paper_eq38) << "},\n"
        << "  \"warning\": \"" << timestep.warning << "\",\n"
        << "  \"c_theta_given\": " << timestep.c_theta_given << ",\n  \"c_theta_used\": "
        << timestep.c_theta_used << ",\n"

@@ -28,6 +28,9 @@ struct SceneRunOptions {
   bool progress = true;          // on stderr when it is a terminal
   std::string parameters_json;   // the scene's own parameters, a JSON object, for run.json
   std::string plot_kind = "panel";
+  // A grain farther than this many times the initial extent from it has left the domain (the
+  // run stops as unstable), -.
+  double domain_margin = 1.0;
   // Runs once dt is set and before loading starts (the reference state of the strains and
   // displacements is taken after it): e.g. settling under gravity. Returns an empty string, or
   // why the run cannot go on (exit code 3).

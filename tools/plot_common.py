@@ -1,4 +1,5 @@
 """What rolldem's plotting scripts share."""
+import csv
 import os
 import tempfile
 
@@ -17,3 +18,12 @@ def save_png(fig, path, dpi=110):
     plt.close(fig)
     os.chmod(tmp, 0o644)
     os.replace(tmp, path)
+
+
+def read_columns(path):
+    """A CSV file with a header row as {column: [float, ...]} ({} when it has no rows)."""
+    with open(path, newline="") as f:
+        rows = list(csv.DictReader(f))
+    if not rows:
+        return {}
+    return {k: [float(r[k]) for r in rows] for k in rows[0]}

@@ -2,24 +2,17 @@
 """Pictures of a scene's output folder: the load-displacement chart (load.png) and, for every
 snapshot-*.csv, maps of effective strain, volumetric strain and rotation with grains drawn as
 disks coloured by the value (the paper's figures 4-11 for the panel, 13-16 for the slope).
---kind slope labels the load as the reaction at the footing's point A and adds its rotation."""
+--kind slope labels the load as the reaction at the footing's point A, adds its rotation and the
+snapshots side by side (tools/plot_slope.py)."""
 import argparse
-import csv
 import glob
 import os
 import re
 
-from plot_common import save_png
+from plot_common import read_columns, save_png
+from plot_slope import strain_snapshots
 import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.collections import EllipseCollection  # noqa: E402
-
-
-def read_columns(path):
-    with open(path, newline="") as f:
-        rows = list(csv.DictReader(f))
-    if not rows:
-        return {}
-    return {k: [float(r[k]) for r in rows] for k in rows[0]}
 
 
 LOAD_LABELS = {
@@ -92,6 +85,8 @@ def main():
     title = os.path.basename(os.path.abspath(args.folder))
     load_chart(args.folder, title, args.kind)
     field_maps(args.folder, title)
+    if args.kind == "slope":
+        strain_snapshots(args.folder)
 
 
 if __name__ == "__main__":
