@@ -63,6 +63,7 @@ add_library(rolldem_scenes
   scenes/settle.cpp
   scenes/random_packing.cpp
   scenes/scene_run.cpp
+  scenes/scene_flags.cpp
 )
 target_include_directories(rolldem_scenes PUBLIC scenes)
 target_compile_definitions(rolldem_scenes PRIVATE ROLLDEM_TOOLS_DIR="${CMAKE_SOURCE_DIR}/tools")

@@ -1,13 +1,12 @@
 // rolldem-panel: the panel in uniaxial compression (section 6.1 of the paper).
-#include <algorithm>
 #include <cstdio>
-#include <iostream>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "contact_flags.h"
 #include "panel.h"
+#include "scene_flags.h"
 #include "scene_run.h"
 
 using namespace rolldem;
@@ -34,30 +33,8 @@ int main(int argc, char** argv) {
       ->check(finite_non_negative())->capture_default_str();
   app.add_option("--rate", def.rate, "speed of the top plate, m/s")->check(finite_positive())->capture_default_str();
   SceneRunOptions run;
-  app.add_option("--dt", run.dt, "time step, s (default: from --dt-rule)")->check(finite_positive());
-  app.add_option("--dt-rule", run.dt_rule,
-                 "auto: --dt-safety x rolldem's estimate of the stable limit; paper: eq. 38")
-      ->check(CLI::IsMember({"auto", "paper"}))->capture_default_str();
-  app.add_option("--dt-safety", run.dt_safety, "fraction of the estimated limit used by --dt-rule auto")
-      ->check(CLI::Range(1e-6, 1.0))->capture_default_str();
-  app.add_option("--moment-dashpot", run.moment_dashpot,
-                 "clamp: c_theta lowered to what the explicit scheme carries at dt (Table I's 0.4 is "
-                 "~1000x critical); paper: keep it (it then saturates at its cap and chatters)")
-      ->check(CLI::IsMember({"clamp", "paper"}))->capture_default_str();
-  app.add_option("--until", run.until, "plate displacement to stop at, m (default: the last snapshot)")
-      ->check(finite_positive());
-  app.add_option("--steps", run.steps, "stop after exactly N steps (benchmarks)")->check(CLI::Range(1LL, 1LL << 50));
-  app.add_option("--snapshots", run.snapshots, "displacements with a snapshot, m (default: the paper's)")
-      ->check(finite_positive())->delimiter(',');
-  app.add_option("--load-interval", run.load_interval, "displacement between rows of load.csv, m")
-      ->check(finite_positive())->capture_default_str();
-  int threads = 1;
-  app.add_option("--threads", threads, "threads of the force pass (results identical for any count)")
-      ->check(CLI::Range(1, 64))->capture_default_str();
-  std::string out;
-  app.add_option("--out", out, "output folder (default: out/panel-<grains>-<rolling>)");
-  bool no_pictures = false;
-  app.add_flag("--no-pictures", no_pictures, "skip the PNG charts");
+  SceneRunFlags flags;
+  add_scene_run_flags(app, run, flags, "the top plate", "out/panel-<grains>-<rolling>");
   if (const int code = parse_or_exit_code(app, argc, argv); code >= 0) return code;
 
   def.grains = grains == "large"    ? PanelGrains::large
@@ -73,15 +50,10 @@ int main(int argc, char** argv) {
                          : rolling == "B"  ? RollingCase::B
                                            : RollingCase::C;
   def.contact = apply_given_contact_flags(app, parsed, panel_contact(rc));
-  if (run.snapshots.empty()) run.snapshots = panel_paper_snapshots(def.grains);
-  if (run.until == 0.0) run.until = *std::max_element(run.snapshots.begin(), run.snapshots.end());
-  for (double s : run.snapshots)
-    if (s > run.until && run.steps == 0) {
-      std::fprintf(stderr, "rolldem-panel: error: --snapshots: %g m is beyond --until %g m (allowed: <= --until)\n", s, run.until);
-      return 2;
-    }
-  run.out = out.empty() ? "out/panel-" + grains + "-" + rolling : out;
-  run.pictures = !no_pictures;
+  if (const int code = finish_scene_run_flags(app, run, flags, panel_paper_snapshots(def.grains),
+                                              "out/panel-" + grains + "-" + rolling);
+      code >= 0)
+    return code;
   const ContactParams& p = def.contact;
   std::ostringstream json;
   json << "{\"grains\": \"" << grains << "\", \"orientation\": \"" << orientation
@@ -97,7 +69,7 @@ int main(int argc, char** argv) {
 
   Simulation sim(0.1 * (def.grains == PanelGrains::large ? 0.010 : 0.00435));
   const Panel panel = build_panel(sim, def);
-  sim.threads = threads;
+  sim.threads = flags.threads;
   const SceneProbe probe{[&] { return def.rate * sim.time(); },
                          [&] { return panel_load(sim, panel); },
                          {}};

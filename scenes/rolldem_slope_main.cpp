@@ -1,11 +1,11 @@
 // rolldem-slope: the slope loaded by a rotating rigid footing (section 6.2 of the paper).
-#include <algorithm>
 #include <cstdio>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "contact_flags.h"
+#include "scene_flags.h"
 #include "scene_run.h"
 #include "settle.h"
 #include "slope.h"
@@ -47,29 +47,8 @@ int main(int argc, char** argv) {
   app.add_option("--settle-damping", settling.damping_rate,
                  "background damping rate while settling, 1/s (default 0.05/dt)")->check(finite_positive());
   SceneRunOptions run;
-  app.add_option("--dt", run.dt, "time step, s (default: from --dt-rule)")->check(finite_positive());
-  app.add_option("--dt-rule", run.dt_rule,
-                 "auto: --dt-safety x rolldem's estimate of the stable limit; paper: eq. 38")
-      ->check(CLI::IsMember({"auto", "paper"}))->capture_default_str();
-  app.add_option("--dt-safety", run.dt_safety, "fraction of the estimated limit used by --dt-rule auto")
-      ->check(CLI::Range(1e-6, 1.0))->capture_default_str();
-  app.add_option("--moment-dashpot", run.moment_dashpot,
-                 "clamp: c_theta lowered to what the explicit scheme carries at dt; paper: keep it")
-      ->check(CLI::IsMember({"clamp", "paper"}))->capture_default_str();
-  app.add_option("--until", run.until, "displacement of A to stop at, m (default: the last snapshot)")
-      ->check(finite_positive());
-  app.add_option("--steps", run.steps, "stop after exactly N loading steps")->check(CLI::Range(1LL, 1LL << 50));
-  app.add_option("--snapshots", run.snapshots, "displacements of A with a snapshot, m (default: the paper's)")
-      ->check(finite_positive())->delimiter(',');
-  app.add_option("--load-interval", run.load_interval, "displacement of A between rows of load.csv, m")
-      ->check(finite_positive())->capture_default_str();
-  int threads = 1;
-  app.add_option("--threads", threads, "threads of the force pass (results identical for any count)")
-      ->check(CLI::Range(1, 64))->capture_default_str();
-  std::string out;
-  app.add_option("--out", out, "output folder (default: out/slope-<mode>)");
-  bool no_pictures = false;
-  app.add_flag("--no-pictures", no_pictures, "skip the PNG charts");
+  SceneRunFlags flags;
+  add_scene_run_flags(app, run, flags, "the footing's point A", "out/slope-<mode>");
   if (const int code = parse_or_exit_code(app, argc, argv); code >= 0) return code;
 
   const SlopeMode mode = mode_name == "avalanche" ? SlopeMode::avalanche
@@ -90,15 +69,10 @@ int main(int argc, char** argv) {
   if (def.a > def.L) return refuse("--a: the footing is wider than the crest (allowed: a <= L)");
   if (def.H < 4.0 * def.r || def.b + def.L < 8.0 * def.r)
     return refuse("--H, --b, --L: the slope holds too few grains (allowed: H >= 2 cm, b + L >= 4 cm)");
-  if (run.snapshots.empty()) run.snapshots = slope_paper_snapshots(mode);
-  if (run.until == 0.0) run.until = *std::max_element(run.snapshots.begin(), run.snapshots.end());
-  for (double s : run.snapshots)
-    if (s > run.until && run.steps == 0) {
-      std::fprintf(stderr, "rolldem-slope: error: --snapshots: %g m is beyond --until %g m (allowed: <= --until)\n", s, run.until);
-      return 2;
-    }
-  run.out = out.empty() ? "out/slope-" + mode_name : out;
-  run.pictures = !no_pictures;
+  if (const int code = finish_scene_run_flags(app, run, flags, slope_paper_snapshots(mode),
+                                              "out/slope-" + mode_name);
+      code >= 0)
+    return code;
   run.plot_kind = "slope";
   // A collapsing slope's grains may roll far along the bottom: only beyond 4 slope sizes is a
   // grain taken as flung out by an instability.
@@ -106,7 +80,7 @@ int main(int argc, char** argv) {
 
   Simulation sim(0.1 * def.r);
   Slope slope = build_slope(sim, def);
-  sim.threads = threads;
+  sim.threads = flags.threads;
   const bool settles = settling.kinetic_ratio > 0.0 && def.body_force > 0.0 && def.body_force_ramp == 0.0;
   SettleResult settled;
   double footing_dt_limit = 0.0;

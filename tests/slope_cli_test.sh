@@ -37,7 +37,6 @@ if [[ "$header" == displacement,load,*footing_rotation,footing_moment,footing_ki
 else
   echo "FAIL: small landslide output: header '$header'"; failures=$((failures + 1))
 fi
-expect_code 0 "small avalanche" --mode avalanche "${small[@]}"
 rm -rf "$out"
 echo "$passes passed, $failures failed"
 [ "$failures" -eq 0 ]

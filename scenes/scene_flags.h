@@ -1,0 +1,33 @@
+// The command-line flags every scene executable shares: the time step, when to stop, the
+// snapshots and the outputs (SceneRunOptions), with the same names in the panel and the slope.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "scene_run.h"
+
+namespace rolldem {
+
+struct SceneRunFlags {
+  int threads = 1;           // force-pass threads
+  std::string out;           // output folder ("" = the scene's default)
+  bool no_pictures = false;
+};
+
+// Adds --dt --dt-rule --dt-safety --moment-dashpot --until --steps --snapshots --load-interval
+// --threads --out --no-pictures. `loaded`: what the loading displacement is of, for the help
+// ("the top plate", "the footing's point A"); `default_out`: the output folder's default, for
+// the help.
+void add_scene_run_flags(CLI::App& app, SceneRunOptions& run, SceneRunFlags& flags,
+                         const std::string& loaded, const std::string& default_out);
+
+// After parsing: the paper's snapshots unless --snapshots, --until the last snapshot unless
+// given, the output folder and pictures. Returns 2 after a one-line error "PROGRAM: error: ..."
+// when a snapshot lies beyond --until, else -1.
+int finish_scene_run_flags(const CLI::App& app, SceneRunOptions& run, const SceneRunFlags& flags,
+                           const std::vector<double>& paper_snapshots, const std::string& default_out);
+
+}  // namespace rolldem
