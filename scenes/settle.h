@@ -15,7 +15,7 @@ namespace rolldem {
 struct SettleOptions {
   double damping_rate = 0.0;     // alpha, 1/s; 0: 0.05 / dt (5% of the velocity a step)
   double kinetic_ratio = 1e-4;   // settled when kinetic energy / its peak falls below this, -
-  long long max_steps = 400000;  // give up beyond this many steps
+  long long max_steps = 50000;   // give up beyond this many steps
   int check_every = 20;          // steps between checks of the kinetic energy
 };
 

@@ -14,6 +14,9 @@ def main():
     ap.add_argument("runs", nargs="+", help="LABEL=FOLDER")
     ap.add_argument("--out", required=True)
     ap.add_argument("--title", default="")
+    ap.add_argument("--xlabel", default="displacement of the top plate (mm)")
+    ap.add_argument("--ylabel", default="load on the top plate (kN)")
+    ap.add_argument("--xmax", type=float, help="right end of the displacement axis (mm)")
     args = ap.parse_args()
     fig, ax = plt.subplots(figsize=(7.5, 4.8), constrained_layout=True)
     for run in args.runs:
@@ -22,8 +25,10 @@ def main():
             rows = list(csv.DictReader(f))
         ax.plot([float(r["displacement"]) * 1e3 for r in rows],
                 [float(r["load"]) / 1e3 for r in rows], label=label)
-    ax.set_xlabel("displacement of the top plate (mm)")
-    ax.set_ylabel("load on the top plate (kN)")
+    ax.set_xlabel(args.xlabel)
+    ax.set_ylabel(args.ylabel)
+    if args.xmax is not None:
+        ax.set_xlim(0.0, args.xmax)
     ax.set_title(args.title)
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)

@@ -8,14 +8,20 @@ import matplotlib
 matplotlib.use("Agg")
 
 
-def save_png(fig, path, dpi=110):
-    """Write atomically: draw to a temporary file beside the target, then rename over it."""
+def save_png(fig, path, dpi=110, palette=False):
+    """Write atomically: draw to a temporary file beside the target, then rename over it.
+    palette: store 256 colours (a picture of thousands of disks shrinks about threefold)."""
     import matplotlib.pyplot as plt
 
     fd, tmp = tempfile.mkstemp(suffix=".png", dir=os.path.dirname(os.path.abspath(path)))
     os.close(fd)
     fig.savefig(tmp, dpi=dpi)
     plt.close(fig)
+    if palette:
+        from PIL import Image
+
+        with Image.open(tmp) as image:
+            image.convert("RGB").quantize(256).save(tmp, optimize=True)
     os.chmod(tmp, 0o644)
     os.replace(tmp, path)
 

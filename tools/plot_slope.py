@@ -40,7 +40,7 @@ def strain_snapshots(folder, clip=1.0):
         ax.set_title(f"{p['mode']}: A down {float(mm) / 10:g} cm", fontsize=9)
         ax.tick_params(labelsize=7)
     fig.colorbar(disks, ax=axes[0].tolist(), shrink=0.8, label="effective strain")
-    save_png(fig, os.path.join(folder, "strain-snapshots.png"), dpi=90)
+    save_png(fig, os.path.join(folder, "strain-snapshots.png"), dpi=80, palette=True)
 
 
 def main():

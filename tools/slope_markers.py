@@ -93,8 +93,8 @@ def markers(ref, snap, pairs, params, threshold, open_gap):
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("folder")
-    ap.add_argument("--threshold", type=float, default=0.2, help="effective strain counted as high, -")
-    ap.add_argument("--open-gap", type=float, default=0.02,
+    ap.add_argument("--threshold", type=float, default=0.5, help="effective strain counted as high, -")
+    ap.add_argument("--open-gap", type=float, default=0.1,
                     help="a reference contact is open beyond this gap over r_a + r_b, -")
     args = ap.parse_args()
     with open(os.path.join(args.folder, "run.json")) as f:
