@@ -149,7 +149,6 @@ std::vector<double> place_footing(Simulation& sim, Slope& slope, const SlopeDef&
   w.pivot.y += shift;
   w.velocity = {0.0, -def.rate};
   slope.footing_y0 = w.pivot.y;
-  slope.load_start_time = sim.time();
   return levers;
 }
 

@@ -54,7 +54,6 @@ struct Slope {
   double crest = 0.0;                        // top of the highest row, m
   std::size_t footing_wall = 0;              // index in Simulation::walls
   double footing_y0 = 0.0;                   // height of the footing's underside at loading start, m
-  double load_start_time = 0.0;              // s
 };
 
 // Adds the grains, the boundaries and the footing (parked above the crest, at rest) to `sim`
