@@ -137,3 +137,26 @@ TEST(Slope, SettlesThenLoadsWithBoundariesHeld) {
   for (std::uint32_t i : slope.right) EXPECT_DOUBLE_EQ(g.x[i], before.x[i]);
   EXPECT_TRUE(std::isfinite(sim.walls[slope.footing_wall].theta));
 }
+
+TEST(Slope, FootingRunIdenticalForOneAndTwoThreads) {
+  // The footing turns by the wall moment the force pass relays in store order (force_pass.h):
+  // the same bits whatever the thread count.
+  auto run = [](int threads) {
+    Simulation sim;
+    const SlopeDef def = small_slope();
+    Slope slope = build_slope(sim, def);
+    sim.threads = threads;
+    sim.dt = 5e-6;
+    place_footing(sim, slope, def);
+    double reaction_sum = 0.0;  // N
+    for (int s = 0; s < 200; ++s) {
+      sim.step();
+      reaction_sum += footing_reaction(sim, slope);
+    }
+    return std::pair{sim.walls[slope.footing_wall].theta, reaction_sum};
+  };
+  const auto one = run(1), two = run(2);
+  EXPECT_NE(one.second, 0.0);
+  EXPECT_EQ(one.first, two.first);
+  EXPECT_EQ(one.second, two.second);
+}
