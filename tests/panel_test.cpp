@@ -1,17 +1,12 @@
 // The panel scene: its geometry and boundaries as the paper states them, and a golden
-// regression of a short S.G. run against a stored reference (tests/data/panel_golden.csv).
-// Regenerate the reference after an intended change of the numbers with
-//   ROLLDEM_REGENERATE_GOLDEN=1 build/bin/rolldem_tests --gtest_filter='Panel.Golden*'
+// regression of a short S.G. run against a stored reference (tests/data/panel_golden.csv,
+// tests/golden.h says how to regenerate it).
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstdlib>
-#include <fstream>
-#include <sstream>
-#include <string>
 #include <vector>
 
-#include "atomic_file.h"
+#include "golden.h"
 #include "panel.h"
 
 using namespace rolldem;
@@ -98,30 +93,6 @@ TEST(Panel, GoldenShortRun) {
   for (std::size_t i = 0; i < g.size(); i += 97)
     for (double v : {g.x[i], g.y[i], g.theta[i], g.vx[i], g.vy[i], g.omega[i]}) values.push_back(v);
 
-  const std::string path = std::string(ROLLDEM_TEST_DATA) + "/panel_golden.csv";
-  if (std::getenv("ROLLDEM_REGENERATE_GOLDEN")) {
-    std::ostringstream out;
-    out.precision(17);
-    for (double v : values) out << v << "\n";
-    write_file_atomically(path, out.str());
-    GTEST_SKIP() << "regenerated " << path;
-  }
-  std::ifstream in(path);
-  ASSERT_TRUE(in) << "missing " << path << " (regenerate with ROLLDEM_REGENERATE_GOLDEN=1)";
-  std::vector<double> reference;
-  for (double v; in >> v;) reference.push_back(v);
-  ASSERT_EQ(reference.size(), values.size());
-  int worst = 0;
-  double worst_error = 0.0;
-  for (std::size_t k = 0; k < values.size(); ++k) {
-    const double scale = std::max({std::abs(reference[k]), 1e-12});
-    const double error = std::abs(values[k] - reference[k]) / scale;
-    if (error > worst_error) {
-      worst_error = error;
-      worst = static_cast<int>(k);
-    }
-  }
-  EXPECT_LE(worst_error, 1e-9) << "value " << worst << ": " << values[worst] << " vs "
-                               << reference[worst];
+  expect_matches_golden(values, "panel_golden.csv", 1e-9);
   EXPECT_GT(values[0], 0.0) << "the plate carries load";
 }

@@ -1,8 +1,13 @@
 // The slope scene (scenes/slope.h): grain counts of the paper's two geometries, the boundaries,
-// the footing's placement, settling, and a short loaded run on a small slope.
+// the footing's placement, settling, a short loaded run on a small slope, and its golden
+// regression (tests/data/slope_golden.csv, tests/golden.h says how to regenerate it).
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <utility>
+#include <vector>
+
+#include "golden.h"
 
 #include "settle.h"
 #include "slope.h"
@@ -159,4 +164,31 @@ TEST(Slope, FootingRunIdenticalForOneAndTwoThreads) {
   EXPECT_NE(one.second, 0.0);
   EXPECT_EQ(one.first, two.first);
   EXPECT_EQ(one.second, two.second);
+}
+
+TEST(Slope, GoldenShortRun) {
+  // The small slope settled (ratio 1e-3) and loaded for 1500 steps of 5e-6 s (5.2 mm of A's
+  // travel): the reaction and the footing's rotation every 100 steps, and every 7th grain's final
+  // state, to 1e-9 relative (deterministic; the tolerance absorbs compilers' contractions).
+  Simulation sim;
+  const SlopeDef def = small_slope();
+  Slope slope = build_slope(sim, def);
+  sim.dt = 5e-6;
+  SettleOptions settling;
+  settling.kinetic_ratio = 1e-3;
+  settling.max_steps = 20000;
+  ASSERT_TRUE(settle(sim, settling).settled);
+  place_footing(sim, slope, def);
+  std::vector<double> values;
+  for (int s = 1; s <= 1500; ++s) {
+    sim.step();
+    if (s % 100 == 0) {
+      values.push_back(footing_reaction(sim, slope));
+      values.push_back(sim.walls[slope.footing_wall].theta);
+    }
+  }
+  const Grains& g = sim.grains;
+  for (std::size_t i = 0; i < g.size(); i += 7)
+    for (double v : {g.x[i], g.y[i], g.theta[i], g.vx[i], g.vy[i], g.omega[i]}) values.push_back(v);
+  expect_matches_golden(values, "slope_golden.csv", 1e-9);
 }
