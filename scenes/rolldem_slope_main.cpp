@@ -77,6 +77,9 @@ int main(int argc, char** argv) {
   // A collapsing slope's grains may roll far along the bottom: only beyond 4 slope sizes is a
   // grain taken as flung out by an instability.
   run.domain_margin = 4.0;
+  // At the chosen dt the balance stays within 10% of the work put in (docs/results-slope.md);
+  // beyond the stability limit it drifts by more than half of it.
+  run.balance_limit = 0.5;
 
   Simulation sim(0.1 * def.r);
   Slope slope = build_slope(sim, def);

@@ -250,16 +250,21 @@ SceneRunResult run_scene(Simulation& sim, const SceneProbe& probe, const SceneRu
         }
         if (++rows % 100 == 0) flush_load();
         next_row += o.load_interval;
-        // Instability: non-finite state, or kinetic energy beyond all the work put in.
+        // Instability: non-finite state, kinetic energy beyond all the work put in, or (where
+        // the scene asks) an energy balance off by more than balance_limit of it.
         const double input = std::abs(e.boundary_work) + std::abs(e.external_work) +
                              std::abs(e.rolling_force_work) + e0_total;
         const long gone = escaped();
+        const bool unbalanced =
+            o.balance_limit > 0.0 && std::abs(e.balance() - e0.balance()) > o.balance_limit * input;
         if (!std::isfinite(e.kinetic) || !std::isfinite(load) || e.kinetic > 2.0 * input + 1e-9 ||
-            gone >= 0) {
+            gone >= 0 || unbalanced) {
           const std::string what = !std::isfinite(e.kinetic) || !std::isfinite(load)
                                        ? "non-finite state"
                                    : gone >= 0 ? "grain " + std::to_string(gone) + " left the domain"
-                                               : "kinetic energy exceeds the work put in";
+                                   : unbalanced ? "the energy balance is off by more than " +
+                                                      format("%g", o.balance_limit) + " of the work put in"
+                                                : "kinetic energy exceeds the work put in";
           char b[400];
           std::snprintf(b, sizeof b,
                         "unstable at step %lld (displacement %.4g m): %s; dt %.4g s, the stability "

@@ -31,6 +31,10 @@ struct SceneRunOptions {
   // A grain farther than this many times the initial extent from it has left the domain (the
   // run stops as unstable), -.
   double domain_margin = 1.0;
+  // > 0: the run also stops as unstable when the energy ledger's balance has drifted by more
+  // than this fraction of the work put in (explicit instability can create energy for a while
+  // before the kinetic energy outgrows the input), -. 0: not checked.
+  double balance_limit = 0.0;
   // Runs once dt is set and before loading starts (the reference state of the strains and
   // displacements is taken after it): e.g. settling under gravity. Returns an empty string, or
   // why the run cannot go on (exit code 3).
