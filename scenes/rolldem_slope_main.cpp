@@ -77,9 +77,10 @@ int main(int argc, char** argv) {
   // A collapsing slope's grains may roll far along the bottom: only beyond 4 slope sizes is a
   // grain taken as flung out by an instability.
   run.domain_margin = 4.0;
-  // At the chosen dt the balance stays within 10% of the work put in (docs/results-slope.md);
-  // beyond the stability limit it drifts by more than half of it.
-  run.balance_limit = 0.5;
+  // At the chosen dt the balance stays within 10% of the work put in over the paper's runs and
+  // within 45% over the 200,000 steps of a tenth of the rate (docs/results-slope.md); 12% beyond
+  // the stability limit it is off by more than all of it.
+  run.balance_limit = 1.0;
 
   Simulation sim(0.1 * def.r);
   Slope slope = build_slope(sim, def);

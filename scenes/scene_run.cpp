@@ -263,7 +263,7 @@ SceneRunResult run_scene(Simulation& sim, const SceneProbe& probe, const SceneRu
                                        ? "non-finite state"
                                    : gone >= 0 ? "grain " + std::to_string(gone) + " left the domain"
                                    : unbalanced ? "the energy balance is off by more than " +
-                                                      format("%g", o.balance_limit) + " of the work put in"
+                                                      format("%g", o.balance_limit) + " times the work put in"
                                                 : "kinetic energy exceeds the work put in";
           char b[400];
           std::snprintf(b, sizeof b,
