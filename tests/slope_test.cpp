@@ -28,6 +28,14 @@ SlopeDef small_slope() {
   return def;
 }
 
+// The toe of so small a slope keeps creeping outwards (the bottom row rolls): a looser ratio.
+SettleOptions small_slope_settling() {
+  SettleOptions settling;
+  settling.kinetic_ratio = 1e-3;
+  settling.max_steps = 20000;
+  return settling;
+}
+
 }  // namespace
 
 TEST(Slope, PaperGeometriesGrainCountsAndDisksInside) {
@@ -117,11 +125,7 @@ TEST(Slope, SettlesThenLoadsWithBoundariesHeld) {
   const SlopeDef def = small_slope();
   Slope slope = build_slope(sim, def);
   sim.dt = 5e-6;
-  SettleOptions settling;
-  // The toe of so small a slope keeps creeping outwards (the bottom row rolls): a looser ratio.
-  settling.kinetic_ratio = 1e-3;
-  settling.max_steps = 20000;
-  const SettleResult settled = settle(sim, settling);
+  const SettleResult settled = settle(sim, small_slope_settling());
   ASSERT_TRUE(settled.settled) << settled.message;
   EXPECT_LT(settled.final_kinetic, 1e-3 * settled.peak_kinetic);
   EXPECT_EQ(sim.energy().dissipated, 0.0);  // the ledger starts again at loading
@@ -174,10 +178,7 @@ TEST(Slope, GoldenShortRun) {
   const SlopeDef def = small_slope();
   Slope slope = build_slope(sim, def);
   sim.dt = 5e-6;
-  SettleOptions settling;
-  settling.kinetic_ratio = 1e-3;
-  settling.max_steps = 20000;
-  ASSERT_TRUE(settle(sim, settling).settled);
+  ASSERT_TRUE(settle(sim, small_slope_settling()).settled);
   place_footing(sim, slope, def);
   std::vector<double> values;
   for (int s = 1; s <= 1500; ++s) {
