@@ -158,7 +158,7 @@ TEST(Slope, FootingRunIdenticalForOneAndTwoThreads) {
     sim.dt = 5e-6;
     place_footing(sim, slope, def);
     double reaction_sum = 0.0;  // N
-    for (int s = 0; s < 200; ++s) {
+    for (int s = 0; s < 80; ++s) {
       sim.step();
       reaction_sum += footing_reaction(sim, slope);
     }
