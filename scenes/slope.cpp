@@ -80,6 +80,9 @@ Slope build_slope(Simulation& sim, const SlopeDef& def) {
   // Boundaries: the bottom row on the bottom surface, the last grain of each row at the right.
   sim.plates.law = {def.contact.k_s, def.contact.c_s};
   sim.plates.mu = def.contact.mu_s;
+  sim.plates.rolling_force = {def.contact.k_r, def.contact.c_r};
+  sim.plates.mu_r = def.contact.mu_r;
+  sim.plates.rolling_mode = def.contact.rolling_force;
   sim.plates.rolling = {def.contact.k_theta, def.contact.c_theta};
   sim.plates.rolling_eccentricity = def.contact.rolling_eccentricity;
   double right_most = -std::numeric_limits<double>::infinity();

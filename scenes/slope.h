@@ -4,9 +4,8 @@
 // the footing of width a on the crest starting at its edge (x = b). Grains of r = 5 mm in the
 // hexagonal packing with close-packed rows horizontal (so the whole bottom row rests on the
 // bottom surface and the crest is flat); a grain is kept when its disk lies inside the slope.
-// Boundaries: the bottom row held vertically, sliding on the bottom with Coulomb friction and
-// resisted in rolling by the rolling moment (k_theta, c_theta, e; src/plate_friction.h; the
-// rolling force k_r is not applied there); the last grain of every row held horizontally (the right boundary);
+// Boundaries: the bottom row held vertically, sliding and rolling on the bottom with the
+// contact law's friction (sliding, rolling force, total cap, rolling moment; src/plate_friction.h); the last grain of every row held horizontally (the right boundary);
 // walls along the bottom and the right side so that no other grain crosses them. The footing is
 // a wall turning freely about its point A (its mid-point, src/footing.h), placed on the crest once
 // the slope has settled; A then moves down at `rate`.

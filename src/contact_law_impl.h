@@ -88,6 +88,34 @@ inline CappedResult capped_spring_dashpot_inv(SpringDashpot law, double spring, 
 }
 }  // namespace detail
 
+namespace detail {
+// The sliding and rolling forces of one contact after their own caps (eqs. 20-22), and their cost.
+struct TangentialForces {
+  double f_s = 0.0, f_r = 0.0;            // acting, N
+  double spring_s = 0.0, spring_r = 0.0;  // new springs, N
+  double dissipated = 0.0;                // J this step
+  bool capped = false;                    // the sliding or the total cap binds
+};
+
+// Total tangential cap, eqs. 26-27, read for both bodies at once: A sees F_s + F_r and B (its own
+// frame) F_s - F_r, so the binding total is |F_s| + |F_r| <= cap = mu_s F_N. Both springs are
+// scaled by the same factor (MODEL.md decision), symmetric under A <-> B. du_s, du_r: the step's
+// increments (m); spring_s_old, spring_r_old: the springs before the step (N); k_s, k_r: N/m.
+inline void total_tangential_cap(TangentialForces& t, double cap, double du_s, double du_r,
+                                 double spring_s_old, double spring_r_old, double k_s, double k_r) {
+  const double total = std::abs(t.f_s) + std::abs(t.f_r);
+  if (!(total > cap)) return;
+  const double factor = total > 0.0 ? cap / total : 0.0;
+  t.f_s *= factor;
+  t.f_r *= factor;
+  t.spring_s *= factor;
+  t.spring_r *= factor;
+  t.dissipated = capped_loss(t.f_s, du_s, spring_s_old, t.spring_s, k_s) +
+                 capped_loss(t.f_r, du_r, spring_r_old, t.spring_r, k_r);
+  t.capped = true;
+}
+}  // namespace detail
+
 inline CappedResult capped_spring_dashpot(SpringDashpot law, double spring, double increment,
                                           double cap, double dt) {
   return detail::capped_spring_dashpot_inv(law, spring, increment, cap, 1.0 / dt);
@@ -116,45 +144,25 @@ template <ContactMechanisms M>
   const double inv_dt = 1.0 / dt;
   const CappedResult slide = detail::capped_spring_dashpot_inv({p.k_s, p.c_s}, h.f_s, inc.du_s,
                                                                p.mu_s * normal.f_n, inv_dt);
-  double f_s = slide.value, spring_s = slide.spring;
-  bool capped_s = slide.capped;
-  double f_r = 0.0, spring_r = 0.0;
-  double dissipated_tangential = slide.dissipated;
+  detail::TangentialForces t{slide.value, 0.0, slide.spring, 0.0, slide.dissipated, slide.capped};
 
   if constexpr (M.rolling_force) {
     // Rolling friction force, eqs. 20-22: |F_r| <= mu_r F_N.
     const CappedResult roll = detail::capped_spring_dashpot_inv({p.k_r, p.c_r}, h.f_r, inc.du_r,
                                                                 p.mu_r * normal.f_n, inv_dt);
-    f_r = roll.value;
-    spring_r = roll.spring;
-    dissipated_tangential += roll.dissipated;
-
-    // Total tangential cap, eqs. 26-27, read for both grains at once: A sees F_s + F_r and B
-    // (its own frame) F_s - F_r, so the binding total is |F_s| + |F_r| <= mu_s F_N. Both
-    // springs are scaled by the same factor (MODEL.md decision), symmetric under A <-> B.
-    const double total = std::abs(f_s) + std::abs(f_r);
-    const double cap_total = p.mu_s * normal.f_n;
-    if (total > cap_total) {
-      const double factor = total > 0.0 ? cap_total / total : 0.0;
-      f_s *= factor;
-      f_r *= factor;
-      const double new_spring_s = spring_s * factor;
-      const double new_spring_r = spring_r * factor;
-      dissipated_tangential =
-          detail::capped_loss(f_s, inc.du_s, h.f_s, new_spring_s, p.k_s) +
-          detail::capped_loss(f_r, inc.du_r, h.f_r, new_spring_r, p.k_r);
-      spring_s = new_spring_s;
-      spring_r = new_spring_r;
-      capped_s = true;
-    }
+    t.f_r = roll.value;
+    t.spring_r = roll.spring;
+    t.dissipated += roll.dissipated;
+    detail::total_tangential_cap(t, p.mu_s * normal.f_n, inc.du_s, inc.du_r, h.f_s, h.f_r, p.k_s,
+                                 p.k_r);
   }
-  loads.f_s = f_s;
-  loads.f_r = f_r;
-  loads.f_t = f_s + f_r;
-  loads.sliding = capped_s;  // the sliding or the total cap binds (not the rolling cap alone)
-  loads.dissipated += dissipated_tangential;
-  out.history.f_s = spring_s;
-  out.history.f_r = spring_r;
+  loads.f_s = t.f_s;
+  loads.f_r = t.f_r;
+  loads.f_t = t.f_s + t.f_r;
+  loads.sliding = t.capped;  // the sliding or the total cap binds (not the rolling cap alone)
+  loads.dissipated += t.dissipated;
+  out.history.f_s = t.spring_s;
+  out.history.f_r = t.spring_r;
 
   if constexpr (M.rolling_moment) {
     // Rolling resistance moment, eqs. 23-25: |M_r| <= e F_N.

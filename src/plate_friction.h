@@ -3,9 +3,12 @@
 // horizontal movements ... relating to the plates are allowed with the sliding coefficient
 // 0.5"). Each such grain carries a tangential spring-dashpot at its contact point with the
 // plate, capped at mu N, where N is the vertical support force the plate gives the grain.
-// Optionally (the slope's bottom, section 6.2: "their rolling movements are allowed with ...
-// the same rolling friction moment coefficient") a rolling-moment spring-dashpot resists the
-// grain's rotation on the plate, capped at e N (eqs. 23-25 with the plate as B).
+// Optionally (the slope's bottom, section 6.2: "their rolling movements are allowed with the
+// same sliding, rolling friction coefficients and the same rolling friction moment coefficient")
+// the grain's rolling on the plate meets the rest of the contact law, the plate read as an image
+// grain (docs/design.md): a rolling force on du_r = r dtheta capped at mu_r N (eqs. 20-22), the
+// total cap |F_s| + |F_r| <= mu N (eqs. 26-27), and a rolling moment on dtheta capped at e N
+// (eqs. 23-25).
 #pragma once
 
 #include <cstdint>
@@ -20,14 +23,19 @@ struct PlateContact {
   std::uint32_t grain = 0;
   int side = -1;        // +1: the plate is above the grain (top plate), -1: below it
   double spring = 0.0;  // tangential spring force, N
-  double moment_spring = 0.0;  // rolling-moment spring, N m
+  double rolling_spring = 0.0;  // rolling-force spring, N
+  double moment_spring = 0.0;   // rolling-moment spring, N m
 };
 
 struct PlateFriction {
   SpringDashpot law;      // k (N/m) and c (N s/m) of the grain-plate tangential contact
   double mu = 0.5;        // plate friction coefficient, -
+  SpringDashpot rolling_force;  // k_r (N/m) and c_r (N s/m) of the rolling force
+  double mu_r = 0.0;            // its cap mu_r N, - (0: no rolling force)
+  // How the rolling force acts: at the contact point (paper) or as a torque only (torque).
+  RollingForceMode rolling_mode = RollingForceMode::paper;
   SpringDashpot rolling;  // k_theta (N m/rad) and c_theta (N m s/rad) of the rolling moment
-  double rolling_eccentricity = 0.0;  // e: cap |M| <= e N, m (0: rotation unresisted)
+  double rolling_eccentricity = 0.0;  // e: cap |M| <= e N, m (0: no rolling moment)
   std::vector<PlateContact> contacts;
 };
 
@@ -35,12 +43,13 @@ struct PlateFrictionStats {
   double dissipated = 0.0;    // J this step
   double load_top = 0.0;      // sum of N over grains under the top plate, N
   double load_bottom = 0.0;   // sum of N over grains on the bottom plate, N
+  double rolling_force_work = 0.0;  // the rolling force's excess work (force_pass.h), J
 };
 
 // Call after the force pass and before the integrator: the held vertical DOF's support force
 // N follows from the step's loads (constant prescribed velocity: N = -(contact + applied)).
-// Adds the friction force and its moment about the centre, and the rolling moment, to the
-// grains' loads.
+// Adds the friction and rolling forces, their moment about the centre, and the rolling moment,
+// to the grains' loads.
 PlateFrictionStats apply_plate_friction(Grains& grains, PlateFriction& plates, double body_accel_y,
                                         double dt);
 

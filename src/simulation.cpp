@@ -35,7 +35,7 @@ void Simulation::step(std::vector<ContactLoads>* record) {
   ledger_.dissipated += pass.dissipated + plate_stats.dissipated;
   last_.plate_load_top = plate_stats.load_top;
   last_.plate_load_bottom = plate_stats.load_bottom;
-  ledger_.rolling_force_work += pass.rolling_force_work;
+  ledger_.rolling_force_work += pass.rolling_force_work + plate_stats.rolling_force_work;
   ledger_.external_work += work.external;
   ledger_.boundary_work += work.boundary + pass.wall_work;
   last_.active_contacts = pass.active;
