@@ -78,7 +78,7 @@ int main(int argc, char** argv) {
   // grain taken as flung out by an instability.
   run.domain_margin = 4.0;
   // At the chosen dt the balance stays within 10% of the work put in over the paper's runs and
-  // within 46% over the 200,000 steps of a tenth of the rate (docs/results-slope.md); 12% beyond
+  // within 46% over the 200,000 steps of a tenth of the rate (docs/results-slope.md); 4% beyond
   // the stability limit it is off by more than all of it.
   run.balance_limit = 1.0;
 
