@@ -30,6 +30,7 @@ add_library(rolldem_core
   src/contact_law.cpp
   src/grains.cpp
   src/walls.cpp
+  src/footing.cpp
   src/plate_friction.cpp
   src/broad_phase.cpp
   src/contact_store.cpp
@@ -62,8 +63,11 @@ add_library(rolldem_scenes
   scenes/pair_lab.cpp
   scenes/hex_lattice.cpp
   scenes/panel.cpp
+  scenes/slope.cpp
+  scenes/settle.cpp
   scenes/random_packing.cpp
   scenes/scene_run.cpp
+  scenes/scene_flags.cpp
 )
 target_include_directories(rolldem_scenes PUBLIC scenes)
 target_link_libraries(rolldem_scenes PUBLIC rolldem_cli)
@@ -73,6 +77,9 @@ target_link_libraries(rolldem-pair PRIVATE rolldem_scenes)
 
 add_executable(rolldem-panel scenes/rolldem_panel_main.cpp)
 target_link_libraries(rolldem-panel PRIVATE rolldem_scenes)
+
+add_executable(rolldem-slope scenes/rolldem_slope_main.cpp)
+target_link_libraries(rolldem-slope PRIVATE rolldem_scenes)
 
 # Parameter sweeps: runs of a scene executable as separate processes.
 add_library(rolldem_sweep

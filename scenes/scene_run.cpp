@@ -99,6 +99,14 @@ Timestep choose_dt(Simulation& sim, const SceneRunOptions& o) {
   return t;
 }
 
+// A number for JSON, which has no infinity (a limit without dashpots is infinite): null.
+std::string json_number(double v) {
+  if (!std::isfinite(v)) return "null";
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
 std::string snapshot_name(double displacement) {
   return format("snapshot-%.1fmm", displacement * 1e3);
 }
@@ -129,6 +137,18 @@ void write_snapshot(const std::filesystem::path& dir, double displacement, const
                    name);
 }
 
+// The configuration at the start of loading (the strains' and displacements' reference), for
+// tools that compare snapshots with it.
+void write_reference(const std::filesystem::path& dir, const Grains& g) {
+  std::string csv = "id,x,y,r,theta\n";
+  char line[160];
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    std::snprintf(line, sizeof line, "%zu,%.10g,%.10g,%.6g,%.8g\n", i, g.x[i], g.y[i], g.r[i], g.theta[i]);
+    csv += line;
+  }
+  write_file_atomically(dir / "reference.csv", csv);
+}
+
 }  // namespace
 
 SceneRunResult run_scene(Simulation& sim, const SceneProbe& probe, const SceneRunOptions& o,
@@ -153,21 +173,31 @@ SceneRunResult run_scene(Simulation& sim, const SceneProbe& probe, const SceneRu
   const Timestep timestep = choose_dt(sim, o);
   sim.dt = result.dt = timestep.dt;
   if (!timestep.warning.empty()) std::fprintf(stderr, "%s: note: %s\n", scene_name.c_str(), timestep.warning.c_str());
-  const StrainReference strain_ref =
-      strain_reference(sim.grains, touching_pairs(sim, kNearContact), kNearContact);
   if (!std::isfinite(sim.dt)) {
     result.exit_code = 2;
     result.message = "no contact in the initial configuration to estimate a time step from (give --dt)";
     return result;
   }
+  if (o.before_loading) {
+    result.message = o.before_loading(sim);
+    if (!result.message.empty()) {
+      result.exit_code = 3;
+      return result;
+    }
+  }
+  const StrainReference strain_ref =
+      strain_reference(sim.grains, touching_pairs(sim, kNearContact), kNearContact);
   const Grains reference = sim.grains;
+  write_reference(o.out, reference);
 
   std::vector<double> snapshots = o.snapshots;
   std::sort(snapshots.begin(), snapshots.end());
   std::size_t next_snapshot = 0;
   std::ostringstream load_csv;
   load_csv << "displacement,load,load_bottom,kinetic,stored,dissipated,boundary_work,"
-              "rolling_force_work,contacts,sliding_fraction,mean_abs_rotation\n";
+              "rolling_force_work,contacts,sliding_fraction,mean_abs_rotation";
+  for (const auto& column : probe.columns) load_csv << ',' << column.first;
+  load_csv << '\n';
   std::size_t rows = 0;
   auto flush_load = [&] { write_file_atomically(o.out / "load.csv", load_csv.str()); };
 
@@ -221,30 +251,40 @@ SceneRunResult run_scene(Simulation& sim, const SceneProbe& probe, const SceneRu
         abs_rotation /= static_cast<double>(sim.grains.size());
         const StepStats& s = sim.last_step();
         char line[512];
-        std::snprintf(line, sizeof line, "%.8g,%.8g,%.8g,%.6g,%.6g,%.6g,%.6g,%.6g,%zu,%.5f,%.6g\n",
+        std::snprintf(line, sizeof line, "%.8g,%.8g,%.8g,%.6g,%.6g,%.6g,%.6g,%.6g,%zu,%.5f,%.6g",
                       u, load, s.plate_load_bottom, e.kinetic, e.stored, e.dissipated,
                       e.boundary_work, e.rolling_force_work, s.active_contacts,
                       s.active_contacts ? double(s.sliding_contacts) / s.active_contacts : 0.0,
                       abs_rotation);
         load_csv << line;
+        for (const auto& column : probe.columns) {
+          std::snprintf(line, sizeof line, ",%.8g", column.second());
+          load_csv << line;
+        }
+        load_csv << '\n';
         if (load > result.peak_load) {
           result.peak_load = load;
           result.peak_displacement = u;
         }
         if (++rows % 100 == 0) flush_load();
         next_row += o.load_interval;
-        // Instability: non-finite state, or kinetic energy beyond all the work put in.
+        // Instability: non-finite state, kinetic energy beyond all the work put in, or (where
+        // the scene asks) an energy balance off by more than balance_limit of it.
         const double input = std::abs(e.boundary_work) + std::abs(e.external_work) +
                              std::abs(e.rolling_force_work) + e0_total;
         energy_max = std::max(energy_max, input);
         const long gone = beyond_energy_reach();
+        const bool unbalanced =
+            o.balance_limit > 0.0 && std::abs(e.balance() - e0.balance()) > o.balance_limit * input;
         if (!std::isfinite(e.kinetic) || !std::isfinite(load) || e.kinetic > 2.0 * input + 1e-9 ||
-            gone >= 0) {
+            gone >= 0 || unbalanced) {
           const std::string what = !std::isfinite(e.kinetic) || !std::isfinite(load)
                                        ? "non-finite state"
                                    : gone >= 0 ? "grain " + std::to_string(gone) +
                                                      " is farther than the work put in can carry it"
-                                               : "kinetic energy exceeds the work put in";
+                                   : unbalanced ? "the energy balance is off by more than " +
+                                                      format("%g", o.balance_limit) + " times the work put in"
+                                                : "kinetic energy exceeds the work put in";
           char b[400];
           std::snprintf(b, sizeof b,
                         "unstable at step %lld (displacement %.4g m): %s; dt %.4g s, the stability "
@@ -280,10 +320,11 @@ SceneRunResult run_scene(Simulation& sim, const SceneProbe& probe, const SceneRu
        << "  \"parameters\": " << o.parameters_json << ",\n"
        << "  \"dt\": " << sim.dt << ",\n  \"dt_rule\": \"" << timestep.rule << "\",\n"
        << "  \"threads\": " << sim.threads << ",\n"
-       << "  \"stability\": {\"dt_critical\": " << st.dt_critical << ", \"limited_by\": \""
-       << st.limited_by << "\", \"dt_springs_only\": " << st.dt_springs_only
-       << ", \"dt_uncapped\": " << st.dt_uncapped << ", \"dt_dashpots_only\": "
-       << st.dt_dashpots_only << ", \"dt_paper_eq38\": " << st.dt_paper_eq38 << "},\n"
+       << "  \"stability\": {\"dt_critical\": " << json_number(st.dt_critical)
+       << ", \"limited_by\": \"" << st.limited_by << "\", \"dt_springs_only\": "
+       << json_number(st.dt_springs_only) << ", \"dt_uncapped\": " << json_number(st.dt_uncapped)
+       << ", \"dt_dashpots_only\": " << json_number(st.dt_dashpots_only)
+       << ", \"dt_paper_eq38\": " << json_number(st.dt_paper_eq38) << "},\n"
        << "  \"warning\": \"" << timestep.warning << "\",\n"
        << "  \"c_theta_given\": " << timestep.c_theta_given << ",\n  \"c_theta_used\": "
        << timestep.c_theta_used << ",\n"

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "simulation.h"
@@ -28,12 +29,22 @@ struct SceneRunOptions {
   std::string parameters_json;   // the scene's own parameters, a JSON object, for run.json
   std::string config_toml;       // the effective configuration, written first as config.toml
   std::string plot_kind = "panel";
+  // > 0: the run also stops as unstable when the energy ledger's balance has drifted by more
+  // than this fraction of the work put in (explicit instability can create energy for a while
+  // before the kinetic energy outgrows the input), -. 0: not checked.
+  double balance_limit = 0.0;
+  // Runs once dt is set and before loading starts (the reference state of the strains and
+  // displacements is taken after it): e.g. settling under gravity. Returns an empty string, or
+  // why the run cannot go on (exit code 3).
+  std::function<std::string(Simulation&)> before_loading;
 };
 
 // The scene supplies: how far it has loaded, and its load.
 struct SceneProbe {
   std::function<double()> displacement;  // m
   std::function<double()> load;          // N, averaged over the load interval
+  // More columns of load.csv, sampled at each row: name and value.
+  std::vector<std::pair<std::string, std::function<double()>>> columns;
 };
 
 struct SceneRunResult {

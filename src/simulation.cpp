@@ -28,13 +28,14 @@ void Simulation::step(std::vector<ContactLoads>* record) {
   if (!plates.contacts.empty())
     plate_stats = apply_plate_friction(grains, plates, body_acceleration.y, dt);
   const StepWork work = leapfrog_step(grains, body_acceleration, dt, threads);
+  for (const Footing& f : footings) advance_footing_rotation(f, walls[f.wall], dt);
   for (Wall& w : walls) advance_wall(w, dt);
 
   ledger_.kinetic = work.kinetic_mean;
   ledger_.dissipated += pass.dissipated + plate_stats.dissipated;
   last_.plate_load_top = plate_stats.load_top;
   last_.plate_load_bottom = plate_stats.load_bottom;
-  ledger_.rolling_force_work += pass.rolling_force_work;
+  ledger_.rolling_force_work += pass.rolling_force_work + plate_stats.rolling_force_work;
   ledger_.external_work += work.external;
   ledger_.boundary_work += work.boundary + pass.wall_work;
   last_.active_contacts = pass.active;
@@ -61,6 +62,8 @@ EnergyLedger Simulation::energy() const {
              plate_stored_energy(plates);
   return e;
 }
+
+void Simulation::restart_ledger() { ledger_ = EnergyLedger{ledger_.kinetic}; }
 
 StabilityEstimate Simulation::stability(const std::vector<PairKey>& extra) const {
   std::vector<PairKey> pairs;

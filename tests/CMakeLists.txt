@@ -12,3 +12,4 @@ add_test(NAME config_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/config_cli_test.sh 
 add_test(NAME sweep_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep_cli_test.sh $<TARGET_FILE:rolldem-sweep>)
 add_test(NAME plot_sweep COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plot_sweep_test.sh $<TARGET_FILE:rolldem-sweep>)
 target_compile_definitions(rolldem_tests PRIVATE ROLLDEM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+add_test(NAME slope_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slope_cli_test.sh $<TARGET_FILE:rolldem-slope>)
