@@ -38,6 +38,8 @@ add_library(rolldem_core
   src/stability.cpp
   src/energy.cpp
   src/simulation.cpp
+  src/checkpoint.cpp
+  src/stop_signal.cpp
   src/atomic_file.cpp
   src/nominal_strain.cpp
   src/vtk_writer.cpp
@@ -60,6 +62,8 @@ add_library(rolldem_scenes
   scenes/panel.cpp
   scenes/random_packing.cpp
   scenes/scene_run.cpp
+  scenes/panel_cli.cpp
+  scenes/pair_cli.cpp
 )
 target_include_directories(rolldem_scenes PUBLIC scenes)
 target_compile_definitions(rolldem_scenes PRIVATE ROLLDEM_TOOLS_DIR="${CMAKE_SOURCE_DIR}/tools")

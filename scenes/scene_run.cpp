@@ -5,11 +5,14 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
 #include <sstream>
 
 #include "atomic_file.h"
+#include "checkpoint.h"
 #include "nominal_strain.h"
 #include "progress.h"
+#include "stop_signal.h"
 #include "vtk_writer.h"
 
 namespace rolldem {
@@ -37,7 +40,7 @@ std::vector<PairKey> touching_pairs(const Simulation& sim, double tolerance) {
   return out;
 }
 
-struct Timestep {
+struct Timestep {  // how dt was chosen, for run.json and messages
   double dt = 0.0;
   std::string rule;
   StabilityEstimate estimate;
@@ -101,8 +104,13 @@ std::string snapshot_name(double displacement) {
   return format("snapshot-%.1fmm", displacement * 1e3);
 }
 
+// Where the grains were when loading began: the origin of snapshot displacements and rotations.
+struct ReferencePositions {
+  std::vector<double> x, y, theta;  // m, m, rad
+};
+
 void write_snapshot(const std::filesystem::path& dir, double displacement, const Grains& g,
-                    const Grains& reference, const StrainReference& strain_ref) {
+                    const ReferencePositions& reference, const StrainReference& strain_ref) {
   const GrainStrains strain = nominal_strains(g, strain_ref);
   std::vector<double> moved(g.size());
   for (std::size_t i = 0; i < g.size(); ++i)
@@ -130,158 +138,316 @@ void write_snapshot(const std::filesystem::path& dir, double displacement, const
 // tools/ of the source tree this was built from (set by CMake).
 std::filesystem::path tools_dir() { return ROLLDEM_TOOLS_DIR; }
 
+// A square around the initial grains, three times their extent wide: a grain beyond it has left.
+struct Domain {
+  double x_lo = 0.0, x_hi = 0.0, y_lo = 0.0, y_hi = 0.0;  // m
+  bool contains(double x, double y) const { return x > x_lo && x < x_hi && y > y_lo && y < y_hi; }
+};
+
+Domain domain_around(const Grains& g) {
+  double x_lo = 1e300, x_hi = -1e300, y_lo = 1e300, y_hi = -1e300;
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    x_lo = std::min(x_lo, g.x[i]);
+    x_hi = std::max(x_hi, g.x[i]);
+    y_lo = std::min(y_lo, g.y[i]);
+    y_hi = std::max(y_hi, g.y[i]);
+  }
+  const double reach = std::max(x_hi - x_lo, y_hi - y_lo);
+  return {x_lo - reach, x_hi + reach, y_lo - reach, y_hi + reach};
+}
+
+// Everything the run loop carries from step to step: with the simulation, what a checkpoint
+// holds, so that a restarted run writes the very rows an uninterrupted one would.
+struct RunState {
+  std::vector<std::string> identity;  // "name=value" of what shapes the results
+  Timestep timestep;
+  ReferencePositions reference;
+  StrainReference strain_ref;
+  Domain domain;
+  double initial_energy = 0.0;        // kinetic + stored at the start, J
+  std::string load_csv;               // header and the rows so far
+  double next_row = 0.0;              // displacement of the next row, m
+  double load_sum = 0.0;              // N, over the steps since the last row
+  std::int64_t load_count = 0;
+  std::uint64_t rows = 0;
+  std::uint64_t next_snapshot = 0;    // index into the sorted snapshots
+  double peak_load = 0.0, peak_displacement = 0.0;  // N, m
+};
+
+template <typename A, Same<Timestep> T>
+void io(A& a, T& t) {
+  a(t.dt, t.rule, t.estimate, t.warning, t.c_theta_given, t.c_theta_used);
+}
+template <typename A, Same<ReferencePositions> T>
+void io(A& a, T& r) {
+  a(r.x, r.y, r.theta);
+}
+template <typename A, Same<Domain> T>
+void io(A& a, T& d) {
+  a(d.x_lo, d.x_hi, d.y_lo, d.y_hi);
+}
+template <typename A, Same<RunState> T>
+void io(A& a, T& s) {
+  a(s.identity, s.timestep, s.reference, s.strain_ref, s.domain, s.initial_energy, s.load_csv,
+    s.next_row, s.load_sum, s.load_count, s.rows, s.next_snapshot, s.peak_load,
+    s.peak_displacement);
+}
+
+std::vector<double> sorted(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v;
+}
+
+std::string exact(double v) { return format("%.17g", v); }
+
+// What a restart must find as it was.
+std::vector<std::string> run_identity(const SceneRunOptions& o, const std::string& scene_name) {
+  std::vector<std::string> out{"scene=" + scene_name};
+  for (const auto& [name, value] : o.parameters) out.push_back(name + "=" + value);
+  std::string snapshots;
+  for (double s : sorted(o.snapshots)) {
+    if (!snapshots.empty()) snapshots += ',';
+    snapshots += exact(s);
+  }
+  for (const std::string& entry :
+       {"dt=" + exact(o.dt), "dt_rule=" + o.dt_rule, "dt_safety=" + exact(o.dt_safety),
+        "moment_dashpot=" + o.moment_dashpot, "load_interval=" + exact(o.load_interval),
+        "snapshots=" + snapshots})
+    out.push_back(entry);
+  return out;
+}
+
+RunState fresh_state(Simulation& sim, const SceneRunOptions& o, const std::string& scene_name) {
+  RunState st;
+  st.identity = run_identity(o, scene_name);
+  sim.update_pairs();
+  st.timestep = choose_dt(sim, o);
+  sim.dt = st.timestep.dt;
+  if (!st.timestep.warning.empty())
+    std::fprintf(stderr, "%s: note: %s\n", scene_name.c_str(), st.timestep.warning.c_str());
+  st.strain_ref = strain_reference(sim.grains, touching_pairs(sim, kNearContact), kNearContact);
+  st.reference = {sim.grains.x, sim.grains.y, sim.grains.theta};
+  st.domain = domain_around(sim.grains);
+  const EnergyLedger e0 = sim.energy();
+  st.initial_energy = e0.kinetic + e0.stored;
+  st.load_csv =
+      "displacement,load,load_bottom,kinetic,stored,dissipated,boundary_work,"
+      "rolling_force_work,contacts,sliding_fraction,mean_abs_rotation\n";
+  st.next_row = o.load_interval;
+  return st;
+}
+
+// The run state of the checkpoint `o.restart`, its simulation restored into `sim`; throws
+// CheckpointError when it is not one this run can continue.
+RunState restarted_state(Simulation& sim, const SceneRunOptions& o, const std::string& scene_name) {
+  CheckpointReader reader = CheckpointReader::open(o.restart);
+  read_simulation(reader, sim);
+  RunState st;
+  reader(st);
+  reader.finish();
+  const std::vector<std::string> here = run_identity(o, scene_name);
+  for (std::size_t k = 0; k < std::max(here.size(), st.identity.size()); ++k) {
+    const std::string there = k < st.identity.size() ? st.identity[k] : "(nothing)";
+    const std::string now = k < here.size() ? here[k] : "(nothing)";
+    if (there != now)
+      reader.refuse("written by a run with " + there + ", this one has " + now +
+                    " (allowed: the same scene flags, dt flags, --load-interval and --snapshots)");
+  }
+  return st;
+}
+
+void write_checkpoint(const std::filesystem::path& path, const Simulation& sim, const RunState& st) {
+  CheckpointWriter w;
+  write_simulation(w, sim);
+  w(st);
+  write_file_atomically(path, w.file());
+}
+
+// Appends the row of load.csv for the steps since the last one; also checks the run's health:
+// returns what went wrong (non-finite state, runaway kinetic energy, a grain gone), or "".
+std::string add_load_row(const Simulation& sim, double u, RunState& st) {
+  const EnergyLedger e = sim.energy();
+  const double load = st.load_sum / static_cast<double>(st.load_count);
+  st.load_sum = 0.0;
+  st.load_count = 0;
+  double abs_rotation = 0.0;
+  for (double th : sim.grains.theta) abs_rotation += std::abs(th);
+  abs_rotation /= static_cast<double>(sim.grains.size());
+  const StepStats& s = sim.last_step();
+  char line[512];
+  std::snprintf(line, sizeof line, "%.8g,%.8g,%.8g,%.6g,%.6g,%.6g,%.6g,%.6g,%zu,%.5f,%.6g\n", u,
+                load, s.plate_load_bottom, e.kinetic, e.stored, e.dissipated, e.boundary_work,
+                e.rolling_force_work, s.active_contacts,
+                s.active_contacts ? double(s.sliding_contacts) / s.active_contacts : 0.0,
+                abs_rotation);
+  st.load_csv += line;
+  if (load > st.peak_load) {
+    st.peak_load = load;
+    st.peak_displacement = u;
+  }
+  ++st.rows;
+  // Instability: non-finite state, or kinetic energy beyond all the work put in.
+  const double input = std::abs(e.boundary_work) + std::abs(e.external_work) +
+                       std::abs(e.rolling_force_work) + st.initial_energy;
+  long gone = -1;
+  for (std::size_t i = 0; i < sim.grains.size() && gone < 0; ++i)
+    if (!st.domain.contains(sim.grains.x[i], sim.grains.y[i])) gone = static_cast<long>(i);
+  std::string what;
+  if (!std::isfinite(e.kinetic) || !std::isfinite(load)) what = "non-finite state";
+  else if (gone >= 0) what = "grain " + std::to_string(gone) + " left the domain";
+  else if (e.kinetic > 2.0 * input + 1e-9) what = "kinetic energy exceeds the work put in";
+  if (what.empty()) return what;
+  char b[400];
+  std::snprintf(b, sizeof b,
+                "unstable at step %lld (displacement %.4g m): %s; dt %.4g s, the stability "
+                "estimate recommends dt <= %.4g s (springs and normal dashpots)",
+                static_cast<long long>(sim.step_count()), u, what.c_str(), sim.dt,
+                st.timestep.estimate.dt_uncapped);
+  return b;
+}
+
+std::string json_string(const std::string& text) {
+  std::string out = "\"";
+  for (char c : text) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out + "\"";
+}
+
+std::string run_json(const Simulation& sim, const SceneRunOptions& o, const RunState& st,
+                     const SceneRunResult& result, const std::string& scene_name,
+                     const std::string& status) {
+  const StabilityEstimate& e = st.timestep.estimate;
+  std::string parameters;
+  for (const auto& [name, value] : o.parameters)
+    parameters += (parameters.empty() ? "" : ", ") + json_string(name) + ": " + value;
+  std::ostringstream json;
+  json << "{\n  \"scene\": \"" << scene_name << "\",\n  \"rolldem_version\": \"0.1.0\",\n"
+       << "  \"parameters\": {" << parameters << "},\n  \"until\": " << o.until << ",\n"
+       << "  \"dt\": " << sim.dt << ",\n  \"dt_rule\": \"" << st.timestep.rule << "\",\n"
+       << "  \"stability\": {\"dt_critical\": " << e.dt_critical << ", \"limited_by\": \""
+       << e.limited_by << "\", \"dt_springs_only\": " << e.dt_springs_only
+       << ", \"dt_uncapped\": " << e.dt_uncapped << ", \"dt_dashpots_only\": "
+       << e.dt_dashpots_only << ", \"dt_paper_eq38\": " << e.dt_paper_eq38 << "},\n"
+       << "  \"warning\": " << json_string(st.timestep.warning) << ",\n"
+       << "  \"c_theta_given\": " << st.timestep.c_theta_given << ",\n  \"c_theta_used\": "
+       << st.timestep.c_theta_used << ",\n"
+       << "  \"grains\": " << sim.grains.size() << ",\n  \"steps\": " << result.steps << ",\n"
+       << "  \"restarted_from\": " << json_string(o.restart.string()) << ",\n"
+       << "  \"wall_seconds\": " << result.wall_seconds << ",\n"
+       << "  \"peak_load\": " << result.peak_load << ",\n  \"peak_displacement\": "
+       << result.peak_displacement << ",\n  \"status\": " << json_string(status) << "\n}\n";
+  return json.str();
+}
+
 }  // namespace
+
+std::filesystem::path checkpoint_path(const std::filesystem::path& out) {
+  return out / "checkpoint.bin";
+}
 
 SceneRunResult run_scene(Simulation& sim, const SceneProbe& probe, const SceneRunOptions& o,
                          const std::string& scene_name) {
   SceneRunResult result;
   const auto wall_start = std::chrono::steady_clock::now();
-  std::filesystem::create_directories(o.out);
-
-  sim.update_pairs();
-  const Timestep timestep = choose_dt(sim, o);
-  sim.dt = result.dt = timestep.dt;
-  if (!timestep.warning.empty()) std::fprintf(stderr, "%s: note: %s\n", scene_name.c_str(), timestep.warning.c_str());
-  const StrainReference strain_ref =
-      strain_reference(sim.grains, touching_pairs(sim, kNearContact), kNearContact);
+  RunState st;
+  try {
+    st = o.restart.empty() ? fresh_state(sim, o, scene_name) : restarted_state(sim, o, scene_name);
+  } catch (const CheckpointError& e) {
+    result.exit_code = 2;
+    result.message = "--restart: " + std::string(e.what());
+    return result;
+  }
+  result.dt = sim.dt;
   if (!std::isfinite(sim.dt)) {
     result.exit_code = 2;
     result.message = "no contact in the initial configuration to estimate a time step from (give --dt)";
     return result;
   }
-  const Grains reference = sim.grains;
 
-  std::vector<double> snapshots = o.snapshots;
-  std::sort(snapshots.begin(), snapshots.end());
-  std::size_t next_snapshot = 0;
-  std::ostringstream load_csv;
-  load_csv << "displacement,load,load_bottom,kinetic,stored,dissipated,boundary_work,"
-              "rolling_force_work,contacts,sliding_fraction,mean_abs_rotation\n";
-  std::size_t rows = 0;
-  auto flush_load = [&] { write_file_atomically(o.out / "load.csv", load_csv.str()); };
-
-  double next_row = o.load_interval;
-  double load_sum = 0.0;
-  long long load_count = 0;
+  const std::vector<double> snapshots = sorted(o.snapshots);
   ProgressMeter progress("steps", o.progress && ProgressMeter::stderr_is_terminal());
-  // The domain: the initial extent grown by its own size each way; a grain beyond it has left.
-  double x_lo = 1e300, x_hi = -1e300, y_lo = 1e300, y_hi = -1e300;
-  for (std::size_t i = 0; i < sim.grains.size(); ++i) {
-    x_lo = std::min(x_lo, sim.grains.x[i]);
-    x_hi = std::max(x_hi, sim.grains.x[i]);
-    y_lo = std::min(y_lo, sim.grains.y[i]);
-    y_hi = std::max(y_hi, sim.grains.y[i]);
-  }
-  const double reach = std::max(x_hi - x_lo, y_hi - y_lo);
-  auto escaped = [&]() -> long {
-    for (std::size_t i = 0; i < sim.grains.size(); ++i)
-      if (!(sim.grains.x[i] > x_lo - reach && sim.grains.x[i] < x_hi + reach &&
-            sim.grains.y[i] > y_lo - reach && sim.grains.y[i] < y_hi + reach))
-        return static_cast<long>(i);
-    return -1;
-  };
-  const EnergyLedger e0 = sim.energy();
-  const double e0_total = e0.kinetic + e0.stored;
   auto done = [&] {
     return o.steps > 0 ? sim.step_count() >= o.steps : probe.displacement() >= o.until - 1e-15;
   };
+  // Periodic checkpoints fall on multiples of checkpoint_every (of displacement or steps).
+  auto checkpoint_measure = [&] {
+    return o.checkpoint_in_steps ? static_cast<double>(sim.step_count()) : probe.displacement();
+  };
+  double next_checkpoint =
+      o.checkpoint_every > 0.0
+          ? (std::floor(checkpoint_measure() / o.checkpoint_every + 1e-9) + 1.0) * o.checkpoint_every
+          : std::numeric_limits<double>::infinity();
+  const std::filesystem::path checkpoint = checkpoint_path(o.out);
   std::string failure;
+  int signal = 0;
+  RunState closing;  // st and the last, partial row
   try {
+    std::filesystem::create_directories(o.out);
+    const StopSignals stop;
     while (!done()) {
       sim.step();
-      load_sum += probe.load();
-      ++load_count;
+      st.load_sum += probe.load();
+      ++st.load_count;
       const double u = probe.displacement();
-      if (u >= next_row - 1e-15 || done()) {
-        const EnergyLedger e = sim.energy();
-        const double load = load_sum / static_cast<double>(load_count);
-        load_sum = 0.0;
-        load_count = 0;
-        double abs_rotation = 0.0;
-        for (double th : sim.grains.theta) abs_rotation += std::abs(th);
-        abs_rotation /= static_cast<double>(sim.grains.size());
-        const StepStats& s = sim.last_step();
-        char line[512];
-        std::snprintf(line, sizeof line, "%.8g,%.8g,%.8g,%.6g,%.6g,%.6g,%.6g,%.6g,%zu,%.5f,%.6g\n",
-                      u, load, s.plate_load_bottom, e.kinetic, e.stored, e.dissipated,
-                      e.boundary_work, e.rolling_force_work, s.active_contacts,
-                      s.active_contacts ? double(s.sliding_contacts) / s.active_contacts : 0.0,
-                      abs_rotation);
-        load_csv << line;
-        if (load > result.peak_load) {
-          result.peak_load = load;
-          result.peak_displacement = u;
-        }
-        if (++rows % 100 == 0) flush_load();
-        next_row += o.load_interval;
-        // Instability: non-finite state, or kinetic energy beyond all the work put in.
-        const double input = std::abs(e.boundary_work) + std::abs(e.external_work) +
-                             std::abs(e.rolling_force_work) + e0_total;
-        const long gone = escaped();
-        if (!std::isfinite(e.kinetic) || !std::isfinite(load) || e.kinetic > 2.0 * input + 1e-9 ||
-            gone >= 0) {
-          const std::string what = !std::isfinite(e.kinetic) || !std::isfinite(load)
-                                       ? "non-finite state"
-                                   : gone >= 0 ? "grain " + std::to_string(gone) + " left the domain"
-                                               : "kinetic energy exceeds the work put in";
-          char b[400];
-          std::snprintf(b, sizeof b,
-                        "unstable at step %lld (displacement %.4g m): %s; dt %.4g s, the stability "
-                        "estimate recommends dt <= %.4g s (springs and normal dashpots)",
-                        static_cast<long long>(sim.step_count()), u, what.c_str(), sim.dt,
-                        timestep.estimate.dt_uncapped);
-          failure = b;
-          break;
-        }
+      if (u >= st.next_row - 1e-15) {
+        failure = add_load_row(sim, u, st);
+        if (st.rows % 100 == 0) write_file_atomically(o.out / "load.csv", st.load_csv);
+        st.next_row += o.load_interval;
+        if (!failure.empty()) break;
       }
-      while (next_snapshot < snapshots.size() && u >= snapshots[next_snapshot] - 1e-12) {
-        write_snapshot(o.out, snapshots[next_snapshot], sim.grains, reference, strain_ref);
-        ++next_snapshot;
+      for (; st.next_snapshot < snapshots.size() && u >= snapshots[st.next_snapshot] - 1e-12;
+           ++st.next_snapshot)
+        write_snapshot(o.out, snapshots[st.next_snapshot], sim.grains, st.reference, st.strain_ref);
+      if (checkpoint_measure() >= next_checkpoint - 1e-12 * o.checkpoint_every) {
+        write_checkpoint(checkpoint, sim, st);
+        next_checkpoint += o.checkpoint_every;
       }
       const double fraction = o.steps > 0 ? double(sim.step_count()) / double(o.steps) : u / o.until;
       progress.update(std::min(1.0, fraction), sim.step_count());
+      if ((signal = stop.requested()) != 0) break;
     }
     progress.finish();
-    flush_load();
+    // The state as the loop left it is what a restart continues from; the steps since the last
+    // full interval close load.csv as a last, partial row, kept out of the checkpoint.
+    closing = st;
+    if (failure.empty()) {
+      write_checkpoint(checkpoint, sim, st);
+      if (st.load_count > 0) failure = add_load_row(sim, probe.displacement(), closing);
+    }
+    write_file_atomically(o.out / "load.csv", closing.load_csv);
   } catch (const std::exception& ex) {
     progress.finish();
     result.exit_code = 4;
     result.message = ex.what();
     return result;
   }
+  result.peak_load = closing.peak_load;
+  result.peak_displacement = closing.peak_displacement;
   result.steps = sim.step_count();
   result.wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
 
-  const StabilityEstimate& st = timestep.estimate;
-  std::ostringstream json;
-  json << "{\n  \"scene\": \"" << scene_name << "\",\n  \"rolldem_version\": \"0.1.0\",\n"
-       << "  \"parameters\": " << o.parameters_json << ",\n"
-       << "  \"dt\": " << sim.dt << ",\n  \"dt_rule\": \"" << timestep.rule << "\",\n"
-       << "  \"stability\": {\"dt_critical\": " << st.dt_critical << ", \"limited_by\": \""
-       << st.limited_by << "\", \"dt_springs_only\": " << st.dt_springs_only
-       << ", \"dt_uncapped\": " << st.dt_uncapped << ", \"dt_dashpots_only\": "
-       << st.dt_dashpots_only << ", \"dt_paper_eq38\": " << st.dt_paper_eq38 << "},\n"
-       << "  \"warning\": \"" << timestep.warning << "\",\n"
-       << "  \"c_theta_given\": " << timestep.c_theta_given << ",\n  \"c_theta_used\": "
-       << timestep.c_theta_used << ",\n"
-       << "  \"grains\": " << sim.grains.size() << ",\n  \"steps\": " << result.steps << ",\n"
-       << "  \"wall_seconds\": " << result.wall_seconds << ",\n"
-       << "  \"particle_steps_per_second\": "
-       << double(result.steps) * double(sim.grains.size()) / std::max(result.wall_seconds, 1e-9)
-       << ",\n  \"peak_load\": " << result.peak_load << ",\n  \"peak_displacement\": "
-       << result.peak_displacement << ",\n  \"status\": \"" << (failure.empty() ? "ok" : failure)
-       << "\"\n}\n";
+  std::string status = failure.empty() ? "ok" : failure;
+  if (signal != 0) {
+    char b[400];
+    std::snprintf(b, sizeof b,
+                  "interrupted by %s at step %lld (displacement %.6g m); continue with --restart %s",
+                  signal_name(signal), static_cast<long long>(sim.step_count()),
+                  probe.displacement(), checkpoint.c_str());
+    status = b;
+  }
   try {
-    write_file_atomically(o.out / "run.json", json.str());
+    write_file_atomically(o.out / "run.json", run_json(sim, o, st, result, scene_name, status));
   } catch (const std::exception& ex) {
     result.exit_code = 4;
     result.message = ex.what();
     return result;
   }
-  if (!failure.empty()) {
-    result.exit_code = 3;
-    result.message = failure;
+  if (!failure.empty() || signal != 0) {
+    result.exit_code = signal != 0 ? 128 + signal : 3;
+    result.message = status;
     return result;
   }
   if (o.pictures) {

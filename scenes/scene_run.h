@@ -1,10 +1,12 @@
 // What every scene executable shares: choosing dt, the run loop with its checks, load rows,
-// snapshots (CSV + VTK with nominal strains), run.json and the pictures.
+// snapshots (CSV + VTK with nominal strains), run.json, checkpoints and restarts, stopping on
+// SIGINT/SIGTERM, and the pictures. Exit codes and guarantees: docs/reliability.md.
 #pragma once
 
 #include <filesystem>
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "simulation.h"
@@ -25,9 +27,22 @@ struct SceneRunOptions {
   std::filesystem::path out;     // output folder
   bool pictures = true;          // run tools/plot_scene.py at the end
   bool progress = true;          // on stderr when it is a terminal
-  std::string parameters_json;   // the scene's own parameters, a JSON object, for run.json
+  // The scene's own parameters: name and JSON value, for run.json; a restart must match them.
+  std::vector<std::pair<std::string, std::string>> parameters;
   std::string plot_kind = "panel";
+  // A checkpoint (out/checkpoint.bin) is written at the end, when SIGINT or SIGTERM stops the
+  // run, and every `checkpoint_every` of loading displacement (m), or of steps when
+  // `checkpoint_in_steps`; 0: only the first two.
+  double checkpoint_every = 0.0;
+  bool checkpoint_in_steps = false;
+  // Continue the run of this checkpoint instead of starting (empty: start). Everything that
+  // shapes the results must be as it was (checked): the scene's parameters, dt and its rule,
+  // load_interval and snapshots; until, steps, out, checkpoints and pictures may differ.
+  std::filesystem::path restart;
 };
+
+// The file a run's checkpoints go to.
+std::filesystem::path checkpoint_path(const std::filesystem::path& out);
 
 // The scene supplies: how far it has loaded, and its load.
 struct SceneProbe {
@@ -36,7 +51,9 @@ struct SceneProbe {
 };
 
 struct SceneRunResult {
-  int exit_code = 0;            // 0 ok, 3 unstable, 4 output failed
+  // 0 ok, 2 bad input (a checkpoint refused, no dt), 3 unstable, 4 an output write failed,
+  // 128 + the signal's number when SIGINT or SIGTERM stopped it (checkpoint written).
+  int exit_code = 0;
   std::string message;
   double dt = 0.0;
   long long steps = 0;

@@ -26,4 +26,20 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view c
   if (std::rename(temporary.c_str(), path.c_str()) != 0) fail("rename");
 }
 
+std::string unwritable_folder(const std::filesystem::path& folder, bool create) {
+  const std::filesystem::path dir = folder.empty() ? "." : folder;
+  std::error_code error;
+  if (create) std::filesystem::create_directories(dir, error);
+  if (error) return "cannot create " + dir.string() + ": " + error.message();
+  if (!std::filesystem::is_directory(dir, error)) return dir.string() + " is not a folder";
+  const std::filesystem::path probe = dir / (".rolldem-probe." + std::to_string(::getpid()));
+  try {
+    write_file_atomically(probe, "");
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  std::filesystem::remove(probe, error);
+  return {};
+}
+
 }  // namespace rolldem

@@ -4,11 +4,16 @@
 #pragma once
 
 #include <filesystem>
+#include <string>
 #include <string_view>
 
 namespace rolldem {
 
 // Throws std::runtime_error naming the path and the reason when any step fails.
 void write_file_atomically(const std::filesystem::path& path, std::string_view contents);
+
+// Why files cannot be written into `folder` ("" when they can), found by writing and removing
+// a probe file; `create`: make the folder (and its parents) first.
+std::string unwritable_folder(const std::filesystem::path& folder, bool create);
 
 }  // namespace rolldem

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include <box2d/b2_common.h>
 
@@ -44,20 +46,23 @@ b2AABB BroadPhase::wall_box(const Wall& w) const {
                     std::max(w.p0.y, w.p1.y), scale_);
 }
 
+std::int32_t BroadPhase::create_proxy(const b2AABB& box, std::uint32_t body) {
+  const std::int32_t id = tree_->CreateProxy(box, nullptr);
+  if (proxy_body_.size() <= static_cast<std::size_t>(id)) proxy_body_.resize(id + 1);
+  proxy_body_[id] = body;
+  return id;
+}
+
 void BroadPhase::add_proxies(const Grains& grains, const Walls& walls) {
-  auto create = [&](const b2AABB& box, std::uint32_t body) {
-    const std::int32_t id = tree_->CreateProxy(box, nullptr);
-    if (proxy_body_.size() <= static_cast<std::size_t>(id)) proxy_body_.resize(id + 1);
-    proxy_body_[id] = body;
-    return id;
-  };
   while (grain_proxy_.size() < grains.size()) {
     const auto i = static_cast<std::uint32_t>(grain_proxy_.size());
-    grain_proxy_.push_back(create(grain_box(grains, i), i));
+    grain_inserted_.push_back(grain_box(grains, i));
+    grain_proxy_.push_back(create_proxy(grain_inserted_.back(), i));
   }
   while (wall_proxy_.size() < walls.size()) {
     const auto k = static_cast<std::uint32_t>(wall_proxy_.size());
-    wall_proxy_.push_back(create(wall_box(walls[k]), PairKey::wall_bit | k));
+    wall_inserted_.push_back(wall_box(walls[k]));
+    wall_proxy_.push_back(create_proxy(wall_inserted_.back(), PairKey::wall_bit | k));
   }
 }
 
@@ -73,12 +78,20 @@ bool BroadPhase::update(const Grains& grains, const Walls& walls) {
     for (std::uint32_t k = 0; k < walls.size(); ++k) moved_bodies_.push_back(PairKey::wall_bit | k);
   }
   const b2Vec2 no_displacement(0.0f, 0.0f);
-  for (std::size_t i = 0; i < grains.size(); ++i)
-    if (tree_->MoveProxy(grain_proxy_[i], grain_box(grains, i), no_displacement))
+  for (std::size_t i = 0; i < grains.size(); ++i) {
+    const b2AABB box = grain_box(grains, i);
+    if (tree_->MoveProxy(grain_proxy_[i], box, no_displacement)) {
+      grain_inserted_[i] = box;
       moved_bodies_.push_back(static_cast<std::uint32_t>(i));
-  for (std::size_t k = 0; k < walls.size(); ++k)
-    if (tree_->MoveProxy(wall_proxy_[k], wall_box(walls[k]), no_displacement))
+    }
+  }
+  for (std::size_t k = 0; k < walls.size(); ++k) {
+    const b2AABB box = wall_box(walls[k]);
+    if (tree_->MoveProxy(wall_proxy_[k], box, no_displacement)) {
+      wall_inserted_[k] = box;
       moved_bodies_.push_back(PairKey::wall_bit | static_cast<std::uint32_t>(k));
+    }
+  }
   if (moved_bodies_.empty()) return false;
   std::sort(moved_bodies_.begin(), moved_bodies_.end());
   moved_bodies_.erase(std::unique(moved_bodies_.begin(), moved_bodies_.end()),
@@ -120,6 +133,40 @@ bool BroadPhase::update(const Grains& grains, const Walls& walls) {
   }
   pairs_.swap(merged_);
   return true;
+}
+
+BroadPhaseState BroadPhase::state() const {
+  return {grain_inserted_, wall_inserted_, pairs_, reinsertions_};
+}
+
+void BroadPhase::restore(const BroadPhaseState& state, std::size_t grain_count,
+                         std::size_t wall_count) {
+  if (state.grain_boxes.size() != grain_count || state.wall_boxes.size() != wall_count)
+    throw std::invalid_argument("broad phase state for " +
+                                std::to_string(state.grain_boxes.size()) + " grains and " +
+                                std::to_string(state.wall_boxes.size()) + " walls, not " +
+                                std::to_string(grain_count) + " and " +
+                                std::to_string(wall_count));
+  for (const PairKey& p : state.pairs)
+    if (p.a >= grain_count || (p.is_wall() ? p.wall_index() >= wall_count : p.b >= grain_count ||
+                                                                                 p.b <= p.a))
+      throw std::invalid_argument("broad phase state names a pair of bodies that do not exist");
+  if (!std::is_sorted(state.pairs.begin(), state.pairs.end()))
+    throw std::invalid_argument("broad phase state's pairs are not sorted");
+  tree_ = std::make_unique<b2DynamicTree>();
+  grain_proxy_.clear();
+  wall_proxy_.clear();
+  proxy_body_.clear();
+  grain_inserted_.clear();
+  wall_inserted_.clear();
+  for (std::uint32_t i = 0; i < grain_count; ++i)
+    grain_proxy_.push_back(create_proxy(state.grain_boxes[i], i));
+  for (std::uint32_t k = 0; k < wall_count; ++k)
+    wall_proxy_.push_back(create_proxy(state.wall_boxes[k], PairKey::wall_bit | k));
+  grain_inserted_ = state.grain_boxes;
+  wall_inserted_ = state.wall_boxes;
+  pairs_ = state.pairs;
+  reinsertions_ = state.reinsertions;
 }
 
 bool BroadPhase::QueryCallback(std::int32_t proxy_id) {

@@ -31,6 +31,16 @@ struct PairKey {
   friend bool operator<(PairKey l, PairKey r) { return l.packed() < r.packed(); }
 };
 
+// What the broad phase's future answers depend on, for a checkpoint. Box2D stores a body's
+// fat box as the box it was last (re)inserted with, grown by b2_aabbExtension in float, so
+// inserting the same boxes into a fresh tree gives the same fat boxes bit for bit; a query's
+// answer, sorted, depends only on those fat boxes. The tree's shape is not needed.
+struct BroadPhaseState {
+  std::vector<b2AABB> grain_boxes, wall_boxes;  // as last inserted, Box2D units
+  std::vector<PairKey> pairs;                   // the candidate pairs, sorted
+  std::int64_t reinsertions = 0;
+};
+
 class BroadPhase {
  public:
   explicit BroadPhase(double skin = 1e-3);  // skin, m (> 0)
@@ -45,6 +55,11 @@ class BroadPhase {
   bool update(const Grains& grains, const Walls& walls);
   const std::vector<PairKey>& pairs() const { return pairs_; }
 
+  BroadPhaseState state() const;
+  // A fresh tree holding `state`'s boxes; throws std::invalid_argument if its sizes do not
+  // match the bodies or a pair names a body that does not exist.
+  void restore(const BroadPhaseState& state, std::size_t grain_count, std::size_t wall_count);
+
   double skin() const { return skin_; }
   std::int64_t reinsertions() const { return reinsertions_; }  // boxes moved so far
 
@@ -54,12 +69,14 @@ class BroadPhase {
  private:
   b2AABB grain_box(const Grains& g, std::size_t i) const;
   b2AABB wall_box(const Wall& w) const;
+  std::int32_t create_proxy(const b2AABB& box, std::uint32_t body);
   void add_proxies(const Grains& grains, const Walls& walls);
 
   double skin_;
   double scale_;  // Box2D length units per metre
   std::unique_ptr<b2DynamicTree> tree_;
   std::vector<std::int32_t> grain_proxy_, wall_proxy_;
+  std::vector<b2AABB> grain_inserted_, wall_inserted_;  // box of the last (re)insertion
   std::vector<std::uint32_t> proxy_body_;      // proxy id -> body code (grain or wall_bit|k)
   std::vector<std::uint8_t> moved_;            // per body code slot: re-inserted this update
   std::vector<std::uint32_t> moved_bodies_;

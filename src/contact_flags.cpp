@@ -1,14 +1,15 @@
 #include "contact_flags.h"
 
 #include <cmath>
-#include <iostream>
+#include <cstdio>
+#include <functional>
 #include <string>
 
 namespace rolldem {
 
 namespace {
 
-CLI::Validator number_check(const std::string& name, bool (*accept)(double),
+CLI::Validator number_check(const std::string& name, std::function<bool(double)> accept,
                             const std::string& allowed) {
   return CLI::Validator(
       [accept, allowed](std::string& text) -> std::string {
@@ -38,6 +39,12 @@ CLI::Validator finite_positive() {
 }
 CLI::Validator finite_number() {
   return number_check("NUM", [](double v) { return std::isfinite(v); }, "a finite number");
+}
+CLI::Validator finite_in_range(double lo, double hi) {
+  char allowed[96];
+  std::snprintf(allowed, sizeof allowed, "a finite number in [%g, %g]", lo, hi);
+  return number_check(
+      "RANGE", [lo, hi](double v) { return std::isfinite(v) && v >= lo && v <= hi; }, allowed);
 }
 
 namespace {
@@ -94,20 +101,28 @@ void add_mass_model_flag(CLI::App& app, MassModel& model) {
                     "I = 1/2 m r^2");
 }
 
-int parse_or_exit_code(CLI::App& app, int argc, char** argv) {
+ParseOutcome input_error(const std::string& program, const std::string& message) {
+  std::string line = program + ": error: " + message;
+  for (char& c : line)
+    if (c == '\n' || c == '\r') c = ' ';
+  return {2, line};
+}
+
+ParseOutcome parse_command_line(CLI::App& app, int argc, const char* const* argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp&) {
-    std::cout << app.help();
-    return 0;
+    return {0, app.help()};
   } catch (const CLI::ParseError& e) {
-    std::string message = e.what();
-    for (char& c : message)
-      if (c == '\n') c = ' ';
-    std::cerr << app.get_name() << ": error: " << message << "\n";
-    return 2;
+    return input_error(app.get_name(), e.what());
   }
-  return -1;
+  return {};
+}
+
+int report(const ParseOutcome& outcome) {
+  std::fputs(outcome.text.c_str(), outcome.exit_code == 0 ? stdout : stderr);
+  if (outcome.exit_code != 0) std::fputc('\n', stderr);
+  return outcome.exit_code;
 }
 
 }  // namespace rolldem

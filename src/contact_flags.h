@@ -2,6 +2,7 @@
 // names as the struct fields (k_n -> --k-n) and their SI units in the help.
 #pragma once
 
+#include <cstdio>
 #include <string>
 #include <utility>
 #include <vector>
@@ -31,6 +32,8 @@ CLI::Validator finite_non_negative();
 CLI::Validator finite_positive();
 // A validator: any finite number.
 CLI::Validator finite_number();
+// A validator: a finite number in [lo, hi].
+CLI::Validator finite_in_range(double lo, double hi);
 
 // A flag taking one of the named choices (the first is the default), stored as its enum value.
 template <typename Enum>
@@ -55,8 +58,19 @@ void add_choice_option(CLI::App& app, const std::string& flag, Enum& target,
       ->default_str(current);
 }
 
-// Parses argv; on bad input prints one line "PROGRAM: error: ..." to stderr and returns 2;
-// on --help prints the help and returns 0; returns -1 when the run should go on.
-int parse_or_exit_code(CLI::App& app, int argc, char** argv);
+// What parsing a command line decided: go on (exit_code -1), or stop with exit code 0 and the
+// help in `text` (--help), or with exit code 2 and the one-line error "PROGRAM: error: ..." in
+// `text`. Nothing is printed, so that a parse can be tested in-process.
+struct ParseOutcome {
+  int exit_code = -1;
+  std::string text;
+  bool go_on() const { return exit_code < 0; }
+};
+
+ParseOutcome parse_command_line(CLI::App& app, int argc, const char* const* argv);
+// The exit-2 outcome "PROGRAM: error: MESSAGE" (newlines folded: one line).
+ParseOutcome input_error(const std::string& program, const std::string& message);
+// Prints the outcome's text (help to stdout, an error to stderr); returns its exit code.
+int report(const ParseOutcome& outcome);
 
 }  // namespace rolldem

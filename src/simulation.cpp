@@ -62,6 +62,23 @@ EnergyLedger Simulation::energy() const {
   return e;
 }
 
+SimulationInternals Simulation::internals() const {
+  return {broad_phase_.state(), store_.history, ledger_, last_, time_, steps_};
+}
+
+void Simulation::restore(const SimulationInternals& state) {
+  if (state.history.size() != state.broad_phase.pairs.size())
+    throw std::invalid_argument("contact histories do not match the candidate pairs");
+  broad_phase_.restore(state.broad_phase, grains.size(), walls.size());
+  store_.keys = state.broad_phase.pairs;
+  store_.history = state.history;
+  force_workspace_.invalidate();
+  ledger_ = state.ledger;
+  last_ = state.last_step;
+  time_ = state.time;
+  steps_ = state.steps;
+}
+
 StabilityEstimate Simulation::stability(const std::vector<PairKey>& extra) const {
   std::vector<PairKey> pairs;
   for (std::size_t c = 0; c < store_.size(); ++c)

@@ -26,6 +26,17 @@ struct StepStats {
   double plate_load_bottom = 0.0;  // N
 };
 
+// What a step carries over besides Simulation's public members; with them, the whole state
+// (src/checkpoint.h writes both). The contact store's keys are the broad phase's pairs.
+struct SimulationInternals {
+  BroadPhaseState broad_phase;
+  std::vector<ContactHistory> history;  // one per broad_phase.pairs entry, in its order
+  EnergyLedger ledger;
+  StepStats last_step;
+  double time = 0.0;     // s
+  std::int64_t steps = 0;
+};
+
 class Simulation {
  public:
   explicit Simulation(double skin = 1e-3);  // broad-phase skin, m
@@ -55,6 +66,11 @@ class Simulation {
   const BroadPhase& broad_phase() const { return broad_phase_; }
   // Energy ledger at the current step (stored energy computed on demand).
   EnergyLedger energy() const;
+
+  SimulationInternals internals() const;
+  // Continues from `state` (the public members restored by the caller); throws
+  // std::invalid_argument when it does not fit the present grains and walls.
+  void restore(const SimulationInternals& state);
 
   // Stability of the present network: the closed contacts, plus `extra` pairs taken as closed.
   StabilityEstimate stability(const std::vector<PairKey>& extra = {}) const;

@@ -49,7 +49,8 @@ int main(int argc, char** argv) {
   app.add_option("--rolling", rolling, "the paper's rolling case")->check(CLI::IsMember({"none", "A", "B", "C"}))->capture_default_str();
   app.add_option("--compression", compression, "spacing shrink that closes the contacts, -")->check(finite_positive())->capture_default_str();
   app.add_option("--threads", threads, "OpenMP threads of the force pass")->check(CLI::Range(1, 1024))->capture_default_str();
-  if (const int code = parse_or_exit_code(app, argc, argv); code >= 0) return code;
+  if (const ParseOutcome parsed = parse_command_line(app, argc, argv); !parsed.go_on())
+    return report(parsed);
 
   Simulation sim(5e-4);
   const RollingCase rc = rolling == "none" ? RollingCase::none
