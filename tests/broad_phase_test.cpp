@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
+#include <stdexcept>
 #include <random>
 #include <set>
 #include <vector>
@@ -134,10 +136,23 @@ void run_random_motion(std::uint64_t seed, double skin, int steps) {
   add_grains(300);
 
   BroadPhase bp(skin);
+  // From two thirds on, a copy restored from bp's state (as a checkpoint does) must give the
+  // same answers, although its tree is built in another order.
+  std::unique_ptr<BroadPhase> restored;
   std::size_t touching = 0, rebuilds = 0;
   for (int step = 0; step < steps; ++step) {
     if (step == steps / 3) add_grains(30);  // bodies added mid-run
-    rebuilds += bp.update(g, walls);
+    if (step == 2 * steps / 3) {
+      restored = std::make_unique<BroadPhase>(skin);
+      restored->restore(bp.state(), g.size(), walls.size());
+    }
+    const bool rebuilt = bp.update(g, walls);
+    rebuilds += rebuilt;
+    if (restored) {
+      ASSERT_EQ(restored->update(g, walls), rebuilt) << "step " << step;
+      ASSERT_EQ(restored->pairs(), bp.pairs()) << "step " << step;
+      ASSERT_EQ(restored->reinsertions(), bp.reinsertions()) << "step " << step;
+    }
     const CheckStats s = check_candidates(bp, g, walls, 8 * 0x1p-22 * side,
                                           "seed " + std::to_string(seed) + " step " + std::to_string(step));
     touching += s.touching;
@@ -171,6 +186,21 @@ void run_random_motion(std::uint64_t seed, double skin, int steps) {
 TEST(BroadPhase, RandomMotionNeverMissesATouchingPair) {
   run_random_motion(1, 1e-3, 400);
   run_random_motion(2, 2e-4, 300);
+}
+
+TEST(BroadPhase, RestoreRefusesAStateForOtherBodies) {
+  Grains g;
+  g.add({0.0, 0.0}, 0.005, unit_mass());
+  g.add({0.0095, 0.0}, 0.005, unit_mass());
+  BroadPhase bp(1e-3);
+  bp.update(g, {});
+  BroadPhase other(1e-3);
+  EXPECT_THROW(other.restore(bp.state(), 3, 0), std::invalid_argument);
+  BroadPhaseState bad = bp.state();
+  bad.pairs.push_back({1, 5});
+  EXPECT_THROW(other.restore(bad, 2, 0), std::invalid_argument);
+  other.restore(bp.state(), 2, 0);
+  EXPECT_EQ(other.pairs(), bp.pairs());
 }
 
 TEST(BroadPhase, NoUpdateWhenNothingMoves) {

@@ -1,0 +1,95 @@
+// Digests of a simulation's state, part by part: equal digests mean equal bits (the
+// determinism and the restart tests compare them).
+#pragma once
+
+#include <cstdint>
+#include <cstring>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "simulation.h"
+
+namespace rolldem::testing_support {
+
+// FNV-1a over the bytes of each value: equal digests mean equal bits.
+class Digest {
+ public:
+  template <typename T>
+  void add(const T& value) {
+    unsigned char bytes[sizeof(T)];
+    std::memcpy(bytes, &value, sizeof(T));
+    for (unsigned char b : bytes) hash_ = (hash_ ^ b) * 0x100000001b3ull;
+  }
+  template <typename T>
+  void add_all(const std::vector<T>& values) {
+    add(values.size());
+    for (const T& v : values) add(v);
+  }
+  std::uint64_t value() const { return hash_; }
+
+ private:
+  std::uint64_t hash_ = 0xcbf29ce484222325ull;
+};
+
+// One digest per part of the state, so that a failure says which part differs.
+using Digests = std::vector<std::pair<std::string, std::uint64_t>>;
+
+inline Digests digests(const Simulation& sim) {
+  const Grains& g = sim.grains;
+  Digests out;
+  const auto field = [&](const char* name, const std::vector<double>& v) {
+    Digest d;
+    d.add_all(v);
+    out.emplace_back(name, d.value());
+  };
+  field("x", g.x);
+  field("y", g.y);
+  field("theta", g.theta);
+  field("vx", g.vx);
+  field("vy", g.vy);
+  field("omega", g.omega);
+  field("fx", g.fx);
+  field("fy", g.fy);
+  field("moment", g.moment);
+  Digest keys, history;
+  const ContactStore& store = sim.contacts();
+  for (std::size_t c = 0; c < store.size(); ++c) {
+    keys.add(store.keys[c].packed());
+    const ContactHistory& h = store.history[c];
+    history.add(h.f_s);
+    history.add(h.f_r);
+    history.add(h.m_s);
+    history.add(h.u_n_prev);
+  }
+  out.emplace_back("pair keys", keys.value());
+  out.emplace_back("contact histories", history.value());
+  Digest walls;
+  for (const Wall& w : sim.walls) {
+    walls.add(w.force);
+    walls.add(w.moment);
+  }
+  out.emplace_back("wall reactions", walls.value());
+  Digest bodies;
+  for (const Wall& w : sim.walls)
+    for (double v : {w.p0.x, w.p0.y, w.p1.x, w.p1.y, w.pivot.x, w.pivot.y, w.theta}) bodies.add(v);
+  for (const PlateContact& c : sim.plates.contacts) bodies.add(c.spring);
+  out.emplace_back("wall positions and plate springs", bodies.value());
+  Digest clock;
+  clock.add(sim.time());
+  clock.add(sim.step_count());
+  clock.add(sim.dt);
+  clock.add(sim.broad_phase().reinsertions());
+  out.emplace_back("clock and broad-phase count", clock.value());
+  const EnergyLedger e = sim.energy();
+  Digest ledger;
+  for (double v : {e.kinetic, e.stored, e.dissipated, e.external_work, e.boundary_work,
+                   e.rolling_force_work})
+    ledger.add(v);
+  ledger.add(sim.last_step().active_contacts);
+  ledger.add(sim.last_step().sliding_contacts);
+  out.emplace_back("energy ledger and counts", ledger.value());
+  return out;
+}
+
+}  // namespace rolldem::testing_support
