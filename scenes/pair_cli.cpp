@@ -106,8 +106,10 @@ ParseOutcome check_pair_setup(const PairCommand& command, const PairLab& lab) {
                   command.lab.t_end, steps, lab.dt(), steps / command.lab.every, kMaxSteps, kMaxRows);
     return input_error(kProgram, b);
   }
-  if (!command.out.empty() && std::filesystem::is_directory(command.out))
-    return input_error(kProgram, "--out: " + command.out + " is a folder (allowed: a file path)");
+  if (!command.out.empty() && std::filesystem::exists(command.out) &&
+      !std::filesystem::is_regular_file(command.out))
+    return input_error(kProgram, "--out: " + command.out +
+                                     " is not a regular file (allowed: a new or regular file)");
   if (!command.out.empty())
     if (const std::string problem =
             unwritable_folder(std::filesystem::path(command.out).parent_path(), false);

@@ -79,7 +79,7 @@ ParseOutcome parse_panel_command(int argc, const char* const* argv, PanelCommand
                  "small (S.G., 4950 grains r = 5 mm), large (L.G., 1225 grains r = 10 mm) or random "
                  "(R.G., 3679 grains r = 4.35/5.8/7.25 mm, 80 x 60 cm, packed from --seed)")
       ->check(CLI::IsMember({"small", "large", "random"}))->capture_default_str();
-  app.add_option("--seed", def.seed, "seed of the R.G. packing")->capture_default_str();
+  app.add_option("--seed", def.seed, "seed of the R.G. packing")->check(unsigned_integer())->capture_default_str();
   app.add_option("--orientation", c.orientation,
                  "close-packed lines vertical (columns, 86.7 cm wide x 50 cm tall) or horizontal (rows)")
       ->check(CLI::IsMember({"columns", "rows"}))->capture_default_str();

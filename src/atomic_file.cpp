@@ -18,6 +18,13 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view c
     std::remove(temporary.c_str());
     throw std::runtime_error("cannot write " + path.string() + ": " + what + ": " + reason);
   };
+  // Renaming over a device or a pipe would replace it (/dev/null, as root) instead of writing
+  // to it.
+  std::error_code error;
+  const auto status = std::filesystem::status(path, error);
+  if (std::filesystem::exists(status) && !std::filesystem::is_regular_file(status))
+    throw std::runtime_error("cannot write " + path.string() +
+                             ": not a regular file (refusing to replace it)");
   std::FILE* file = std::fopen(temporary.c_str(), "wb");
   if (!file) fail("open");
   const bool written = std::fwrite(contents.data(), 1, contents.size(), file) == contents.size();

@@ -9,7 +9,8 @@
 
 namespace rolldem {
 
-// Throws std::runtime_error naming the path and the reason when any step fails.
+// Throws std::runtime_error naming the path and the reason when any step fails, or when the
+// path exists and is not a regular file (a folder, a device such as /dev/null).
 void write_file_atomically(const std::filesystem::path& path, std::string_view contents);
 
 // Why files cannot be written into `folder` ("" when they can), found by writing and removing

@@ -47,6 +47,17 @@ CLI::Validator finite_in_range(double lo, double hi) {
       "RANGE", [lo, hi](double v) { return std::isfinite(v) && v >= lo && v <= hi; }, allowed);
 }
 
+CLI::Validator unsigned_integer() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        const bool digits = !text.empty() && text.find_first_not_of("0123456789") == std::string::npos;
+        if (digits && (text.size() < 20 || (text.size() == 20 && text <= "18446744073709551615")))
+          return {};
+        return "'" + text + "' is not a whole number in [0, 18446744073709551615]";
+      },
+      "a whole number >= 0", "UINT");
+}
+
 namespace {
 
 struct NumberFlag {

@@ -34,6 +34,8 @@ CLI::Validator finite_positive();
 CLI::Validator finite_number();
 // A validator: a finite number in [lo, hi].
 CLI::Validator finite_in_range(double lo, double hi);
+// A validator: a whole number in [0, 2^64) written in decimal digits (no sign).
+CLI::Validator unsigned_integer();
 
 // A flag taking one of the named choices (the first is the default), stored as its enum value.
 template <typename Enum>

@@ -4,8 +4,11 @@ include(GoogleTest)
 file(GLOB ROLLDEM_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 add_executable(rolldem_tests ${ROLLDEM_TEST_SOURCES})
 target_link_libraries(rolldem_tests PRIVATE rolldem_scenes GTest::gtest_main)
-gtest_discover_tests(rolldem_tests DISCOVERY_TIMEOUT 60)
+# A hang fails the test instead of stalling CI.
+gtest_discover_tests(rolldem_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
 # The executables' command-line contracts.
 add_test(NAME pair_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/pair_cli_test.sh $<TARGET_FILE:rolldem-pair>)
+add_test(NAME panel_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/panel_cli_test.sh $<TARGET_FILE:rolldem-panel>)
+set_tests_properties(pair_cli panel_cli PROPERTIES TIMEOUT 300)
 target_compile_definitions(rolldem_tests PRIVATE ROLLDEM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")

@@ -7,6 +7,9 @@
 #include <stdexcept>
 #include <string>
 
+#include <csignal>
+
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include "atomic_file.h"
@@ -102,4 +105,50 @@ TEST_F(AtomicFile, RefusesAnUnwritableFileSystem) {
     EXPECT_NE(std::string(e.what()).find(p.string()), std::string::npos) << e.what();
   }
   EXPECT_FALSE(fs::exists(p));
+}
+
+TEST_F(AtomicFile, AFullDiskIsReportedAndTheOldFileKept) {
+  // A file-size limit makes writes beyond 4 kB fail (EFBIG) as a full disk would (ENOSPC),
+  // without needing one.
+  const fs::path p = dir_ / "load.csv";
+  write_file_atomically(p, "the old contents");
+  rlimit saved{};
+  ASSERT_EQ(::getrlimit(RLIMIT_FSIZE, &saved), 0);
+  rlimit small = saved;
+  small.rlim_cur = 4096;
+  ASSERT_EQ(::setrlimit(RLIMIT_FSIZE, &small), 0);
+  const auto previous = std::signal(SIGXFSZ, SIG_IGN);
+  std::string message;
+  try {
+    write_file_atomically(p, std::string(1 << 20, 'x'));
+  } catch (const std::runtime_error& e) {
+    message = e.what();
+  }
+  ::setrlimit(RLIMIT_FSIZE, &saved);
+  std::signal(SIGXFSZ, previous);
+  EXPECT_NE(message.find("cannot write " + p.string() + ": write: File too large"), std::string::npos)
+      << message;
+  EXPECT_EQ(read(p), "the old contents") << "no truncated file in its place";
+  EXPECT_EQ(entries(), std::vector<std::string>{"load.csv"}) << "the temporary was removed";
+}
+
+TEST_F(AtomicFile, RefusesToReplaceADevice) {
+  // Renaming over /dev/null would replace the device (for root) instead of writing to it.
+  try {
+    write_file_atomically("/dev/null", "data");
+    FAIL() << "no exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("not a regular file"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::is_regular_file("/dev/null"));
+}
+
+TEST_F(AtomicFile, TellsWhyAFolderIsNotWritable) {
+  EXPECT_EQ(unwritable_folder(dir_, false), "");
+  EXPECT_EQ(unwritable_folder(dir_ / "a" / "b", true), "");
+  EXPECT_TRUE(fs::is_directory(dir_ / "a" / "b"));
+  EXPECT_NE(unwritable_folder(dir_ / "missing", false), "");
+  EXPECT_NE(unwritable_folder("/proc/rolldem", true), "");
+  EXPECT_NE(unwritable_folder("/proc", false), "");
+  EXPECT_EQ(entries(), std::vector<std::string>{"a"}) << "no probe left behind";
 }
