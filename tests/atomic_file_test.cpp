@@ -13,29 +13,20 @@
 #include <unistd.h>
 
 #include "atomic_file.h"
+#include "test_files.h"
 
 using namespace rolldem;
+using namespace rolldem::testing_support;
 namespace fs = std::filesystem;
 
 namespace {
 
 class AtomicFile : public testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("rolldem_atomic_" + std::to_string(::getpid()) + "_" +
-            testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
+  void SetUp() override { dir_ = fresh_test_folder("rolldem_atomic"); }
   void TearDown() override { fs::remove_all(dir_); }
 
-  static std::string read(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
-  }
+  static std::string read(const fs::path& p) { return file_contents(p); }
   // Every entry of the directory (no temporary left behind).
   std::vector<std::string> entries() const {
     std::vector<std::string> out;

@@ -8,27 +8,18 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
-#include <sstream>
 #include <string>
-
-#include <unistd.h>
 
 #include "panel.h"
 #include "scene_run.h"
 #include "state_digest.h"
+#include "test_files.h"
 
 using namespace rolldem;
 using namespace rolldem::testing_support;
 namespace fs = std::filesystem;
 
 namespace {
-
-std::string read(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 struct Outcome {
   SceneRunResult result;
@@ -72,17 +63,14 @@ Outcome run_panel(const fs::path& out, const RunSpec& spec) {
   Outcome r;
   r.result = run_scene(sim, probe, o, "test");
   r.state = digests(sim);
-  r.load_csv = read(out / "load.csv");
+  r.load_csv = file_contents(out / "load.csv");
   return r;
 }
 
 class SceneRun : public testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("rolldem_scene_run_" + std::to_string(::getpid()) + "_" +
-            testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
+    dir_ = fresh_test_folder("rolldem_scene_run");
     straight_ = run_panel(dir_ / "straight", {});
     ASSERT_EQ(straight_.result.exit_code, 0) << straight_.result.message;
   }
@@ -121,7 +109,7 @@ TEST_F(SceneRun, SigtermStopsAtTheEndOfTheStepAndTheRestartIsBitForBit) {
   EXPECT_EQ(stopped.result.steps, 97);
   EXPECT_NE(stopped.result.message.find("interrupted by SIGTERM at step 97"), std::string::npos)
       << stopped.result.message;
-  EXPECT_NE(read(dir_ / "stopped" / "run.json").find("interrupted by SIGTERM"), std::string::npos);
+  EXPECT_NE(file_contents(dir_ / "stopped" / "run.json").find("interrupted by SIGTERM"), std::string::npos);
   EXPECT_EQ(stopped.load_csv.substr(0, 200), straight_.load_csv.substr(0, 200));
   expect_same_as_straight(
       run_panel(dir_ / "continued", {.restart = dir_ / "stopped" / "checkpoint.bin"}));
@@ -151,7 +139,7 @@ TEST_F(SceneRun, RestartRefusesAnotherRunsOrADamagedCheckpoint) {
   EXPECT_NE(other.result.message.find("written by a run with rate=1, this one has rate=2"),
             std::string::npos)
       << other.result.message;
-  std::string bytes = read(checkpoint);
+  std::string bytes = file_contents(checkpoint);
   bytes[bytes.size() / 2] ^= 1;
   const fs::path damaged = dir_ / "damaged.bin";
   std::ofstream(damaged, std::ios::binary) << bytes;

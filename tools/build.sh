@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Configures and builds rolldem (Release) into build/; executables land in build/bin/.
+# Configures and builds rolldem (Release, the `release` preset) into build/; executables land
+# in build/bin/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
-cmake --build build -j "$(nproc)"
+cmake --preset release >/dev/null
+cmake --build --preset release -j "$(nproc)"
