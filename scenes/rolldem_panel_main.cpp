@@ -27,7 +27,7 @@ int main(int argc, char** argv) {
     return r.exit_code;
   }
   std::fprintf(stderr, "rolldem-panel: %lld steps of %.4g s in %.1f s (%.3g particle-steps/s); peak load %.4g N at %.3g mm; wrote %s\n",
-               r.steps, r.dt, r.wall_seconds, double(r.steps) * sim.grains.size() / r.wall_seconds,
+               r.steps, r.dt, r.wall_seconds, double(r.steps_run) * sim.grains.size() / r.wall_seconds,
                r.peak_load, 1e3 * r.peak_displacement, command.run.out.c_str());
   return 0;
 }

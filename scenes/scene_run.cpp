@@ -336,6 +336,9 @@ std::string run_json(const Simulation& sim, const SceneRunOptions& o, const RunS
        << "  \"grains\": " << sim.grains.size() << ",\n  \"steps\": " << result.steps << ",\n"
        << "  \"restarted_from\": " << json_string(o.restart.string()) << ",\n"
        << "  \"wall_seconds\": " << result.wall_seconds << ",\n"
+       << "  \"particle_steps_per_second\": "
+       << double(result.steps_run) * double(sim.grains.size()) / std::max(result.wall_seconds, 1e-9)
+       << ",\n"
        << "  \"peak_load\": " << result.peak_load << ",\n  \"peak_displacement\": "
        << result.peak_displacement << ",\n  \"status\": " << json_string(status) << "\n}\n";
   return json.str();
@@ -366,6 +369,7 @@ SceneRunResult run_scene(Simulation& sim, const SceneProbe& probe, const SceneRu
     return result;
   }
 
+  const std::int64_t first_step = sim.step_count();
   const std::vector<double> snapshots = sorted(o.snapshots);
   ProgressMeter progress("steps", o.progress && ProgressMeter::stderr_is_terminal());
   auto done = [&] {
@@ -426,6 +430,7 @@ SceneRunResult run_scene(Simulation& sim, const SceneProbe& probe, const SceneRu
   result.peak_load = closing.peak_load;
   result.peak_displacement = closing.peak_displacement;
   result.steps = sim.step_count();
+  result.steps_run = sim.step_count() - first_step;
   result.wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
 

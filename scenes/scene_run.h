@@ -56,8 +56,9 @@ struct SceneRunResult {
   int exit_code = 0;
   std::string message;
   double dt = 0.0;
-  long long steps = 0;
-  double wall_seconds = 0.0;
+  long long steps = 0;           // the step count reached
+  long long steps_run = 0;       // of them, run by this call (a restart continues the count)
+  double wall_seconds = 0.0;     // of this call
   double peak_load = 0.0, peak_displacement = 0.0;
 };
 
