@@ -40,6 +40,8 @@ add_library(rolldem_core
   src/energy.cpp
   src/simulation.cpp
   src/thread_count.cpp
+  src/checkpoint.cpp
+  src/stop_signal.cpp
   src/atomic_file.cpp
   src/nominal_strain.cpp
   src/vtk_writer.cpp
@@ -68,6 +70,8 @@ add_library(rolldem_scenes
   scenes/random_packing.cpp
   scenes/scene_run.cpp
   scenes/scene_flags.cpp
+  scenes/panel_cli.cpp
+  scenes/pair_cli.cpp
 )
 target_include_directories(rolldem_scenes PUBLIC scenes)
 target_link_libraries(rolldem_scenes PUBLIC rolldem_cli)

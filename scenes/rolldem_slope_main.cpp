@@ -2,6 +2,7 @@
 #include <cstdio>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "contact_flags.h"
@@ -112,20 +113,25 @@ int main(int argc, char** argv) {
        {"body_force", [&] { return sim.body_force.at(sim.time()).y; }}}};
 
   const ContactParams& p = def.contact;
-  std::ostringstream json;
-  json << "{\"mode\": \"" << mode_name << "\", \"b\": " << def.b << ", \"H\": " << def.H
-       << ", \"L\": " << def.L << ", \"a\": " << def.a << ", \"r\": " << def.r
-       << ", \"rho\": " << def.rho << ", \"k_n\": " << p.k_n << ", \"c_n\": " << p.c_n
-       << ", \"k_s\": " << p.k_s << ", \"c_s\": " << p.c_s << ", \"mu_s\": " << p.mu_s
-       << ", \"k_r\": " << p.k_r << ", \"c_r\": " << p.c_r << ", \"mu_r\": " << p.mu_r
-       << ", \"k_theta\": " << p.k_theta << ", \"c_theta\": " << p.c_theta
-       << ", \"rolling_eccentricity\": " << p.rolling_eccentricity << ", \"rolling_force\": \""
-       << (p.rolling_force == RollingForceMode::paper ? "paper" : "torque")
-       << "\", \"rate\": " << def.rate << ", \"body_force\": " << def.body_force
-       << ", \"body_force_ramp\": " << def.body_force_ramp << ", \"footing_inertia\": "
-       << footing.inertia << ", \"paper_grains\": 3710, \"bottom_grains\": " << slope.bottom.size()
-       << ", \"right_grains\": " << slope.right.size() << ", \"until\": " << run.until << "}";
-  run.parameters_json = json.str();
+  const auto number = [](double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.17g", v);
+    return std::string(b);
+  };
+  run.parameters = {{"mode", "\"" + mode_name + "\""},
+                    {"rolling_force", p.rolling_force == RollingForceMode::paper ? "\"paper\"" : "\"torque\""}};
+  for (const auto& [name, value] :
+       {std::pair{"b", def.b}, {"H", def.H}, {"L", def.L}, {"a", def.a}, {"r", def.r},
+        {"rho", def.rho}, {"k_n", p.k_n}, {"c_n", p.c_n}, {"k_s", p.k_s}, {"c_s", p.c_s},
+        {"mu_s", p.mu_s}, {"k_r", p.k_r}, {"c_r", p.c_r}, {"mu_r", p.mu_r},
+        {"k_theta", p.k_theta}, {"c_theta", p.c_theta},
+        {"rolling_eccentricity", p.rolling_eccentricity}, {"rate", def.rate},
+        {"body_force", def.body_force}, {"body_force_ramp", def.body_force_ramp},
+        {"footing_inertia", footing.inertia}})
+    run.parameters.emplace_back(name, number(value));
+  run.parameters.emplace_back("grains", std::to_string(sim.grains.size()));
+  run.parameters.emplace_back("bottom_grains", std::to_string(slope.bottom.size()));
+  run.parameters.emplace_back("right_grains", std::to_string(slope.right.size()));
   std::fprintf(stderr, "rolldem-slope: %s, %zu grains (the paper: 3710), %zu on the bottom, %zu on the right; footing I_A %.3g kg m^2\n",
                mode_name.c_str(), sim.grains.size(), slope.bottom.size(), slope.right.size(), footing.inertia);
   const SceneRunResult r = run_scene(sim, probe, run, "rolldem-slope");

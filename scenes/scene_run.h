@@ -1,5 +1,6 @@
 // What every scene executable shares: choosing dt, the run loop with its checks, load rows,
-// snapshots (CSV + VTK with nominal strains), config.toml, run.json and the pictures.
+// snapshots (CSV + VTK with nominal strains), config.toml, run.json, checkpoints and restarts,
+// stopping on SIGINT/SIGTERM, and the pictures. Exit codes and guarantees: docs/reliability.md.
 #pragma once
 
 #include <filesystem>
@@ -26,7 +27,8 @@ struct SceneRunOptions {
   std::filesystem::path out;     // output folder
   bool pictures = true;          // run tools/plot_scene.py at the end
   bool progress = true;          // on stderr when it is a terminal
-  std::string parameters_json;   // the scene's own parameters, a JSON object, for run.json
+  // The scene's own parameters: name and JSON value, for run.json; a restart must match them.
+  std::vector<std::pair<std::string, std::string>> parameters;
   std::string config_toml;       // the effective configuration, written first as config.toml
   std::string plot_kind = "panel";
   // > 0: the run also stops as unstable when the energy ledger's balance has drifted by more
@@ -35,9 +37,22 @@ struct SceneRunOptions {
   double balance_limit = 0.0;
   // Runs once dt is set and before loading starts (the reference state of the strains and
   // displacements is taken after it): e.g. settling under gravity. Returns an empty string, or
-  // why the run cannot go on (exit code 3).
+  // why the run cannot go on (exit code 3). Not run on a restart (the checkpoint holds the
+  // state after it).
   std::function<std::string(Simulation&)> before_loading;
+  // A checkpoint (out/checkpoint.bin) is written at the end, when SIGINT or SIGTERM stops the
+  // run, and every `checkpoint_every` of loading displacement (m), or of steps when
+  // `checkpoint_in_steps`; 0: only the first two.
+  double checkpoint_every = 0.0;
+  bool checkpoint_in_steps = false;
+  // Continue the run of this checkpoint instead of starting (empty: start). Everything that
+  // shapes the results must be as it was (checked): the scene's parameters, dt and its rule,
+  // load_interval and snapshots; until, steps, out, checkpoints and pictures may differ.
+  std::filesystem::path restart;
 };
+
+// The file a run's checkpoints go to.
+std::filesystem::path checkpoint_path(const std::filesystem::path& out);
 
 // The scene supplies: how far it has loaded, and its load.
 struct SceneProbe {
@@ -48,11 +63,14 @@ struct SceneProbe {
 };
 
 struct SceneRunResult {
-  int exit_code = 0;            // 0 ok, 3 unstable, 4 output failed
+  // 0 ok, 2 bad input (a checkpoint refused, no dt), 3 unstable, 4 an output write failed,
+  // 128 + the signal's number when SIGINT or SIGTERM stopped it (checkpoint written).
+  int exit_code = 0;
   std::string message;
   double dt = 0.0;
-  long long steps = 0;
-  double wall_seconds = 0.0;
+  long long steps = 0;           // the step count reached
+  long long steps_run = 0;       // of them, run by this call (a restart continues the count)
+  double wall_seconds = 0.0;     // of this call
   double peak_load = 0.0, peak_displacement = 0.0;
 };
 

@@ -32,7 +32,7 @@ std::string exact_number(double value) {
 namespace {
 
 // Where and what to write, not what is computed.
-const char* const kOutputFlags[] = {"--out", "--no-pictures"};
+const char* const kOutputFlags[] = {"--out", "--no-pictures", "--restart", "--checkpoint-every"};
 
 bool is_number(const std::string& text) {
   if (text.empty()) return false;

@@ -45,6 +45,7 @@ class ConfigFile {
   // Call once every value is resolved: for --print-config prints effective() to stdout and
   // returns 0; otherwise returns -1 (the run goes on).
   int print_exit_code() const;
+  bool printing() const { return print_; }  // --print-config was given
 
  private:
   CLI::App& app_;

@@ -1,39 +1,169 @@
-// The scene run loop: a grain thrown far out by physics keeps the run going, a blow-up stops
-// it with exit code 3 and leaves the data written so far readable.
+// The scene run loop's reliability: a run stopped (at its end, by a periodic checkpoint or by
+// SIGTERM) and restarted from its checkpoint writes the same load.csv and reaches the same
+// state, bit for bit, as one that ran straight through; a checkpoint of another run or a
+// damaged one is refused with exit code 2. And its health checks: a grain thrown far out by
+// physics keeps the run going, a blow-up stops it with exit code 3 and keeps the rows written.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <csignal>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <string>
 
-#include <unistd.h>
-
+#include "panel.h"
 #include "scene_run.h"
-#include "simulation.h"
+#include "state_digest.h"
+#include "test_files.h"
 
 using namespace rolldem;
+using namespace rolldem::testing_support;
+namespace fs = std::filesystem;
 
 namespace {
 
-std::filesystem::path fresh_dir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("rolldem-scene-run-" + name + "-" + std::to_string(::getpid()));
-  std::filesystem::remove_all(dir);
-  return dir;
+struct Outcome {
+  SceneRunResult result;
+  Digests state;
+  std::string load_csv;
+};
+
+struct RunSpec {
+  long long steps = 301;
+  fs::path restart = {};
+  double checkpoint_every = 0.0;  // m
+  std::string rate = "1";         // the parameter a restart checks (the scene keeps 1 m/s)
+  std::function<void(const Simulation&)> each_step = {};  // called once a step, after it
+};
+
+// The L.G. panel loaded at 1 m/s with dt 2e-6 s: a load row every 5 steps, a snapshot at
+// step 50; its pair list is rebuilt along the run.
+Outcome run_panel(const fs::path& out, const RunSpec& spec) {
+  PanelDef def;
+  def.grains = PanelGrains::large;
+  def.rate = 1.0;
+  Simulation sim(1e-3);
+  const Panel panel = build_panel(sim, def);
+  SceneRunOptions o;
+  o.dt = 2e-6;
+  o.steps = spec.steps;
+  o.load_interval = 1e-5;
+  o.snapshots = {1e-4};
+  o.until = 1e-3;
+  o.out = out;
+  o.pictures = false;
+  o.progress = false;
+  o.parameters = {{"rate", spec.rate}};
+  o.restart = spec.restart;
+  o.checkpoint_every = spec.checkpoint_every;
+  const SceneProbe probe{[&] { return def.rate * sim.time(); },
+                         [&] {
+                           if (spec.each_step) spec.each_step(sim);
+                           return panel_load(sim, panel);
+                         },
+                         {}};
+  Outcome r;
+  r.result = run_scene(sim, probe, o, "test");
+  r.state = digests(sim);
+  r.load_csv = file_contents(out / "load.csv");
+  return r;
 }
 
-SceneRunOptions quiet_options(const std::filesystem::path& out, double until) {
+class SceneRun : public testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fresh_test_folder("rolldem_scene_run");
+    straight_ = run_panel(dir_ / "straight", {});
+    ASSERT_EQ(straight_.result.exit_code, 0) << straight_.result.message;
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  void expect_same_as_straight(const Outcome& got) const {
+    EXPECT_EQ(got.result.exit_code, 0) << got.result.message;
+    EXPECT_EQ(got.load_csv, straight_.load_csv);
+    ASSERT_EQ(got.state.size(), straight_.state.size());
+    for (std::size_t k = 0; k < got.state.size(); ++k)
+      EXPECT_EQ(got.state[k].second, straight_.state[k].second) << got.state[k].first << " differs";
+  }
+
+  fs::path dir_;
+  Outcome straight_;
+};
+
+}  // namespace
+
+TEST_F(SceneRun, RestartAfterTheEndOfAShorterRunIsBitForBit) {
+  // 151 steps: the shorter run closes load.csv with a partial row that the restart must not
+  // inherit.
+  const Outcome half = run_panel(dir_ / "half", {.steps = 151});
+  ASSERT_EQ(half.result.exit_code, 0) << half.result.message;
+  EXPECT_NE(half.load_csv, straight_.load_csv.substr(0, half.load_csv.size()))
+      << "the partial last row";
+  EXPECT_TRUE(fs::exists(dir_ / "half" / "snapshot-0.1mm.csv"));
+  expect_same_as_straight(run_panel(dir_ / "continued", {.restart = dir_ / "half" / "checkpoint.bin"}));
+}
+
+TEST_F(SceneRun, SigtermStopsAtTheEndOfTheStepAndTheRestartIsBitForBit) {
+  const Outcome stopped = run_panel(dir_ / "stopped", {.each_step = [](const Simulation& sim) {
+                                                         if (sim.step_count() == 97) std::raise(SIGTERM);
+                                                       }});
+  EXPECT_EQ(stopped.result.exit_code, 128 + SIGTERM);
+  EXPECT_EQ(stopped.result.steps, 97);
+  EXPECT_NE(stopped.result.message.find("interrupted by SIGTERM at step 97"), std::string::npos)
+      << stopped.result.message;
+  EXPECT_NE(file_contents(dir_ / "stopped" / "run.json").find("interrupted by SIGTERM"), std::string::npos);
+  EXPECT_EQ(stopped.load_csv.substr(0, 200), straight_.load_csv.substr(0, 200));
+  expect_same_as_straight(
+      run_panel(dir_ / "continued", {.restart = dir_ / "stopped" / "checkpoint.bin"}));
+}
+
+TEST_F(SceneRun, PeriodicCheckpointByDisplacementRestartsBitForBit) {
+  // Every 0.1 mm (50 steps): the first one is copied away when it appears.
+  const fs::path first = dir_ / "first.bin";
+  long long copied_at = 0;
+  const Outcome periodic = run_panel(
+      dir_ / "periodic", {.checkpoint_every = 1e-4, .each_step = [&](const Simulation& sim) {
+                            const fs::path written = dir_ / "periodic" / "checkpoint.bin";
+                            if (copied_at == 0 && fs::exists(written)) {
+                              fs::copy_file(written, first);
+                              copied_at = sim.step_count() - 1;
+                            }
+                          }});
+  EXPECT_EQ(copied_at, 50);
+  EXPECT_EQ(periodic.load_csv, straight_.load_csv) << "checkpoints do not change the run";
+  expect_same_as_straight(run_panel(dir_ / "continued", {.restart = first}));
+}
+
+TEST_F(SceneRun, RestartRefusesAnotherRunsOrADamagedCheckpoint) {
+  const fs::path checkpoint = dir_ / "straight" / "checkpoint.bin";
+  const Outcome other = run_panel(dir_ / "other", {.restart = checkpoint, .rate = "2"});
+  EXPECT_EQ(other.result.exit_code, 2);
+  EXPECT_NE(other.result.message.find("written by a run with rate=1, this one has rate=2"),
+            std::string::npos)
+      << other.result.message;
+  std::string bytes = file_contents(checkpoint);
+  bytes[bytes.size() / 2] ^= 1;
+  const fs::path damaged = dir_ / "damaged.bin";
+  std::ofstream(damaged, std::ios::binary) << bytes;
+  const Outcome refused = run_panel(dir_ / "refused", {.restart = damaged});
+  EXPECT_EQ(refused.result.exit_code, 2);
+  EXPECT_EQ(refused.result.message, "--restart: " + damaged.string() + ": corrupted: checksum mismatch");
+}
+
+namespace {
+
+SceneRunOptions quiet_options(const fs::path& out, double until) {
   SceneRunOptions o;
   o.out = out;
   o.until = until;
   o.pictures = false;
   o.progress = false;
   o.load_interval = until / 20.0;
-  o.parameters_json = "{}";
   return o;
 }
 
-int data_rows(const std::filesystem::path& csv) {
+int data_rows(const fs::path& csv) {
   std::ifstream in(csv);
   std::string line;
   int rows = -1;  // the header
@@ -43,7 +173,7 @@ int data_rows(const std::filesystem::path& csv) {
 
 }  // namespace
 
-TEST(SceneRun, GrainThrownFarWithItsOwnEnergyDoesNotStopTheRun) {
+TEST(SceneRunHealth, GrainThrownFarWithItsOwnEnergyDoesNotStopTheRun) {
   // Two 5 mm grains 0.1 mm apart; one leaves at 20 m/s. By the end it is 2 m away, 100 times
   // the pair's size: far outside any fixed box around the assembly, but within what its
   // initial kinetic energy can carry it.
@@ -53,26 +183,26 @@ TEST(SceneRun, GrainThrownFarWithItsOwnEnergyDoesNotStopTheRun) {
   const std::size_t flying = sim.grains.add({0.0101, 0.0}, 0.005, mass);
   sim.grains.vx[flying] = 20.0;
   const double rate = 0.1;  // the probe's "loading" rate, m/s
-  const SceneProbe probe{[&] { return rate * sim.time(); }, [] { return 0.0; }};
-  const auto out = fresh_dir("thrown");
+  const SceneProbe probe{[&] { return rate * sim.time(); }, [] { return 0.0; }, {}};
+  const fs::path out = fresh_test_folder("scene_run");
   SceneRunOptions o = quiet_options(out, 0.01);
   o.dt = 1e-5;
   const SceneRunResult r = run_scene(sim, probe, o, "test");
   EXPECT_EQ(r.exit_code, 0) << r.message;
   EXPECT_GT(sim.grains.x[flying], 1.9);
   EXPECT_EQ(data_rows(out / "load.csv"), 20);
-  std::filesystem::remove_all(out);
+  fs::remove_all(out);
 }
 
-TEST(SceneRun, BlowUpStopsWithExitThreeAndKeepsTheRowsWritten) {
+TEST(SceneRunHealth, BlowUpStopsWithExitThreeAndKeepsTheRowsWritten) {
   // A compressed pair stepped at ten times its stability limit: the energy grows without bound.
   Simulation sim(5e-4);
   sim.grain_contact.normal_law = NormalLaw::linear;
   const MassProperties mass = mass_properties(MassModel::sphere, 2000.0, 0.005, 1.0);
   sim.grains.add({0.0, 0.0}, 0.005, mass);
   sim.grains.add({0.0099, 0.0}, 0.005, mass);
-  const SceneProbe probe{[&] { return sim.time(); }, [] { return 1.0; }};
-  const auto out = fresh_dir("blowup");
+  const SceneProbe probe{[&] { return sim.time(); }, [] { return 1.0; }, {}};
+  const fs::path out = fresh_test_folder("scene_run");
   SceneRunOptions o = quiet_options(out, 1e-3);
   o.dt = 10.0 * 2.0 * std::sqrt(0.5 * mass.m / sim.grain_contact.k_n);
   const SceneRunResult r = run_scene(sim, probe, o, "test");
@@ -80,5 +210,5 @@ TEST(SceneRun, BlowUpStopsWithExitThreeAndKeepsTheRowsWritten) {
   EXPECT_NE(r.message.find("unstable"), std::string::npos) << r.message;
   EXPECT_NE(r.message.find("recommends dt"), std::string::npos) << r.message;
   EXPECT_GE(data_rows(out / "load.csv"), 1);
-  std::filesystem::remove_all(out);
+  fs::remove_all(out);
 }

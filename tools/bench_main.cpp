@@ -108,7 +108,8 @@ int main(int argc, char** argv) {
   app.add_option("--threads", threads, "OpenMP threads of the force pass")->check(CLI::Range(1, 1024))->capture_default_str();
   app.add_option("--dt", dt_given, "time step, s (default: half the estimated spring limit)")->check(finite_positive());
   app.add_option("--write-lammps-data", lammps_data, "write the packing as a LAMMPS data file and exit");
-  if (const int code = parse_or_exit_code(app, argc, argv); code >= 0) return code;
+  if (const ParseOutcome parsed = parse_command_line(app, argc, argv); !parsed.go_on())
+    return report(parsed);
 
   Simulation sim(5e-4);
   const RollingCase rc = rolling == "none" ? RollingCase::none
