@@ -5,6 +5,7 @@
 #include <utility>
 #include <vector>
 
+#include "config_file.h"
 #include "contact_flags.h"
 #include "scene_flags.h"
 #include "scene_run.h"
@@ -50,6 +51,7 @@ int main(int argc, char** argv) {
   SceneRunOptions run;
   SceneRunFlags flags;
   add_scene_run_flags(app, run, flags, "the footing's point A", "out/slope-<mode>");
+  ConfigFile config(app);
   if (const int code = parse_or_exit_code(app, argc, argv); code >= 0) return code;
 
   const SlopeMode mode = mode_name == "avalanche" ? SlopeMode::avalanche
@@ -60,8 +62,10 @@ int main(int argc, char** argv) {
                              {"--L", &SlopeDef::L}, {"--a", &SlopeDef::a},
                              {"--rate", &SlopeDef::rate}, {"--body-force", &SlopeDef::body_force},
                              {"--body-force-ramp", &SlopeDef::body_force_ramp},
-                             {"--footing-inertia", &SlopeDef::footing_inertia}})
+                             {"--footing-inertia", &SlopeDef::footing_inertia}}) {
     if (app.count(flag) > 0) def.*field = given.*field;
+    if (def.*field > 0.0) config.resolve(flag, def.*field);  // 0: derived when the slope is built
+  }
   def.contact = apply_given_contact_flags(app, parsed, def.contact);
   auto refuse = [](const char* line) {
     std::fprintf(stderr, "rolldem-slope: error: %s\n", line);
@@ -74,6 +78,11 @@ int main(int argc, char** argv) {
                                               "out/slope-" + mode_name);
       code >= 0)
     return code;
+  resolve_contact_flags(config, def.contact);
+  config.resolve("--until", run.until);
+  config.resolve("--snapshots", run.snapshots);
+  if (const int code = config.print_exit_code(); code >= 0) return code;
+  run.config_toml = config.effective();
   run.plot_kind = "slope";
   // At the chosen dt the balance stays within 10% of the work put in over the paper's runs and
   // within 46% over the 200,000 steps of a tenth of the rate (docs/results-slope.md); 4% beyond

@@ -37,6 +37,16 @@ if [[ "$header" == displacement,load,*footing_rotation,footing_moment,footing_ki
 else
   echo "FAIL: small landslide output: header '$header'"; failures=$((failures + 1))
 fi
+# The run's config.toml repeats it: the same load.csv from the file alone.
+cp "$out/run/load.csv" "$out/first-load.csv"
+if [ -f "$out/run/config.toml" ] && grep -q '^b = 0.1$' "$out/run/config.toml" &&
+   "$slope" --config "$out/run/config.toml" --out "$out/again" --no-pictures >/dev/null 2>&1 &&
+   cmp -s "$out/first-load.csv" "$out/again/load.csv"; then
+  passes=$((passes + 1))
+else
+  echo "FAIL: config.toml does not repeat the run"; failures=$((failures + 1))
+fi
+expect_code 2 "unknown config key" --config <(echo "k_x = 1")
 rm -rf "$out"
 echo "$passes passed, $failures failed"
 [ "$failures" -eq 0 ]
