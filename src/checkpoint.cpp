@@ -103,7 +103,7 @@ void CheckpointReader::finish() const {
 
 void write_simulation(CheckpointWriter& w, const Simulation& sim) {
   w(sim.broad_phase().skin(), sim.grains, sim.walls, sim.grain_contact, sim.wall_contact,
-    sim.body_force, sim.plates, sim.dt, sim.internals());
+    sim.body_force, sim.plates, sim.footings, sim.dt, sim.internals());
 }
 
 void read_simulation(CheckpointReader& r, Simulation& sim) {
@@ -123,9 +123,11 @@ void read_simulation(CheckpointReader& r, Simulation& sim) {
     if (v->size() != grains.size()) r.corrupted("grain arrays of different lengths");
   if (grains.held.size() != grains.size()) r.corrupted("grain arrays of different lengths");
   SimulationInternals internals;
-  r(sim.grain_contact, sim.wall_contact, sim.body_force, sim.plates, sim.dt, internals);
+  r(sim.grain_contact, sim.wall_contact, sim.body_force, sim.plates, sim.footings, sim.dt, internals);
   for (const PlateContact& c : sim.plates.contacts)
     if (c.grain >= grains.size()) r.corrupted("a plate contact names a missing grain");
+  for (const Footing& f : sim.footings)
+    if (f.wall >= walls.size()) r.corrupted("a footing names a missing wall");
   sim.grains = std::move(grains);
   sim.walls = std::move(walls);
   try {

@@ -30,7 +30,7 @@ namespace rolldem {
 
 static_assert(std::endian::native == std::endian::little, "checkpoints are little-endian");
 
-inline constexpr std::uint32_t kCheckpointVersion = 1;
+inline constexpr std::uint32_t kCheckpointVersion = 2;  // 2: plate rolling, footings
 
 // A checkpoint that cannot be used; what() names the file and the reason, on one line.
 class CheckpointError : public std::runtime_error {
@@ -148,11 +148,16 @@ void io(A& a, T& f) {
 }
 template <typename A, Same<PlateContact> T>
 void io(A& a, T& c) {
-  a(c.grain, c.side, c.spring);
+  a(c.grain, c.side, c.spring, c.rolling_spring, c.moment_spring);
 }
 template <typename A, Same<PlateFriction> T>
 void io(A& a, T& p) {
-  a(p.law.k, p.law.c, p.mu, p.contacts);
+  a(p.law.k, p.law.c, p.mu, p.rolling_force.k, p.rolling_force.c, p.mu_r, p.rolling_mode,
+    p.rolling.k, p.rolling.c, p.rolling_eccentricity, p.contacts);
+}
+template <typename A, Same<Footing> T>
+void io(A& a, T& f) {
+  a(f.wall, f.inertia);
 }
 template <typename A, Same<PairKey> T>
 void io(A& a, T& k) {
