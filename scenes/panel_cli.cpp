@@ -110,8 +110,8 @@ ParseOutcome parse_panel_command(int argc, const char* const* argv, PanelCommand
   app.add_option("--load-interval", run.load_interval, "displacement between rows of load.csv, m")
       ->check(finite_positive())->capture_default_str();
   app.add_option("--threads", c.threads,
-                 "OpenMP threads, 0 = one per idle core (cores less the load average); results are "
-                 "identical bit for bit for any count")
+                 "OpenMP threads, 0 = one per idle core (cores less the threads running elsewhere); "
+                 "results are identical bit for bit for any count")
       ->check(CLI::Range(0, 64))->capture_default_str();
   std::string out;
   app.add_option("--out", out, "output folder (default: out/panel-<grains>-<rolling>)");
