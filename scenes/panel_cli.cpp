@@ -9,6 +9,7 @@
 
 #include "atomic_file.h"
 #include "config_file.h"
+#include "scene_flags.h"
 
 namespace rolldem {
 
@@ -92,29 +93,8 @@ ParseOutcome parse_panel_command(int argc, const char* const* argv, PanelCommand
       ->check(finite_non_negative())->capture_default_str();
   app.add_option("--rate", def.rate, "speed of the top plate, m/s")
       ->check(finite_in_range(1e-6, 100.0))->capture_default_str();
-  app.add_option("--dt", run.dt, "time step, s (default: from --dt-rule)")->check(finite_positive());
-  app.add_option("--dt-rule", run.dt_rule,
-                 "auto: --dt-safety x rolldem's estimate of the stable limit; paper: eq. 38")
-      ->check(CLI::IsMember({"auto", "paper"}))->capture_default_str();
-  app.add_option("--dt-safety", run.dt_safety, "fraction of the estimated limit used by --dt-rule auto")
-      ->check(finite_in_range(1e-6, 1.0))->capture_default_str();
-  app.add_option("--moment-dashpot", run.moment_dashpot,
-                 "clamp: c_theta lowered to what the explicit scheme carries at dt (Table I's 0.4 is "
-                 "~1000x critical); paper: keep it (it then saturates at its cap and chatters)")
-      ->check(CLI::IsMember({"clamp", "paper"}))->capture_default_str();
-  app.add_option("--until", run.until, "plate displacement to stop at, m (default: the last snapshot)")
-      ->check(finite_positive());
-  app.add_option("--steps", run.steps, "stop after exactly N steps (benchmarks)")->check(CLI::Range(1LL, 1LL << 50));
-  app.add_option("--snapshots", run.snapshots, "displacements with a snapshot, m (default: the paper's)")
-      ->check(finite_positive())->delimiter(',');
-  app.add_option("--load-interval", run.load_interval, "displacement between rows of load.csv, m")
-      ->check(finite_positive())->capture_default_str();
-  app.add_option("--threads", c.threads,
-                 "OpenMP threads, 0 = one per idle core (cores less the threads running elsewhere); "
-                 "results are identical bit for bit for any count")
-      ->check(CLI::Range(0, 64))->capture_default_str();
-  std::string out;
-  app.add_option("--out", out, "output folder (default: out/panel-<grains>-<rolling>)");
+  SceneRunFlags flags;
+  add_scene_run_flags(app, run, flags, "the top plate", "out/panel-<grains>-<rolling>");
   std::string checkpoint_every;
   app.add_option("--checkpoint-every", checkpoint_every,
                  "also write OUT/checkpoint.bin every so much loading displacement (0.003m) or so "
@@ -127,8 +107,6 @@ ParseOutcome parse_panel_command(int argc, const char* const* argv, PanelCommand
                  "continue the run of this checkpoint, bit for bit; give the flags it was started "
                  "with (--until, --steps, --out, --threads, --checkpoint-every may change)")
       ->check(CLI::ExistingFile);
-  bool no_pictures = false;
-  app.add_flag("--no-pictures", no_pictures, "skip the PNG charts");
   ConfigFile config(app);
   if (ParseOutcome parsed_line = parse_command_line(app, argc, argv); !parsed_line.go_on())
     return parsed_line;
@@ -164,9 +142,10 @@ ParseOutcome parse_panel_command(int argc, const char* const* argv, PanelCommand
   config.resolve("--snapshots", run.snapshots);
   run.config_toml = config.effective();
   if (config.printing()) return {0, run.config_toml};
-  run.out = out.empty() ? "out/panel-" + c.grains + "-" + c.rolling : out;
+  c.threads = flags.threads;
+  run.out = flags.out.empty() ? "out/panel-" + c.grains + "-" + c.rolling : flags.out;
   run.restart = restart;
-  run.pictures = !no_pictures;
+  run.pictures = !flags.no_pictures;
   run.parameters = scene_parameters(c);
   return {};
 }

@@ -15,7 +15,7 @@ void add_scene_run_flags(CLI::App& app, SceneRunOptions& run, SceneRunFlags& fla
                  "auto: --dt-safety x rolldem's estimate of the stable limit; paper: eq. 38")
       ->check(CLI::IsMember({"auto", "paper"}))->capture_default_str();
   app.add_option("--dt-safety", run.dt_safety, "fraction of the estimated limit used by --dt-rule auto")
-      ->check(CLI::Range(1e-6, 1.0))->capture_default_str();
+      ->check(finite_in_range(1e-6, 1.0))->capture_default_str();
   app.add_option("--moment-dashpot", run.moment_dashpot,
                  "clamp: c_theta lowered to what the explicit scheme carries at dt (the tables' 0.4 "
                  "is ~1000x critical); paper: keep it (it then saturates at its cap and chatters)")
