@@ -17,12 +17,6 @@ namespace {
 
 constexpr const char* kProgram = "rolldem-panel";
 
-std::string json_number(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.17g", v);
-  return b;
-}
-
 std::string json_text(const std::string& s) { return "\"" + s + "\""; }
 
 // "0.003m" (loading displacement) or "20000steps".
@@ -58,11 +52,11 @@ std::vector<std::pair<std::string, std::string>> scene_parameters(const PanelCom
        {std::pair{"k_n", p.k_n}, {"c_n", p.c_n}, {"k_s", p.k_s}, {"c_s", p.c_s}, {"mu_s", p.mu_s},
         {"k_r", p.k_r}, {"c_r", p.c_r}, {"mu_r", p.mu_r}, {"k_theta", p.k_theta},
         {"c_theta", p.c_theta}, {"rolling_eccentricity", p.rolling_eccentricity}})
-    out.emplace_back(name, json_number(value));
+    out.emplace_back(name, exact_number(value));
   out.emplace_back("rolling_force",
                    json_text(p.rolling_force == RollingForceMode::paper ? "paper" : "torque"));
-  out.emplace_back("plate_mu", json_number(c.def.plate_mu));
-  out.emplace_back("rate", json_number(c.def.rate));
+  out.emplace_back("plate_mu", exact_number(c.def.plate_mu));
+  out.emplace_back("rate", exact_number(c.def.rate));
   out.emplace_back("seed", std::to_string(c.def.seed));
   return out;
 }

@@ -122,11 +122,6 @@ int main(int argc, char** argv) {
        {"body_force", [&] { return sim.body_force.at(sim.time()).y; }}}};
 
   const ContactParams& p = def.contact;
-  const auto number = [](double v) {
-    char b[32];
-    std::snprintf(b, sizeof b, "%.17g", v);
-    return std::string(b);
-  };
   run.parameters = {{"mode", "\"" + mode_name + "\""},
                     {"rolling_force", p.rolling_force == RollingForceMode::paper ? "\"paper\"" : "\"torque\""}};
   for (const auto& [name, value] :
@@ -137,7 +132,7 @@ int main(int argc, char** argv) {
         {"rolling_eccentricity", p.rolling_eccentricity}, {"rate", def.rate},
         {"body_force", def.body_force}, {"body_force_ramp", def.body_force_ramp},
         {"footing_inertia", footing.inertia}})
-    run.parameters.emplace_back(name, number(value));
+    run.parameters.emplace_back(name, exact_number(value));
   run.parameters.emplace_back("grains", std::to_string(sim.grains.size()));
   run.parameters.emplace_back("bottom_grains", std::to_string(slope.bottom.size()));
   run.parameters.emplace_back("right_grains", std::to_string(slope.right.size()));

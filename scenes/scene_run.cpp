@@ -10,6 +10,7 @@
 
 #include "atomic_file.h"
 #include "checkpoint.h"
+#include "config_file.h"
 #include "nominal_strain.h"
 #include "plot_script.h"
 #include "progress.h"
@@ -225,8 +226,6 @@ std::vector<double> sorted(std::vector<double> v) {
   return v;
 }
 
-std::string exact(double v) { return format("%.17g", v); }
-
 // What a restart must find as it was.
 std::vector<std::string> run_identity(const SceneRunOptions& o, const std::string& scene_name) {
   std::vector<std::string> out{"scene=" + scene_name};
@@ -234,11 +233,11 @@ std::vector<std::string> run_identity(const SceneRunOptions& o, const std::strin
   std::string snapshots;
   for (double s : sorted(o.snapshots)) {
     if (!snapshots.empty()) snapshots += ',';
-    snapshots += exact(s);
+    snapshots += exact_number(s);
   }
   for (const std::string& entry :
-       {"dt=" + exact(o.dt), "dt_rule=" + o.dt_rule, "dt_safety=" + exact(o.dt_safety),
-        "moment_dashpot=" + o.moment_dashpot, "load_interval=" + exact(o.load_interval),
+       {"dt=" + exact_number(o.dt), "dt_rule=" + o.dt_rule, "dt_safety=" + exact_number(o.dt_safety),
+        "moment_dashpot=" + o.moment_dashpot, "load_interval=" + exact_number(o.load_interval),
         "snapshots=" + snapshots})
     out.push_back(entry);
   return out;

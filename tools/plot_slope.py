@@ -8,9 +8,8 @@ import json
 import os
 import re
 
-from plot_common import read_columns, save_png
+from plot_common import draw_grains, read_columns, save_png
 import matplotlib.pyplot as plt  # noqa: E402
-from matplotlib.collections import EllipseCollection  # noqa: E402
 
 
 def strain_snapshots(folder, clip=1.0):
@@ -26,16 +25,10 @@ def strain_snapshots(folder, clip=1.0):
     disks = None
     for ax, path in zip(axes[0], paths):
         d = read_columns(path)
-        size = [2 * r for r in d["r"]]
-        disks = EllipseCollection(size, size, [0] * len(size), units="x", offsets=list(zip(d["x"], d["y"])),
-                                  offset_transform=ax.transData, cmap="viridis")
-        disks.set_array(d["effective_strain"])
-        disks.set_clim(0.0, clip)
-        ax.add_collection(disks)
+        disks = draw_grains(ax, d, d["effective_strain"], "viridis", (0.0, clip))
         ax.plot([p["b"], p["b"] + p["a"]], [p["H"], p["H"]], "r--", lw=1)
         ax.set_xlim(-0.15 * (p["b"] + p["L"]), 1.05 * (p["b"] + p["L"]))
         ax.set_ylim(-0.02, 1.25 * p["H"])
-        ax.set_aspect("equal")
         mm = re.search(r"snapshot-([0-9.]+)mm", path).group(1)
         ax.set_title(f"{p['mode']}: A down {float(mm) / 10:g} cm", fontsize=9)
         ax.tick_params(labelsize=7)
