@@ -9,11 +9,7 @@ Simulation::Simulation(double skin) : broad_phase_(skin) {}
 
 void Simulation::step(std::vector<ContactLoads>* record) {
   if (!(dt > 0.0)) throw std::logic_error("Simulation::dt must be > 0 before stepping");
-  last_.pairs_rebuilt = broad_phase_.update(grains, walls, threads);
-  if (last_.pairs_rebuilt) {
-    store_.adopt(broad_phase_.pairs());
-    force_workspace_.invalidate();
-  }
+  last_.pairs_rebuilt = update_pairs();
 
   grains.clear_loads();
   for (Wall& w : walls) {
@@ -44,11 +40,11 @@ void Simulation::step(std::vector<ContactLoads>* record) {
   ++steps_;
 }
 
-void Simulation::update_pairs() {
-  if (broad_phase_.update(grains, walls, threads)) {
-    store_.adopt(broad_phase_.pairs());
-    force_workspace_.invalidate();
-  }
+bool Simulation::update_pairs() {
+  if (!broad_phase_.update(grains, walls, threads)) return false;
+  store_.adopt(broad_phase_.pairs());
+  force_workspace_.invalidate();
+  return true;
 }
 
 void Simulation::run(std::int64_t steps) {

@@ -57,9 +57,9 @@ class Simulation {
   // One leapfrog step. `record` (optional) receives every candidate pair's law output.
   void step(std::vector<ContactLoads>* record = nullptr);
   void run(std::int64_t steps);
-  // Brings the candidate pairs up to date with the present positions without stepping (so a
-  // scene can inspect its initial contacts).
-  void update_pairs();
+  // Brings the candidate pairs up to date with the present positions (step() starts with it; a
+  // scene calls it to inspect its initial contacts). Returns whether the pairs were rebuilt.
+  bool update_pairs();
 
   double time() const { return time_; }
   std::int64_t step_count() const { return steps_; }
