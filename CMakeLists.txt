@@ -100,6 +100,18 @@ target_link_libraries(rolldem_sweep PUBLIC rolldem_cli)
 add_executable(rolldem-sweep tools/sweep/sweep_main.cpp)
 target_link_libraries(rolldem-sweep PRIVATE rolldem_sweep)
 
+# The speed-against-accuracy study (docs/speed-accuracy.md): subcommands in
+# tools/study/*_command.cpp (linked as objects so their static registrations stay), the pieces
+# they share and test in the rolldem_study library.
+file(GLOB ROLLDEM_STUDY_COMMANDS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tools/study/*_command.cpp)
+file(GLOB ROLLDEM_STUDY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tools/study/*.cpp)
+list(REMOVE_ITEM ROLLDEM_STUDY_SOURCES ${ROLLDEM_STUDY_COMMANDS} ${CMAKE_CURRENT_SOURCE_DIR}/tools/study/study_main.cpp)
+add_library(rolldem_study STATIC ${ROLLDEM_STUDY_SOURCES})
+target_include_directories(rolldem_study PUBLIC tools/study)
+target_link_libraries(rolldem_study PUBLIC rolldem_scenes rolldem_sweep)
+add_executable(rolldem-study tools/study/study_main.cpp ${ROLLDEM_STUDY_COMMANDS})
+target_link_libraries(rolldem-study PRIVATE rolldem_study)
+
 add_executable(rolldem-bench tools/bench_main.cpp)
 target_link_libraries(rolldem-bench PRIVATE rolldem_scenes)
 

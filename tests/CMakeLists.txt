@@ -3,7 +3,7 @@ include(GoogleTest)
 # Tests mirror src/ (one *_test.cpp per concept) plus the two-body closed forms.
 file(GLOB ROLLDEM_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 add_executable(rolldem_tests ${ROLLDEM_TEST_SOURCES})
-target_link_libraries(rolldem_tests PRIVATE rolldem_scenes rolldem_sweep GTest::gtest_main)
+target_link_libraries(rolldem_tests PRIVATE rolldem_scenes rolldem_sweep rolldem_study GTest::gtest_main)
 # A hang fails the test instead of stalling CI.
 gtest_discover_tests(rolldem_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
