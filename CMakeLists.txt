@@ -93,6 +93,7 @@ add_library(rolldem_sweep
   tools/sweep/process_pool.cpp
   tools/sweep/sweep_runner.cpp
   tools/sweep/sweep_summary.cpp
+  tools/sweep/run_files.cpp
 )
 target_include_directories(rolldem_sweep PUBLIC tools/sweep)
 target_link_libraries(rolldem_sweep PUBLIC rolldem_cli)

@@ -87,7 +87,7 @@ ParseOutcome parse_panel_command(int argc, const char* const* argv, PanelCommand
       ->check(finite_non_negative())->capture_default_str();
   app.add_option("--rate", def.rate, "speed of the top plate, m/s")
       ->check(finite_in_range(1e-6, 100.0))->capture_default_str();
-  SceneRunFlags flags;
+  SceneRunFlags& flags = c.flags;
   add_scene_run_flags(app, run, flags, "the top plate", "out/panel-<grains>-<rolling>");
   std::string checkpoint_every;
   app.add_option("--checkpoint-every", checkpoint_every,
@@ -132,6 +132,7 @@ ParseOutcome parse_panel_command(int argc, const char* const* argv, PanelCommand
     }
   }
   resolve_contact_flags(config, def.contact);
+  apply_quality_preset(app, flags, run, config);
   config.resolve("--until", run.until);
   config.resolve("--snapshots", run.snapshots);
   run.config_toml = config.effective();

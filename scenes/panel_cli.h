@@ -9,6 +9,7 @@
 
 #include "contact_flags.h"
 #include "panel.h"
+#include "scene_flags.h"
 #include "scene_run.h"
 
 namespace rolldem {
@@ -17,6 +18,7 @@ struct PanelCommand {
   PanelDef def;
   SceneRunOptions run;
   int threads = 0;  // 0: idle_core_threads()
+  SceneRunFlags flags;  // as given (threads, skin, out, quality)
   std::string grains = "small", orientation = "columns", rolling = "C";  // as given
 };
 

@@ -10,10 +10,10 @@ int main(int argc, char** argv) {
   PanelCommand command;
   if (const ParseOutcome parsed = parse_panel_command(argc, argv, command); !parsed.go_on())
     return report(parsed);
-  // Broad-phase skin 0.4 r_min: up to 0.5 r the lattice's second neighbours stay out of the
+  // Broad-phase skin 0.4 r_min by default (--skin): up to 0.5 r the lattice's second neighbours stay out of the
   // candidate list, and a grain thrown out at 10-20 m/s crosses it 4x less often than at 0.1 r
   // (the default S.G. run: 86.6 -> 55.6 s on 2 threads, load.csv identical byte for byte).
-  Simulation sim(0.4 * (command.def.grains == PanelGrains::large ? 0.010 : 0.00435));
+  Simulation sim(command.flags.skin_length(command.def.grains == PanelGrains::large ? 0.010 : 0.00435, 0.4));
   const Panel panel = build_panel(sim, command.def);
   if (const ParseOutcome setup = check_panel_setup(command, panel); !setup.go_on())
     return report(setup);

@@ -79,6 +79,7 @@ int main(int argc, char** argv) {
       code >= 0)
     return code;
   resolve_contact_flags(config, def.contact);
+  apply_quality_preset(app, flags, run, config);
   config.resolve("--until", run.until);
   config.resolve("--snapshots", run.snapshots);
   if (const int code = config.print_exit_code(); code >= 0) return code;
@@ -89,7 +90,7 @@ int main(int argc, char** argv) {
   // the stability limit it is off by more than all of it.
   run.balance_limit = 1.0;
 
-  Simulation sim(0.1 * def.r);
+  Simulation sim(flags.skin_length(def.r, 0.1));
   Slope slope = build_slope(sim, def);
   sim.threads = flags.threads;
   const bool settles = settling.kinetic_ratio > 0.0 && def.body_force > 0.0 && def.body_force_ramp == 0.0;

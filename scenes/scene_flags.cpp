@@ -3,19 +3,61 @@
 #include <algorithm>
 #include <cstdio>
 
+#include "config_file.h"
 #include "contact_flags.h"
 #include "thread_count.h"
 
 namespace rolldem {
 
+const std::vector<QualityPreset>& quality_presets() {
+  static const std::vector<QualityPreset> presets = {
+      {"preview", 0.8, 25.0, "mass x25: 5x fewer steps"},
+      {"standard", kDefaultDtSafety, 1.0, "the defaults"},
+      {"reference", 0.4, 1.0, "half the default dt"},
+  };
+  return presets;
+}
+
+void apply_quality_preset(const CLI::App& app, const SceneRunFlags& flags, SceneRunOptions& run,
+                          ConfigFile& config) {
+  for (const QualityPreset& q : quality_presets()) {
+    if (flags.quality != q.name) continue;
+    if (app.count("--dt-safety") == 0) run.dt_safety = q.dt_safety;
+    if (app.count("--mass-scale") == 0) run.mass_scale = q.mass_scale;
+  }
+  config.resolve("--dt-safety", run.dt_safety);
+  config.resolve("--mass-scale", run.mass_scale);
+}
+
+double SceneRunFlags::skin_length(double r_min, double scene_default) const {
+  return (skin > 0.0 ? skin : scene_default) * r_min;
+}
+
 void add_scene_run_flags(CLI::App& app, SceneRunOptions& run, SceneRunFlags& flags,
                          const std::string& loaded, const std::string& default_out) {
+  std::string presets;
+  std::vector<std::string> names;
+  for (const QualityPreset& q : quality_presets()) {
+    presets += std::string(presets.empty() ? "" : "; ") + q.name + ": --dt-safety " +
+               exact_number(q.dt_safety) + " --mass-scale " + exact_number(q.mass_scale) + " (" + q.what + ")";
+    names.push_back(q.name);
+  }
+  app.add_option("--quality", flags.quality,
+                 "accuracy preset, for the flags not given (docs/speed-accuracy.md): " + presets)
+      ->check(CLI::IsMember(names));
   app.add_option("--dt", run.dt, "time step, s (default: from --dt-rule)")->check(finite_positive());
   app.add_option("--dt-rule", run.dt_rule,
                  "auto: --dt-safety x rolldem's estimate of the stable limit; paper: eq. 38")
       ->check(CLI::IsMember({"auto", "paper"}))->capture_default_str();
   app.add_option("--dt-safety", run.dt_safety, "fraction of the estimated limit used by --dt-rule auto")
       ->check(finite_in_range(1e-6, 1.0))->capture_default_str();
+  app.add_option("--mass-scale", run.mass_scale,
+                 "density scaling: grain masses and inertias times this, body forces kept; dt "
+                 "grows as its square root, and so does the inertia relative to the loading, -")
+      ->check(finite_in_range(1e-4, 1e4))->capture_default_str();
+  app.add_flag("--float32-positions", run.float32_positions,
+               "round positions to float32 after every step, as a float engine stores them (to "
+               "show why rolldem keeps double)");
   app.add_option("--moment-dashpot", run.moment_dashpot,
                  "clamp: c_theta lowered to what the explicit scheme carries at dt (the tables' 0.4 "
                  "is ~1000x critical); paper: keep it (it then saturates at its cap and chatters)")
@@ -35,6 +77,10 @@ void add_scene_run_flags(CLI::App& app, SceneRunOptions& run, SceneRunFlags& fla
                  "OpenMP threads, 0 = one per idle core (cores less the threads running elsewhere); "
                  "results are identical bit for bit for any count")
       ->check(CLI::Range(0, 64))->capture_default_str();
+  app.add_option("--skin", flags.skin,
+                 "broad-phase skin, as a fraction of the smallest radius (default: the scene's); "
+                 "speed only, results are identical for any skin, -")
+      ->check(finite_in_range(0.01, 10.0));
   app.add_option("--out", flags.out, "output folder (default: " + default_out + ")");
   app.add_flag("--no-pictures", flags.no_pictures, "skip the PNG charts");
 }

@@ -78,8 +78,11 @@ Timestep choose_dt(Simulation& sim, const SceneRunOptions& o) {
     t.dt = o.dt_safety * t.estimate.dt_uncapped;
     t.rule = format("auto: %.3g x the limit of springs and normal dashpots", o.dt_safety);
   }
-  if (t.dt > t.estimate.dt_critical && o.moment_dashpot == "clamp" && sim.grain_contact.c_theta > 0.0) {
-    t.c_theta_used = stable_c_theta(sim, t.dt, t.estimate);
+  // The clamp is what the scheme carries at the default dt, or at dt if that is larger, so that
+  // a smaller step (a lower --dt-safety) refines the same model instead of a stiffer dashpot.
+  const double clamp_dt = std::max(t.dt, kDefaultDtSafety * t.estimate.dt_uncapped);
+  if (clamp_dt > t.estimate.dt_critical && o.moment_dashpot == "clamp" && sim.grain_contact.c_theta > 0.0) {
+    t.c_theta_used = stable_c_theta(sim, clamp_dt, t.estimate);
     sim.grain_contact.c_theta = sim.wall_contact.c_theta = t.c_theta_used;
     t.estimate = sim.stability(touching);
     if (t.c_theta_used < t.c_theta_given) {
@@ -87,7 +90,7 @@ Timestep choose_dt(Simulation& sim, const SceneRunOptions& o) {
       std::snprintf(b, sizeof b,
                     "c_theta %.4g N m s/rad is beyond its explicit limit at dt %.4g s; clamped to "
                     "%.4g (--moment-dashpot paper keeps it)",
-                    t.c_theta_given, t.dt, t.c_theta_used);
+                    t.c_theta_given, clamp_dt, t.c_theta_used);
       t.warning = b;
     }
   }
@@ -238,9 +241,28 @@ std::vector<std::string> run_identity(const SceneRunOptions& o, const std::strin
   for (const std::string& entry :
        {"dt=" + exact_number(o.dt), "dt_rule=" + o.dt_rule, "dt_safety=" + exact_number(o.dt_safety),
         "moment_dashpot=" + o.moment_dashpot, "load_interval=" + exact_number(o.load_interval),
+        "mass_scale=" + exact_number(o.mass_scale),
+        std::string("float32_positions=") + (o.float32_positions ? "yes" : "no"),
         "snapshots=" + snapshots})
     out.push_back(entry);
   return out;
+}
+
+// Density scaling (SceneRunOptions::mass_scale): inertia times `scale`, weights kept.
+void scale_masses(Simulation& sim, double scale) {
+  for (double& m : sim.grains.m) m *= scale;
+  for (double& inertia : sim.grains.I) inertia *= scale;
+  for (Footing& f : sim.footings) f.inertia *= scale;
+  sim.body_force.magnitude /= scale;
+  sim.body_force.ramp_rate /= scale;
+}
+
+// Rounds the positions to the nearest float32 (SceneRunOptions::float32_positions).
+void round_positions_to_float(Grains& g) {
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    g.x[i] = static_cast<float>(g.x[i]);
+    g.y[i] = static_cast<float>(g.y[i]);
+  }
 }
 
 // A fresh run's state, or throws std::runtime_error with why the scene cannot be loaded (its
@@ -249,6 +271,7 @@ RunState fresh_state(Simulation& sim, const SceneProbe& probe, const SceneRunOpt
                      const std::string& scene_name) {
   RunState st;
   st.identity = run_identity(o, scene_name);
+  if (o.mass_scale != 1.0) scale_masses(sim, o.mass_scale);
   sim.update_pairs();
   st.timestep = choose_dt(sim, o);
   sim.dt = st.timestep.dt;
@@ -381,6 +404,9 @@ std::string run_json(const Simulation& sim, const SceneRunOptions& o, const RunS
        << "  \"parameters\": {" << parameters << "},\n  \"until\": " << o.until << ",\n"
        << "  \"dt\": " << sim.dt << ",\n  \"dt_rule\": \"" << st.timestep.rule << "\",\n"
        << "  \"threads\": " << sim.threads << ",\n"
+       << "  \"skin\": " << sim.broad_phase().skin() << ",\n"
+       << "  \"mass_scale\": " << o.mass_scale << ",\n"
+       << "  \"float32_positions\": " << (o.float32_positions ? "true" : "false") << ",\n"
        << "  \"stability\": {\"dt_critical\": " << json_number(e.dt_critical)
        << ", \"limited_by\": \"" << e.limited_by << "\", \"dt_springs_only\": "
        << json_number(e.dt_springs_only) << ", \"dt_uncapped\": " << json_number(e.dt_uncapped)
@@ -461,6 +487,7 @@ SceneRunResult run_scene(Simulation& sim, const SceneProbe& probe, const SceneRu
     const StopSignals stop;
     while (!done()) {
       sim.step();
+      if (o.float32_positions) round_positions_to_float(sim.grains);
       st.load_sum += probe.load();
       ++st.load_count;
       const double u = probe.displacement();

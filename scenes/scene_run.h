@@ -13,10 +13,21 @@
 
 namespace rolldem {
 
+// The default fraction of the estimated stable dt (--dt-safety).
+inline constexpr double kDefaultDtSafety = 0.8;
+
 struct SceneRunOptions {
   double dt = 0.0;               // s; 0: from dt_rule
   std::string dt_rule = "auto";  // auto | paper
-  double dt_safety = 0.8;        // fraction of the estimated limit used by `auto`
+  double dt_safety = kDefaultDtSafety;  // fraction of the estimated limit used by `auto`
+  // Density (mass) scaling, the usual quasi-static speed-up: every grain's m and I (and a
+  // footing's I) times this, body-force accelerations divided by it so that the weights stay.
+  // The stable dt grows as sqrt(mass_scale); inertia relative to the loading grows as it too
+  // (the inertial number goes as rate sqrt(rho)), -.
+  double mass_scale = 1.0;
+  // Positions rounded to float32 after every step, as an engine storing them in float would
+  // (the speed-accuracy study shows why rolldem keeps them in double).
+  bool float32_positions = false;
   // clamp: lower c_theta to the largest value the explicit scheme carries at dt (an overdamped
   // moment dashpot relaxes within a step either way); paper: keep it, and let it chatter.
   std::string moment_dashpot = "clamp";

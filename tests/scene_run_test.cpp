@@ -212,3 +212,86 @@ TEST(SceneRunHealth, BlowUpStopsWithExitThreeAndKeepsTheRowsWritten) {
   EXPECT_GE(data_rows(out / "load.csv"), 1);
   fs::remove_all(out);
 }
+
+namespace {
+
+// Two 5 mm grains meeting at 0.1 m/s under gravity, 50 steps with dt from the estimate.
+struct ScaledPair {
+  Simulation sim{5e-4};
+  SceneRunResult result;
+};
+
+void run_scaled_pair(ScaledPair& p, const fs::path& out, double mass_scale, double dt_safety,
+                     bool float32_positions = false) {
+  p.sim.grain_contact.normal_law = NormalLaw::linear;
+  p.sim.grain_contact.c_theta = 0.4;  // Table I: far beyond what the scheme carries (clamped)
+  const MassProperties mass = mass_properties(MassModel::sphere, 2000.0, 0.005, 1.0);
+  p.sim.grains.add({0.0, 0.0}, 0.005, mass);
+  const std::size_t b = p.sim.grains.add({0.01, 0.0}, 0.005, mass);
+  p.sim.grains.vx[b] = -0.1;
+  p.sim.body_force.magnitude = 9.81;
+  const SceneProbe probe{[&] { return p.sim.time(); }, [] { return 1.0; }, {}};
+  SceneRunOptions o = quiet_options(out, 1.0);
+  o.steps = 50;
+  o.mass_scale = mass_scale;
+  o.dt_safety = dt_safety;
+  o.float32_positions = float32_positions;
+  p.result = run_scene(p.sim, probe, o, "test");
+}
+
+double run_json_number(const fs::path& out, const std::string& key) {
+  const std::string json = file_contents(out / "run.json");
+  const std::size_t at = json.find("\"" + key + "\": ");
+  return at == std::string::npos ? NAN : std::strtod(json.c_str() + at + key.size() + 4, nullptr);
+}
+
+}  // namespace
+
+TEST(SceneRunMassScale, GrowsTheStepAsItsSquareRootAndKeepsTheWeights) {
+  const fs::path out = fresh_test_folder("scene_run_mass");
+  ScaledPair plain, scaled;
+  run_scaled_pair(plain, out / "plain", 1.0, 0.8);
+  run_scaled_pair(scaled, out / "scaled", 4.0, 0.8);
+  ASSERT_EQ(plain.result.exit_code, 0) << plain.result.message;
+  ASSERT_EQ(scaled.result.exit_code, 0) << scaled.result.message;
+  // The normal dashpot (0.4 N s/m, 0.1% of critical) shifts the limit off sqrt(4) = 2 by 1e-3.
+  EXPECT_NEAR(scaled.result.dt / plain.result.dt, 2.0, 2e-3);
+  for (std::size_t i = 0; i < 2; ++i) {
+    EXPECT_DOUBLE_EQ(scaled.sim.grains.m[i], 4.0 * plain.sim.grains.m[i]);
+    EXPECT_DOUBLE_EQ(scaled.sim.grains.I[i], 4.0 * plain.sim.grains.I[i]);
+    EXPECT_DOUBLE_EQ(scaled.sim.grains.m[i] * scaled.sim.body_force.magnitude,
+                     plain.sim.grains.m[i] * plain.sim.body_force.magnitude);
+  }
+  EXPECT_EQ(run_json_number(out / "scaled", "mass_scale"), 4.0);
+  fs::remove_all(out);
+}
+
+TEST(SceneRunMomentClamp, ASmallerStepKeepsTheClampedDashpotOfTheDefaultStep) {
+  // Below the default dt the clamp stays at the default's value: a lower --dt-safety refines
+  // the same model. Above it the clamp must fall with dt to stay stable.
+  const fs::path out = fresh_test_folder("scene_run_clamp");
+  ScaledPair fine, standard, coarse;
+  run_scaled_pair(fine, out / "fine", 1.0, 0.4);
+  run_scaled_pair(standard, out / "standard", 1.0, kDefaultDtSafety);
+  run_scaled_pair(coarse, out / "coarse", 1.0, 0.95);
+  const double c_fine = run_json_number(out / "fine", "c_theta_used");
+  const double c_standard = run_json_number(out / "standard", "c_theta_used");
+  const double c_coarse = run_json_number(out / "coarse", "c_theta_used");
+  EXPECT_LT(c_standard, 0.4);
+  EXPECT_EQ(c_fine, c_standard);
+  EXPECT_LT(c_coarse, c_standard);
+  fs::remove_all(out);
+}
+
+TEST(SceneRunFloat32Positions, LeavesEveryPositionAFloat) {
+  const fs::path out = fresh_test_folder("scene_run_float");
+  ScaledPair p;
+  run_scaled_pair(p, out, 1.0, 0.8, true);
+  ASSERT_EQ(p.result.exit_code, 0) << p.result.message;
+  for (std::size_t i = 0; i < 2; ++i) {
+    EXPECT_EQ(static_cast<double>(static_cast<float>(p.sim.grains.x[i])), p.sim.grains.x[i]);
+    EXPECT_EQ(static_cast<double>(static_cast<float>(p.sim.grains.y[i])), p.sim.grains.y[i]);
+  }
+  EXPECT_NE(p.sim.grains.y[0], 0.0);  // it moved (gravity), so rounding had work to do
+  fs::remove_all(out);
+}

@@ -10,52 +10,13 @@
 #include <sstream>
 
 #include "atomic_file.h"
+#include "run_files.h"
 #include "run_folder.h"
 #include "run_status.h"
 
 namespace rolldem {
 
 namespace {
-
-std::vector<std::string> split_csv_line(const std::string& line) {
-  std::vector<std::string> cells;
-  std::stringstream in(line);
-  for (std::string cell; std::getline(in, cell, ',');) cells.push_back(cell);
-  return cells;
-}
-
-// The named columns of a CSV file with a header row; a missing column stays empty.
-std::map<std::string, std::vector<double>> read_columns(const std::filesystem::path& path,
-                                                        const std::vector<std::string>& names) {
-  std::map<std::string, std::vector<double>> columns;
-  std::ifstream in(path);
-  std::string line;
-  if (!std::getline(in, line)) return columns;
-  const std::vector<std::string> header = split_csv_line(line);
-  std::vector<std::pair<std::size_t, std::vector<double>*>> wanted;
-  for (const std::string& name : names) {
-    const auto at = std::find(header.begin(), header.end(), name);
-    if (at != header.end()) wanted.emplace_back(at - header.begin(), &columns[name]);
-  }
-  while (std::getline(in, line)) {
-    const std::vector<std::string> cells = split_csv_line(line);
-    for (auto& [index, column] : wanted)
-      column->push_back(index < cells.size() ? std::strtod(cells[index].c_str(), nullptr) : RunSummary::kMissing);
-  }
-  return columns;
-}
-
-// The snapshot with the largest displacement (snapshot-6.0mm.csv: 6.0e-3 m).
-std::optional<std::pair<double, std::filesystem::path>> last_snapshot(const std::filesystem::path& folder) {
-  std::optional<std::pair<double, std::filesystem::path>> last;
-  for (const auto& entry : std::filesystem::directory_iterator(folder)) {
-    const std::string name = entry.path().filename().string();
-    if (name.rfind("snapshot-", 0) != 0 || entry.path().extension() != ".csv") continue;
-    const double millimetres = std::strtod(name.c_str() + 9, nullptr);
-    if (!last || millimetres * 1e-3 > last->first) last = {{millimetres * 1e-3, entry.path()}};
-  }
-  return last;
-}
 
 std::string cell(double v) {
   if (std::isnan(v)) return "";
@@ -91,11 +52,12 @@ RunSummary summarize_run(const std::filesystem::path& folder, double band_strain
     s.residual_load = f.back();
   }
   if (!load["dissipated"].empty()) s.dissipated = load["dissipated"].back();
-  if (const auto snapshot = last_snapshot(folder)) {
-    auto columns = read_columns(snapshot->second, {"effective_strain"});
+  if (const auto snapshots = snapshot_files(folder); !snapshots.empty()) {
+    const auto& [displacement, file] = *snapshots.rbegin();  // the last snapshot
+    auto columns = read_columns(file, {"effective_strain"});
     const std::vector<double>& strain = columns["effective_strain"];
     if (!strain.empty()) {
-      s.band_snapshot = snapshot->first;
+      s.band_snapshot = displacement;
       s.band_fraction = static_cast<double>(std::count_if(strain.begin(), strain.end(),
                                                           [&](double e) { return e > band_strain; })) /
                         static_cast<double>(strain.size());
