@@ -70,6 +70,7 @@ add_library(rolldem_scenes
   scenes/random_packing.cpp
   scenes/scene_run.cpp
   scenes/scene_flags.cpp
+  scenes/quality_presets.cpp
   scenes/panel_cli.cpp
   scenes/pair_cli.cpp
 )

@@ -9,6 +9,7 @@
 
 #include "atomic_file.h"
 #include "config_file.h"
+#include "quality_presets.h"
 #include "scene_flags.h"
 
 namespace rolldem {
@@ -88,7 +89,8 @@ ParseOutcome parse_panel_command(int argc, const char* const* argv, PanelCommand
   app.add_option("--rate", def.rate, "speed of the top plate, m/s")
       ->check(finite_in_range(1e-6, 100.0))->capture_default_str();
   SceneRunFlags& flags = c.flags;
-  add_scene_run_flags(app, run, flags, "the top plate", "out/panel-<grains>-<rolling>");
+  add_scene_run_flags(app, run, flags, "the top plate", "out/panel-<grains>-<rolling>",
+                      panel_quality_presets());
   std::string checkpoint_every;
   app.add_option("--checkpoint-every", checkpoint_every,
                  "also write OUT/checkpoint.bin every so much loading displacement (0.003m) or so "

@@ -7,6 +7,7 @@
 
 #include "config_file.h"
 #include "contact_flags.h"
+#include "quality_presets.h"
 #include "scene_flags.h"
 #include "scene_run.h"
 #include "settle.h"
@@ -50,7 +51,8 @@ int main(int argc, char** argv) {
                  "background damping rate while settling, 1/s (default 0.05/dt)")->check(finite_positive());
   SceneRunOptions run;
   SceneRunFlags flags;
-  add_scene_run_flags(app, run, flags, "the footing's point A", "out/slope-<mode>");
+  add_scene_run_flags(app, run, flags, "the footing's point A", "out/slope-<mode>",
+                      slope_quality_presets());
   ConfigFile config(app);
   if (const int code = parse_or_exit_code(app, argc, argv); code >= 0) return code;
 

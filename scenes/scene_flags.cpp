@@ -9,18 +9,9 @@
 
 namespace rolldem {
 
-const std::vector<QualityPreset>& quality_presets() {
-  static const std::vector<QualityPreset> presets = {
-      {"preview", 0.8, 25.0, "mass x25: 5x fewer steps"},
-      {"standard", kDefaultDtSafety, 1.0, "the defaults"},
-      {"reference", 0.4, 1.0, "half the default dt"},
-  };
-  return presets;
-}
-
 void apply_quality_preset(const CLI::App& app, const SceneRunFlags& flags, SceneRunOptions& run,
                           ConfigFile& config) {
-  for (const QualityPreset& q : quality_presets()) {
+  for (const QualityPreset& q : *flags.presets) {
     if (flags.quality != q.name) continue;
     if (app.count("--dt-safety") == 0) run.dt_safety = q.dt_safety;
     if (app.count("--mass-scale") == 0) run.mass_scale = q.mass_scale;
@@ -34,10 +25,12 @@ double SceneRunFlags::skin_length(double r_min, double scene_default) const {
 }
 
 void add_scene_run_flags(CLI::App& app, SceneRunOptions& run, SceneRunFlags& flags,
-                         const std::string& loaded, const std::string& default_out) {
+                         const std::string& loaded, const std::string& default_out,
+                         const std::vector<QualityPreset>& scene_presets) {
+  flags.presets = &scene_presets;
   std::string presets;
   std::vector<std::string> names;
-  for (const QualityPreset& q : quality_presets()) {
+  for (const QualityPreset& q : scene_presets) {
     presets += std::string(presets.empty() ? "" : "; ") + q.name + ": --dt-safety " +
                exact_number(q.dt_safety) + " --mass-scale " + exact_number(q.mass_scale) + " (" + q.what + ")";
     names.push_back(q.name);

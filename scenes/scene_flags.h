@@ -17,6 +17,7 @@ struct SceneRunFlags {
   double skin = 0.0;         // broad-phase skin as a fraction of the smallest radius, -; 0: the scene's
   double skin_length(double r_min, double scene_default) const;  // m
   std::string quality;       // --quality preset ("" = none given)
+  const std::vector<QualityPreset>* presets = nullptr;  // the scene's, set by add_scene_run_flags
   int thread_count() const;  // threads, or idle_core_threads() for 0
   std::string out;           // output folder ("" = the scene's default)
   bool no_pictures = false;
@@ -25,19 +26,10 @@ struct SceneRunFlags {
 // Adds --quality --dt --dt-rule --dt-safety --mass-scale --float32-positions --moment-dashpot
 // --until --steps --snapshots --load-interval --threads --skin --out --no-pictures (rolldem-panel's parse layer and rolldem-slope both use them). `loaded`: what the loading displacement is of, for the help
 // ("the top plate", "the footing's point A"); `default_out`: the output folder's default, for
-// the help.
+// the help; `presets`: the scene's --quality presets (kept by reference).
 void add_scene_run_flags(CLI::App& app, SceneRunOptions& run, SceneRunFlags& flags,
-                         const std::string& loaded, const std::string& default_out);
-
-// A --quality preset: the accuracy knobs it sets where their flags are not given
-// (docs/speed-accuracy.md measures each against a converged reference).
-struct QualityPreset {
-  const char* name;
-  double dt_safety;   // fraction of the estimated stable dt, -
-  double mass_scale;  // density scaling, -
-  const char* what;   // for the help
-};
-const std::vector<QualityPreset>& quality_presets();
+                         const std::string& loaded, const std::string& default_out,
+                         const std::vector<QualityPreset>& presets);
 
 // Applies flags.quality (if any) to the options whose flags were not given, and records the
 // values in `config` so that config.toml repeats the run.

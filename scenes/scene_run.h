@@ -16,6 +16,15 @@ namespace rolldem {
 // The default fraction of the estimated stable dt (--dt-safety).
 inline constexpr double kDefaultDtSafety = 0.8;
 
+// A --quality preset of a scene: the accuracy knobs it sets where their flags are not given.
+// Each scene measures its own (docs/speed-accuracy.md): what is safe depends on the scene.
+struct QualityPreset {
+  const char* name;   // preview, standard or reference
+  double dt_safety;   // fraction of the estimated stable dt, -
+  double mass_scale;  // density scaling, -
+  const char* what;   // what it is for, measured (for the help)
+};
+
 struct SceneRunOptions {
   double dt = 0.0;               // s; 0: from dt_rule
   std::string dt_rule = "auto";  // auto | paper

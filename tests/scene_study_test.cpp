@@ -57,14 +57,23 @@ TEST(SceneStudyFlags, ARunsOwnFlagReplacesTheBaseFlag) {
   EXPECT_EQ(study_run_flags(m, plain), m.base_flags);
 }
 
-TEST(SceneStudyMatrix, StartsWithTheReferenceAndTheDefaultAndNamesEveryRunOnce) {
+TEST(SceneStudyMatrix, StartsWithTheReferencesAndTheDefaultAndNamesEveryRunOnce) {
   for (const StudyMatrix& m : {panel_study_matrix(false), panel_study_matrix(true),
                                slope_study_matrix(false), slope_study_matrix(true)}) {
     ASSERT_GE(m.runs.size(), 3u);
     EXPECT_EQ(m.runs[0].knob, "reference");
     EXPECT_EQ(m.runs[1].knob, "default");
     EXPECT_TRUE(m.runs[1].flags.empty());
+    EXPECT_EQ(m.runs[2].label(), "quality=reference");
     std::set<std::string> labels;
     for (const StudyRun& r : m.runs) EXPECT_TRUE(labels.insert(r.label()).second) << r.label();
   }
+}
+
+TEST(SceneStudyMatrix, RestrictedKeepsTheThreeComparisonRunsAndTheKnobsAsked) {
+  const StudyMatrix all = panel_study_matrix(true);
+  const StudyMatrix some = restricted_to(all, {"rate"});
+  ASSERT_GE(some.runs.size(), 4u);
+  for (std::size_t i = 0; i < 3; ++i) EXPECT_EQ(some.runs[i].label(), all.runs[i].label());
+  for (std::size_t i = 3; i < some.runs.size(); ++i) EXPECT_EQ(some.runs[i].knob, "rate");
 }

@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
 """Charts of rolldem-study scenes (its scenes.csv): for each scene, speed against accuracy
 (study-SCENE-pareto.png: the peak-load error and the load curve's L2 error against wall time,
-one point per run, the Pareto front of the runs that change results, the default run and the
-quality presets marked) and the load curves of every run over the reference's
+against the slow reference and against quality=reference at the scene's own loading, one point
+per run, the Pareto front of the runs that change results, the default run and the quality
+presets marked) and the load curves of every run over the reference's
 (study-SCENE-loads.png)."""
 import argparse
 import csv
@@ -32,35 +33,40 @@ def label(row):
     return row["knob"] if not row["value"] else f'{row["knob"]}={row["value"]}'
 
 
+REFERENCES = (("", "the reference (slow loading, small dt)", "reference"),
+              ("_same_rate", "quality=reference (the scene's loading, small dt)", "quality=reference"))
+
+
 def pareto_chart(scene, rows, path):
-    fig, axes = plt.subplots(1, 2, figsize=(13, 5.5), constrained_layout=True)
-    for ax, metric, title in ((axes[0], "peak_load_error", "peak load"),
-                              (axes[1], "load_error", "load curve (relative L2)")):
-        points = []
-        for r in rows:
-            t, e = number(r["wall_seconds"]), number(r[metric])
-            if r["knob"] == "reference" or t != t or e != e or r["exit_code"] != "0":
-                continue
-            points.append((t, max(e, FLOOR), label(r), r))
-        for t, e, name, r in points:
-            special = r["knob"] in ("default", "quality")
-            speed_only = r["identical_to_default"] != ""
-            ax.scatter([t], [e], s=90 if special else 36, zorder=3,
-                       marker="*" if r["knob"] == "default" else ("s" if special else ("D" if speed_only else "o")),
-                       color="#d62728" if r["knob"] == "default" else ("#2ca02c" if special else "#1f77b4"))
-            ax.annotate(name, (t, e), textcoords="offset points", xytext=(5, 4), fontsize=8)
-        front = pareto([p for p in points if p[3]["identical_to_default"] == ""])
-        if front:
-            ax.step([p[0] for p in front], [p[1] for p in front], where="post", color="#ff7f0e",
-                    lw=1.5, label="Pareto front")
-        for level, style in ((0.01, ":"), (0.05, "--")):
-            ax.axhline(level, color="grey", ls=style, lw=0.8, label=f"{100 * level:g}%")
-        ax.set_xscale("log")
-        ax.set_yscale("log")
-        ax.set_xlabel("wall time, s (one thread)")
-        ax.set_ylabel(f"relative error of the {title}")
-        ax.set_title(f"{scene}: {title} error against wall time")
-        ax.legend(loc="lower left", fontsize=8)
+    fig, axes = plt.subplots(2, 2, figsize=(13, 10), constrained_layout=True)
+    for row_axes, (suffix, against, own) in zip(axes, REFERENCES):
+        for ax, metric, title in ((row_axes[0], "peak_load_error", "peak load"),
+                                  (row_axes[1], "load_error", "load curve (relative L2)")):
+            points = []
+            for r in rows:
+                t, e = number(r["wall_seconds"]), number(r[metric + suffix])
+                if label(r) == own or t != t or e != e or r["exit_code"] != "0":
+                    continue
+                points.append((t, max(e, FLOOR), label(r), r))
+            for t, e, name, r in points:
+                special = r["knob"] in ("default", "quality")
+                speed_only = r["identical_to_default"] != ""
+                marker = "*" if r["knob"] == "default" else ("s" if special else ("D" if speed_only else "o"))
+                color = "#d62728" if r["knob"] == "default" else ("#2ca02c" if special else "#1f77b4")
+                ax.scatter([t], [e], s=90 if special else 36, zorder=3, marker=marker, color=color)
+                ax.annotate(name, (t, e), textcoords="offset points", xytext=(5, 4), fontsize=7)
+            front = pareto([p for p in points if p[3]["identical_to_default"] == ""])
+            if front:
+                ax.step([p[0] for p in front], [p[1] for p in front], where="post", color="#ff7f0e",
+                        lw=1.5, label="Pareto front")
+            for level, style in ((0.01, ":"), (0.05, "--")):
+                ax.axhline(level, color="grey", ls=style, lw=0.8, label=f"{100 * level:g}%")
+            ax.set_xscale("log")
+            ax.set_yscale("log")
+            ax.set_xlabel("wall time, s (one thread)")
+            ax.set_ylabel(f"relative error of the {title}")
+            ax.set_title(f"{scene}: {title} against {against}", fontsize=9)
+            ax.legend(loc="lower left", fontsize=7)
     save_png(fig, path)
 
 

@@ -68,13 +68,13 @@ StudyMatrix panel_study_matrix(bool quick) {
   if (quick) m.base_flags.insert(m.base_flags.end(), {"--until", "0.006", "--snapshots", "0.003,0.006"});
   m.runs.push_back({m.scene, "reference", "", {"--rate", "0.1", "--quality", "reference"}, false});
   m.runs.push_back({m.scene, "default", "", {}, false});
-  add_knob(m, "quality", "--quality", {"preview"});
-  add_knob(m, "dt_safety", "--dt-safety", quick ? std::vector<std::string>{"0.4", "0.95"} : std::vector<std::string>{"0.2", "0.4", "0.6", "0.95"});
+  add_knob(m, "quality", "--quality", {"reference", "preview"});
+  add_knob(m, "dt_safety", "--dt-safety", quick ? std::vector<std::string>{"0.95"} : std::vector<std::string>{"0.2", "0.6", "0.95"});
   add_knob(m, "rate", "--rate", quick ? std::vector<std::string>{"0.1", "1"} : std::vector<std::string>{"0.03", "0.1", "1", "3"});
   add_knob(m, "mass_scale", "--mass-scale", {"4", "100"});
   add_knob(m, "normal_law", "--normal-law", {"linear"});
   add_knob(m, "rolling_force", "--rolling-force", {"torque"});
-  if (!quick) add_knob(m, "rolling", "--rolling", {"none", "A", "B"});
+  add_knob(m, "rolling", "--rolling", {"none", "A", "B"});
   add_switch(m, "float32_positions", "--float32-positions");
   add_knob(m, "skin", "--skin", quick ? std::vector<std::string>{"1"} : std::vector<std::string>{"0.1", "1"}, true);
   add_knob(m, "threads", "--threads", {"2"}, true);
@@ -89,8 +89,8 @@ StudyMatrix slope_study_matrix(bool quick) {
   m.base_flags = {"--mode", "landslide", "--threads", "1", "--no-pictures"};
   m.runs.push_back({m.scene, "reference", "", {"--rate", "0.23", "--quality", "reference"}, false});
   m.runs.push_back({m.scene, "default", "", {}, false});
-  add_knob(m, "quality", "--quality", {"preview"});
-  add_knob(m, "dt_safety", "--dt-safety", quick ? std::vector<std::string>{"0.95"} : std::vector<std::string>{"0.4", "0.95"});
+  add_knob(m, "quality", "--quality", {"reference", "preview"});
+  add_knob(m, "dt_safety", "--dt-safety", quick ? std::vector<std::string>{"0.95"} : std::vector<std::string>{"0.2", "0.95"});
   add_knob(m, "rate", "--rate", quick ? std::vector<std::string>{"2.07"} : std::vector<std::string>{"0.23", "2.07"});
   add_knob(m, "mass_scale", "--mass-scale", {"4", "100"});
   add_knob(m, "normal_law", "--normal-law", {"linear"});
@@ -99,6 +99,14 @@ StudyMatrix slope_study_matrix(bool quick) {
   add_knob(m, "skin", "--skin", {"1"}, true);
   add_knob(m, "threads", "--threads", {"2"}, true);
   return m;
+}
+
+StudyMatrix restricted_to(const StudyMatrix& matrix, const std::vector<std::string>& knobs) {
+  StudyMatrix out = matrix;
+  out.runs.assign(matrix.runs.begin(), matrix.runs.begin() + 3);
+  for (auto r = matrix.runs.begin() + 3; r != matrix.runs.end(); ++r)
+    if (std::find(knobs.begin(), knobs.end(), r->knob) != knobs.end()) out.runs.push_back(*r);
+  return out;
 }
 
 std::vector<std::string> study_run_flags(const StudyMatrix& m, const StudyRun& run) {
@@ -171,17 +179,33 @@ double json_number_field(const std::string& json, const std::string& key) {
   return end == begin ? kNaN : v;
 }
 
-std::vector<StudyRow> evaluate_study(const StudyMatrix& matrix, const std::filesystem::path& dir) {
-  const std::filesystem::path scene_dir = dir / matrix.scene;
-  auto folder_of = [&](const StudyRun& r) { return scene_dir / r.label(); };
-  const StudyRun& reference_run = matrix.runs.at(0);
-  const StudyRun& default_run = matrix.runs.at(1);
-  const LoadCurve reference = read_load_curve(folder_of(reference_run) / "load.csv");
-  const Peak reference_peak = peak_of(reference);
-  const auto reference_snapshots = snapshot_files(folder_of(reference_run));
-  const std::string default_load = read_text(folder_of(default_run) / "load.csv");
-  const auto default_status = read_run_status(folder_of(default_run));
+Comparison compare_runs(const std::filesystem::path& run, const std::filesystem::path& reference) {
+  Comparison c;
+  const LoadCurve mine = read_load_curve(run / "load.csv");
+  const LoadCurve theirs = read_load_curve(reference / "load.csv");
+  const Peak peak = peak_of(mine), reference_peak = peak_of(theirs);
+  c.load_error = load_curve_error(mine, theirs);
+  c.peak_load_error = mine.load.empty() ? kNaN : relative(peak.load, reference_peak.load);
+  c.peak_displacement_error = mine.load.empty() ? kNaN : relative(peak.displacement, reference_peak.displacement);
+  // The effective strain at the largest displacement both runs have a snapshot of.
+  c.field_at = c.field_error = kNaN;
+  const auto snapshots = snapshot_files(run), reference_snapshots = snapshot_files(reference);
+  for (auto it = snapshots.rbegin(); it != snapshots.rend(); ++it) {
+    const auto there = reference_snapshots.find(it->first);
+    if (there == reference_snapshots.end()) continue;
+    auto field = read_columns(it->second, {"effective_strain"});
+    auto reference_field = read_columns(there->second, {"effective_strain"});
+    c.field_at = it->first;
+    c.field_error = field_error(field["effective_strain"], reference_field["effective_strain"]);
+    break;
+  }
+  return c;
+}
 
+std::vector<StudyRow> evaluate_study(const StudyMatrix& matrix, const std::filesystem::path& dir) {
+  auto folder_of = [&](const StudyRun& r) { return dir / matrix.scene / r.label(); };
+  const std::string default_load = read_text(folder_of(matrix.runs.at(1)) / "load.csv");
+  const auto default_status = read_run_status(folder_of(matrix.runs.at(1)));
   std::vector<StudyRow> rows;
   for (const StudyRun& run : matrix.runs) {
     StudyRow row;
@@ -197,24 +221,9 @@ std::vector<StudyRow> evaluate_study(const StudyMatrix& matrix, const std::files
     row.steps = json_number_field(json, "steps");
     row.dt = json_number_field(json, "dt");
     row.particle_steps_per_second = json_number_field(json, "particle_steps_per_second");
-    const LoadCurve curve = read_load_curve(folder / "load.csv");
-    row.load_error = load_curve_error(curve, reference);
-    row.peak = peak_of(curve);
-    row.peak_load_error = curve.load.empty() ? kNaN : relative(row.peak.load, reference_peak.load);
-    row.peak_displacement_error =
-        curve.load.empty() ? kNaN : relative(row.peak.displacement, reference_peak.displacement);
-    // The effective strain at the largest displacement both runs have a snapshot of.
-    row.field_at = row.field_error = kNaN;
-    const auto snapshots = snapshot_files(folder);
-    for (auto it = snapshots.rbegin(); it != snapshots.rend(); ++it) {
-      const auto there = reference_snapshots.find(it->first);
-      if (there == reference_snapshots.end()) continue;
-      auto mine = read_columns(it->second, {"effective_strain"});
-      auto theirs = read_columns(there->second, {"effective_strain"});
-      row.field_at = it->first;
-      row.field_error = field_error(mine["effective_strain"], theirs["effective_strain"]);
-      break;
-    }
+    row.peak = peak_of(read_load_curve(folder / "load.csv"));
+    row.slow = compare_runs(folder, folder_of(matrix.runs.at(0)));
+    row.same_rate = compare_runs(folder, folder_of(matrix.runs.at(2)));
     if (run.speed_only) row.identical = read_text(folder / "load.csv") == default_load ? "yes" : "no";
     rows.push_back(row);
   }
@@ -222,20 +231,25 @@ std::vector<StudyRow> evaluate_study(const StudyMatrix& matrix, const std::files
 }
 
 const char* const kStudyCsvHeader =
-    "scene,knob,value,exit_code,wall_seconds,speedup,steps,dt,particle_steps_per_second,"
-    "load_error,peak_load,peak_displacement,peak_load_error,peak_displacement_error,field_at,"
-    "field_error,identical_to_default,flags";
+    "scene,knob,value,exit_code,wall_seconds,speedup,steps,dt,particle_steps_per_second,peak_load,"
+    "peak_displacement,load_error,peak_load_error,peak_displacement_error,field_at,field_error,"
+    "load_error_same_rate,peak_load_error_same_rate,peak_displacement_error_same_rate,"
+    "field_at_same_rate,field_error_same_rate,identical_to_default,flags";
 
 std::string study_csv_line(const StudyRow& r) {
   std::string flags;
   for (const std::string& f : r.run.flags) flags += (flags.empty() ? "" : " ") + f;
   std::string line = r.run.scene + "," + r.run.knob + "," + r.run.value + "," + std::to_string(r.exit_code);
-  for (double v : {r.wall_seconds, r.speedup, r.steps, r.dt, r.particle_steps_per_second, r.load_error,
-                   r.peak.load, r.peak.displacement, r.peak_load_error, r.peak_displacement_error,
-                   r.field_at, r.field_error}) {
+  for (double v : {r.wall_seconds, r.speedup, r.steps, r.dt, r.particle_steps_per_second, r.peak.load,
+                   r.peak.displacement}) {
     line += ',';
     line += cell(v);
   }
+  for (const Comparison& c : {r.slow, r.same_rate})
+    for (double v : {c.load_error, c.peak_load_error, c.peak_displacement_error, c.field_at, c.field_error}) {
+      line += ',';
+      line += cell(v);
+    }
   return line + "," + r.identical + "," + flags;
 }
 

@@ -23,12 +23,17 @@ struct StudyRun {
 struct StudyMatrix {
   std::string scene;
   std::vector<std::string> base_flags;  // every run of the scene: window, --threads 1, --no-pictures
-  std::vector<StudyRun> runs;           // the first is the reference, the second the default
+  // runs[0]: the reference (slow loading, small dt); runs[1]: the default; runs[2]:
+  // quality=reference (the default loading at the small dt), the numerical reference.
+  std::vector<StudyRun> runs;
 };
 
 // `quick`: the panel to 6 mm instead of 3.6 cm and fewer points per knob.
 StudyMatrix panel_study_matrix(bool quick);
 StudyMatrix slope_study_matrix(bool quick);
+
+// The matrix with only the runs of `knobs`, besides the three every comparison needs.
+StudyMatrix restricted_to(const StudyMatrix& matrix, const std::vector<std::string>& knobs);
 
 // The run's flags: the matrix's base flags, less those the run sets itself, then the run's.
 std::vector<std::string> study_run_flags(const StudyMatrix& matrix, const StudyRun& run);
@@ -55,6 +60,15 @@ double field_error(const std::vector<double>& field, const std::vector<double>& 
 // A number field of a flat JSON object (run.json), NaN when absent.
 double json_number_field(const std::string& json, const std::string& key);
 
+// One run against a reference run: the errors of its load curve, peak and strain field.
+struct Comparison {
+  double load_error = 0.0;         // relative L2 of the load curve, -
+  double peak_load_error = 0.0, peak_displacement_error = 0.0;  // relative, -
+  double field_at = 0.0;           // displacement of the effective-strain comparison, m
+  double field_error = 0.0;        // relative L2 of the effective strain there, -
+};
+Comparison compare_runs(const std::filesystem::path& run, const std::filesystem::path& reference);
+
 // One row of scenes.csv.
 struct StudyRow {
   StudyRun run;
@@ -63,11 +77,9 @@ struct StudyRow {
   double steps = 0.0, dt = 0.0;    // -, s
   double particle_steps_per_second = 0.0;
   double speedup = 0.0;            // the default run's wall time over this one's, -
-  double load_error = 0.0;         // relative L2 of the load curve, -
   Peak peak;
-  double peak_load_error = 0.0, peak_displacement_error = 0.0;  // relative, -
-  double field_at = 0.0;           // displacement of the effective-strain comparison, m
-  double field_error = 0.0;        // relative L2 of the effective strain there, -
+  Comparison slow;                 // against the reference: slow loading, small dt
+  Comparison same_rate;            // against quality=reference: the scene's rate, small dt
   std::string identical;           // speed-only runs: "yes"/"no" (load.csv byte for byte as the default's)
 };
 

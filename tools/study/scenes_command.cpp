@@ -34,6 +34,7 @@ int scenes_study(int argc, char** argv) {
   std::string scene = "all";
   std::string out = "out/study";
   int jobs = 1;
+  std::vector<std::string> only;
   app.add_flag("--quick", quick, "the panel to 6 mm instead of 3.6 cm, fewer points (about 10 minutes)");
   app.add_option("--scene", scene, "which scenes")->check(CLI::IsMember({"panel", "slope", "all"}))->capture_default_str();
   app.add_option("--out", out, "output folder (runs in OUT/SCENE/KNOB=VALUE)")->capture_default_str();
@@ -41,6 +42,10 @@ int scenes_study(int argc, char** argv) {
                  "runs at once (1 keeps the wall times comparable: every run is on one thread "
                  "but the threads knob's)")
       ->check(CLI::Range(1, 64))->capture_default_str();
+  app.add_option("--only", only,
+                 "run just these knobs (comma-separated, e.g. quality,rate) besides the reference "
+                 "and default runs every comparison needs")
+      ->delimiter(',');
   app.add_flag("--no-pictures", no_pictures, "skip the charts");
   if (const int code = parse_or_exit_code(app, argc, argv); code >= 0) return code;
 
@@ -48,6 +53,18 @@ int scenes_study(int argc, char** argv) {
   std::vector<StudyMatrix> matrices;
   if (scene != "slope") matrices.push_back(panel_study_matrix(quick));
   if (scene != "panel") matrices.push_back(slope_study_matrix(quick));
+  for (const std::string& knob : only) {
+    bool known = false;
+    for (const StudyMatrix& m : matrices)
+      for (const StudyRun& r : m.runs) known = known || r.knob == knob;
+    if (!known) {
+      std::fprintf(stderr, "%s: error: --only: no knob '%s' in the matrix (allowed: the knob column of scenes.csv)\n",
+                   kProgram, knob.c_str());
+      return 2;
+    }
+  }
+  if (!only.empty())
+    for (StudyMatrix& m : matrices) m = restricted_to(m, only);
 
   std::string csv = std::string(kStudyCsvHeader) + "\n";
   for (const StudyMatrix& m : matrices) {
