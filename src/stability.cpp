@@ -115,23 +115,33 @@ class NetworkOperator {
       out[k] = free_dof(k) ? out[k] / inertia(k) : 0.0;
   }
 
-  // Largest |eigenvalue| by power iteration from a fixed pseudo-random start.
+  // Largest |eigenvalue| of M^-1 (K or C) by power iteration from a fixed pseudo-random start.
   double largest_eigenvalue(Operator op, const StabilityInput& in) const {
-    std::vector<double> v(dofs()), w(dofs());
+    std::vector<double> v = random_start();
+    return power_iteration([&](const std::vector<double>& x, std::vector<double>& y) { apply(x, y, op); },
+                           v, in);
+  }
+
+  // Largest eigenvalue of h^2 M^-1 K + 2 h M^-1 C (C: `damping`'s dashpots), continuing the
+  // power iteration from `v` (left at the top eigenvector's estimate).
+  double largest_combined(double h, Operator damping, std::vector<double>& v,
+                          const StabilityInput& in) const {
+    std::vector<double> spring(dofs());
+    return power_iteration(
+        [&](const std::vector<double>& x, std::vector<double>& y) {
+          apply(x, spring, Operator::stiffness);
+          apply(x, y, damping);
+          for (std::size_t k = 0; k < y.size(); ++k) y[k] = h * h * spring[k] + 2.0 * h * y[k];
+        },
+        v, in);
+  }
+
+  std::vector<double> random_start() const {
+    std::vector<double> v(dofs());
     std::mt19937_64 rng(12345);
     std::uniform_real_distribution<double> uniform(-1.0, 1.0);
     for (std::size_t k = 0; k < v.size(); ++k) v[k] = free_dof(k) ? uniform(rng) : 0.0;
-    double lambda = 0.0;
-    for (int it = 0; it < in.max_iterations; ++it) {
-      const double v_norm = normalise(v);
-      if (v_norm == 0.0) return 0.0;
-      apply(v, w, op);
-      const double next = std::sqrt(dot_free(w, w));
-      v.swap(w);
-      if (it > 10 && std::abs(next - lambda) <= in.tolerance * next) return next;
-      lambda = next;
-    }
-    return lambda;
+    return v;
   }
 
   // Max over DOFs of the row sum of |M^-1 K|.
@@ -160,6 +170,21 @@ class NetworkOperator {
   }
 
  private:
+  template <typename Apply>
+  double power_iteration(const Apply& apply_op, std::vector<double>& v, const StabilityInput& in) const {
+    std::vector<double> w(dofs());
+    double lambda = 0.0;
+    for (int it = 0; it < in.max_iterations; ++it) {
+      const double v_norm = normalise(v);
+      if (v_norm == 0.0) return 0.0;
+      apply_op(v, w);
+      const double next = std::sqrt(dot_free(w, w));
+      v.swap(w);
+      if (it > 10 && std::abs(next - lambda) <= in.tolerance * next) return next;
+      lambda = next;
+    }
+    return lambda;
+  }
   double dot_free(const std::vector<double>& a, const std::vector<double>& b) const {
     double s = 0.0;
     for (std::size_t k = 0; k < a.size(); ++k) s += a[k] * b[k];
@@ -208,8 +233,28 @@ StabilityEstimate estimate_stability(const Grains& grains, const Walls& walls,
   auto limit = [&](double l) {
     return lk > 0.0 ? (std::sqrt(l * l + 4.0 * lk) - l) / lk : (l > 0.0 ? 2.0 / l : inf);
   };
-  e.dt_critical = limit(lc);
-  e.dt_uncapped = limit(kShortfallMargin * e.lambda_damping_uncapped);
+  // Jury's criterion holds per mode: h^2 lambda_K,i + 2 h lambda_C,i < 4. The two maxima come
+  // from different modes when the stiffest mode is lightly damped and the most damped one soft
+  // (a sticking lattice: the uniform rotation loads the sliding springs and leaves the moment
+  // dashpots idle, the counter-rotation the reverse), and limit(lc) is then too low (28% on a
+  // lattice at c_theta = 1e-3 N m s/rad, docs/speed-accuracy-stability.md). The network's
+  // limit is where the largest eigenvalue of h^2 M^-1 K + 2 h M^-1 C reaches 4 (exact where K
+  // and C share their modes; measured safe where they do not): bisected in h between limit(l),
+  // where that eigenvalue is at most h^2 lk + 2 h l = 4, and min(2/sqrt(lk), 2/l), where it is
+  // at least 4.
+  auto refined = [&](double l, Operator damping) {
+    double lo = limit(l);
+    if (!(lk > 0.0 && l > 0.0)) return lo;
+    double hi = std::min(e.dt_springs_only, 2.0 / l);
+    std::vector<double> v = op.random_start();  // each power iteration continues the last one
+    while (hi / lo - 1.0 > 1e-3) {
+      const double mid = std::sqrt(lo * hi);
+      (kShortfallMargin * op.largest_combined(mid, damping, v, in) <= 4.0 ? lo : hi) = mid;
+    }
+    return lo;
+  };
+  e.dt_critical = refined(lc, Operator::damping);
+  e.dt_uncapped = refined(kShortfallMargin * e.lambda_damping_uncapped, Operator::damping_uncapped);
   e.dt_paper_eq38 = paper_eq38_dt(grains, in.grain_contact->k_n);
   // Which term sets the limit: compare the two contributions h^2 lk and 2 h lc at the limit.
   const double h = e.dt_critical;

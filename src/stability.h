@@ -5,10 +5,13 @@
 // the leapfrog with the paper's lagged dashpot velocity is stable iff (Jury's criterion on
 // x_{n+1} = (2 - h^2 w^2 - g h) x_n - (1 - g h) x_{n-1}):
 //     h^2 lambda_K + 2 h lambda_C < 4,  i.e.  h < (sqrt(lambda_C^2 + 4 lambda_K) - lambda_C) / lambda_K
-// rolldem takes lambda_K and lambda_C as the largest eigenvalues of M^-1 K and M^-1 C over the
-// whole network (power iteration on the very load distribution the force pass uses, so every
+// rolldem finds lambda_K and lambda_C, the largest eigenvalues of M^-1 K and M^-1 C over the
+// whole network, by power iteration on the very load distribution the force pass uses (so every
 // stiffness k_n (exponential: its tangent), k_s, k_r, k_theta, the rotational inertia and the
-// rolling-force mode enter), which is safe when the two maxima sit in different modes.
+// rolling-force mode enter). With both present, the limit is where the largest eigenvalue of
+// h^2 M^-1 K + 2 h M^-1 C reaches 4 (found by bisection in h): Jury's criterion mode by mode,
+// which the two maxima taken together undercut when they sit in different modes.
+// Measured against bisection on blow-up in docs/speed-accuracy-stability.md.
 // Eq. 38 of the paper, 0.75 min sqrt(m/k_n), is reported beside it to show where it fails.
 #pragma once
 

@@ -124,6 +124,43 @@ TEST(Stability, DashpotsEnterThroughJurysCriterion) {
   EXPECT_EQ(t.limited_by, "dashpots");
 }
 
+TEST(Stability, JuryPerModeWhenStiffestAndMostDampedModesDiffer) {
+  // Two systems side by side. Grain 0 slides in x against a wall x = 0 (y and theta held):
+  // one undamped mode, lambda_K = k_n / m. Grain 1 turns in place on the held grain 2: the
+  // rolling-moment spring and dashpot alone (k_s = k_r = 0), lambda_K = k_theta / I and
+  // lambda_C = c_theta / I. The limit is the smaller of the two modes' own Jury limits, above
+  // the Jury limit of the two maxima taken together.
+  Pair p;
+  const double r = 0.005, overlap = 1e-6;
+  const MassProperties mass = mass_properties(MassModel::sphere, 2000.0, r, 1.0);
+  p.g.add({r - overlap, 0.0}, r, mass);
+  p.g.add({1.0, 0.0}, r, mass);
+  p.g.add({1.0 + 2.0 * r - overlap, 0.0}, r, mass);
+  p.g.held[0] = hold_y | hold_theta;
+  p.g.held[1] = hold_x | hold_y;
+  p.g.held[2] = hold_all;
+  p.walls.resize(1);
+  p.walls[0].p0 = {0.0, -1.0};
+  p.walls[0].p1 = {0.0, 1.0};
+  p.pairs = {{0, PairKey::wall_bit}, {1, 2}};
+  const ContactParams wall = springs_only(NormalLaw::linear, 0.4);
+  const double lambda_1 = wall.k_n / mass.m;  // 1/s^2
+  ContactParams turn = springs_only(NormalLaw::linear, 0.0);
+  turn.k_theta = 0.25 * lambda_1 * mass.I;  // lambda_K of the turning mode: a quarter of lambda_1
+  turn.c_theta = 5e5 * mass.I;              // lambda_C = 5e5 1/s
+  auto jury = [](double k, double c) { return (std::sqrt(c * c + 4.0 * k) - c) / k; };
+  const double exact = std::min(2.0 / std::sqrt(lambda_1), jury(0.25 * lambda_1, 5e5));
+  const double of_maxima = jury(kMargin * lambda_1, kMargin * 5e5);
+  ASSERT_GT(exact, 1.2 * of_maxima);
+  const StabilityEstimate e = estimate_stability(p.g, p.walls, p.pairs, {&turn, &wall});
+  EXPECT_NEAR(e.lambda_stiffness, lambda_1, 1e-6 * lambda_1);
+  EXPECT_NEAR(e.lambda_damping, 5e5, 1e-6 * 5e5);
+  // The margin raises both eigenvalues of the limiting mode by 1%; the bisection stops within 0.1%.
+  const double expected = jury(kMargin * 0.25 * lambda_1, kMargin * 5e5);
+  EXPECT_LE(e.dt_critical, expected * (1 + 1e-9));
+  EXPECT_GE(e.dt_critical, expected / 1.001);
+}
+
 TEST(Stability, PowerEstimateNeverExceedsGershgorin) {
   std::mt19937_64 rng(8);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
