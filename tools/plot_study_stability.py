@@ -55,6 +55,7 @@ def lattice_panel(ax, rows, varied, label, scale):
         positive = sorted({number(r, varied) for r in rows if r["varied"] == varied and number(r, varied) > 0})
         if positive:
             ax.set_xscale("symlog", linthresh=positive[0])
+            ax.set_xlim(0.0, 2.0 * positive[-1])
     ax.set_xlabel(label)
     ax.set_ylabel("dt / sqrt(m / k_n)")
     ax.set_title(f"sticking lattice: {varied}")
@@ -64,7 +65,7 @@ def lattice_panel(ax, rows, varied, label, scale):
 
 def scenes_panel(ax, rows):
     scenes = [r for r in rows if r["configuration"] != "lattice"]
-    names = [f'{r["configuration"]}\ndashpots {r["dashpots"]}' for r in scenes]
+    names = [f'{r["configuration"]}\n{r["dashpots"]}' for r in scenes]
     series = [("estimate_dt_critical", "estimate dt_critical", "tab:blue"),
               ("estimate_dt_uncapped", "estimate without capped dashpots", "tab:cyan"),
               ("eq38_dt", "paper eq. 38", "tab:red"),
@@ -78,7 +79,7 @@ def scenes_panel(ax, rows):
     ax.set_xticks(range(len(scenes)))
     ax.set_xticklabels(names, fontsize=7)
     ax.set_ylabel("dt / measured largest stable dt")
-    ax.set_title("scenes at their set-up state")
+    ax.set_title("scenes (set-up state; slope also settled): dashpots off / on but c_theta / on")
     ax.grid(alpha=0.3, axis="y")
     ax.legend(fontsize=7)
 
@@ -94,17 +95,14 @@ def main():
 
     present = [line for line in LINES if any(r["varied"] == line[0] for r in rows)]
     has_scenes = any(r["configuration"] != "lattice" for r in rows)
-    panels = len(present) + (1 if has_scenes else 0)
-    cols = 2 if panels > 1 else 1
-    fig, axes = plt.subplots(math.ceil(panels / cols), cols, figsize=(6.5 * cols, 4.2 * math.ceil(panels / cols)),
-                             squeeze=False)
-    flat = [ax for row in axes for ax in row]
-    for ax, (varied, label, scale) in zip(flat, present):
-        lattice_panel(ax, rows, varied, label, scale)
+    lattice_rows = math.ceil(len(present) / 2)
+    grid_rows = lattice_rows + (1 if has_scenes else 0)
+    fig = plt.figure(figsize=(13, 4.2 * grid_rows))
+    grid = fig.add_gridspec(grid_rows, 2)
+    for k, (varied, label, scale) in enumerate(present):
+        lattice_panel(fig.add_subplot(grid[k // 2, k % 2]), rows, varied, label, scale)
     if has_scenes:
-        scenes_panel(flat[len(present)], rows)
-    for ax in flat[panels:]:
-        ax.set_visible(False)
+        scenes_panel(fig.add_subplot(grid[lattice_rows, :]), rows)
     fig.suptitle("Measured largest stable dt (leapfrog) vs rolldem's estimate and eq. 38")
     fig.tight_layout()
     save_png(fig, os.path.join(args.dir, "stability-map.png"))

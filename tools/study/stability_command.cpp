@@ -5,13 +5,18 @@
 // paper's eq. 38. One row of stability.csv per point, rewritten whole after each point.
 #include <cstdio>
 #include <filesystem>
+#include <iterator>
+#include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "atomic_file.h"
+#include "checkpoint.h"
 #include "contact_flags.h"
 #include "panel.h"
 #include "plot_script.h"
+#include "settle.h"
 #include "slope.h"
 #include "stable_dt_search.h"
 #include "study_registry.h"
@@ -30,6 +35,7 @@ struct StabilityOptions {
   double energy_factor = 10.0;      // BlowUpCriterion::energy_factor, -
   double balance_factor = 1.0;      // BlowUpCriterion::balance_factor, -
   double tolerance = 0.01;          // relative width of the final bracket, -
+  std::string only;                 // one configuration of the map ("": all)
 };
 
 // One point of the map: how to build it and what to write beside its measurement.
@@ -111,24 +117,64 @@ std::vector<MapPoint> lattice_points(bool quick) {
   return out;
 }
 
-// The scenes as built (the state a run's dt is chosen in), with Table I / II's dashpots
-// (c_theta as the table gives it, unclamped: --moment-dashpot paper), with all of them but
-// c_theta, and with none.
-std::vector<MapPoint> scene_points(bool quick) {
-  struct Variant {
-    const char* dashpots;
-    bool normal_on, moment_on;
+// The scenes' dashpot settings: the table's c_n, c_s, c_r (normal_on) and c_theta (moment_on).
+struct DashpotVariant {
+  const char* dashpots;
+  bool normal_on, moment_on;
+};
+constexpr DashpotVariant kDashpotVariants[] = {
+    {"off", false, false}, {"on-but-c_theta", true, false}, {"on", true, true}};
+
+// Where the settled slope of a dashpot setting is kept between trials.
+std::filesystem::path settled_checkpoint(const std::filesystem::path& folder, const std::string& dashpots) {
+  return folder / ("settled-slope-dashpots-" + dashpots + ".bin");
+}
+
+// The landslide slope as its loading starts: settled under gravity as rolldem-slope settles it
+// (scenes/settle.h, at 0.8 of the estimate's dt_uncapped, its default dt), the footing placed on
+// the crest and moving. Settled on the first call, without the moment dashpot: left unclamped
+// at that dt it chatters at its cap and holds the kinetic energy at 1e-3 of its peak, so the
+// slope never settles (measured); each call restores the settled state from `checkpoint` and
+// puts def's c_theta back. Throws std::runtime_error when the slope does not settle.
+SimulationFactory settled_slope(const SlopeDef& def, const std::filesystem::path& checkpoint) {
+  auto settled = std::make_shared<bool>(false);
+  return [def, checkpoint, settled] {
+    SlopeDef settling = def;
+    settling.contact.c_theta = 0.0;
+    auto sim = std::make_unique<Simulation>(0.1 * def.r);
+    Slope slope = build_slope(*sim, settling);
+    if (*settled) {
+      CheckpointReader reader = CheckpointReader::open(checkpoint);
+      read_simulation(reader, *sim);
+      reader.finish();
+    } else {
+      sim->dt = 0.8 * setup_estimate(*sim).dt_uncapped;
+      const SettleResult r = settle(*sim, SettleOptions{});
+      if (!r.settled) throw std::runtime_error("the landslide slope did not settle: " + r.message);
+      place_footing(*sim, slope, settling);
+      CheckpointWriter w;
+      write_simulation(w, *sim);
+      write_file_atomically(checkpoint, w.file());
+      *settled = true;
+    }
+    sim->grain_contact.c_theta = sim->wall_contact.c_theta = sim->plates.rolling.c = def.contact.c_theta;
+    return sim;
   };
-  const std::vector<Variant> variants =
-      quick ? std::vector<Variant>{{"off", false, false}}
-            : std::vector<Variant>{{"off", false, false}, {"on-but-c_theta", true, false}, {"on", true, true}};
-  auto with = [](ContactParams p, const Variant& v) {
+}
+
+// The scenes as built (the state a run's dt is chosen in), and the slope settled, with Table I
+// / II's dashpots (c_theta as the table gives it, unclamped: --moment-dashpot paper), with all
+// of them but c_theta, and with none.
+std::vector<MapPoint> scene_points(bool quick, const std::filesystem::path& folder) {
+  const std::vector<DashpotVariant> variants(std::begin(kDashpotVariants),
+                                             std::begin(kDashpotVariants) + (quick ? 1 : 3));
+  auto with = [](ContactParams p, const DashpotVariant& v) {
     if (!v.normal_on) p.c_n = p.c_s = p.c_r = 0.0;
     if (!v.moment_on) p.c_theta = 0.0;
     return p;
   };
   std::vector<MapPoint> out;
-  for (const Variant& v : variants) {
+  for (const DashpotVariant& v : variants) {
     PanelDef panel;
     panel.contact = with(panel_contact(RollingCase::C), v);
     out.push_back({"panel-C", "dashpots", "sphere", v.dashpots, panel.contact, [panel] {
@@ -137,7 +183,7 @@ std::vector<MapPoint> scene_points(bool quick) {
                      return sim;
                    }});
   }
-  for (const Variant& v : variants) {
+  for (const DashpotVariant& v : variants) {
     SlopeDef slope = slope_paper_def(SlopeMode::landslide);
     slope.contact = with(slope.contact, v);
     // As loading starts, but on the packing as built (not settled): gravity on, the footing
@@ -148,6 +194,13 @@ std::vector<MapPoint> scene_points(bool quick) {
                      place_footing(*sim, built, slope);
                      return sim;
                    }});
+  }
+  if (quick) return out;
+  for (const DashpotVariant& v : variants) {
+    SlopeDef slope = slope_paper_def(SlopeMode::landslide);
+    slope.contact = with(slope.contact, v);
+    out.push_back({"slope-landslide-settled", "dashpots", "sphere", v.dashpots, slope.contact,
+                   settled_slope(slope, settled_checkpoint(folder, v.dashpots))});
   }
   return out;
 }
@@ -181,7 +234,9 @@ int run_stability(const StabilityOptions& o) {
     return 4;
   }
   std::vector<MapPoint> points = lattice_points(o.quick);
-  for (MapPoint& m : scene_points(o.quick)) points.push_back(std::move(m));
+  for (MapPoint& m : scene_points(o.quick, o.out)) points.push_back(std::move(m));
+  if (!o.only.empty())
+    std::erase_if(points, [&](const MapPoint& m) { return m.configuration != o.only; });
   BlowUpCriterion criterion;
   criterion.steps = o.steps;
   criterion.energy_factor = o.energy_factor;
@@ -191,10 +246,16 @@ int run_stability(const StabilityOptions& o) {
   const std::filesystem::path csv_path = o.out / "stability.csv";
   std::string csv = csv_header();
   for (const MapPoint& m : points) {
-    const std::unique_ptr<Simulation> probe = m.build();
+    std::unique_ptr<Simulation> probe;
+    try {
+      probe = m.build();
+    } catch (const std::runtime_error& ex) {
+      std::fprintf(stderr, "%s: error: %s: %s\n", kProgram, m.configuration.c_str(), ex.what());
+      return 3;
+    }
     const StabilityEstimate e = setup_estimate(*probe);
-    // Capped dashpots cannot blow up (src/stability.h), so where they set dt_critical the
-    // search starts from the limit without them.
+    // In the scenes the capped dashpots saturate rather than blow up (src/stability.h), so
+    // where they set dt_critical the search starts from the limit without them.
     const double guess = m.configuration == "lattice" ? e.dt_critical : e.dt_uncapped;
     const StableDtSearch s = measure_stable_dt(m.build, configure, criterion, guess, o.tolerance);
     csv += csv_row(m, probe->grains.size(), e, s);
@@ -211,6 +272,10 @@ int run_stability(const StabilityOptions& o) {
                  m.dashpots.c_str(), m.contact.k_s / m.contact.k_n, m.contact.k_r, m.contact.k_theta,
                  m.contact.c_theta, s.dt_stable, e.dt_critical, e.dt_uncapped, e.dt_paper_eq38,
                  s.trials, s.wall_seconds);
+  }
+  for (const DashpotVariant& v : kDashpotVariants) {
+    std::error_code ignored;  // a settled slope's checkpoint served its trials
+    std::filesystem::remove(settled_checkpoint(o.out, v.dashpots), ignored);
   }
   std::fprintf(stderr, "%s: %zu points in %s\n", kProgram, points.size(), csv_path.c_str());
   if (o.pictures) run_plot_script("plot_study_stability.py", {o.out.string()}, kProgram);
@@ -236,6 +301,8 @@ int stability_main(int argc, char** argv) {
       ->check(finite_in_range(1e-3, 1e12))->capture_default_str();
   app.add_option("--tolerance", o.tolerance, "relative width of the final bisection bracket, -")
       ->check(finite_in_range(1e-4, 0.5))->capture_default_str();
+  app.add_option("--only", o.only, "run one configuration of the map (the full map's points; --quick's without the settled slope)")
+      ->check(CLI::IsMember({"lattice", "panel-C", "slope-landslide", "slope-landslide-settled"}));
   if (const int code = parse_or_exit_code(app, argc, argv); code >= 0) return code;
   o.pictures = !no_pictures;
   return run_stability(o);
