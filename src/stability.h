@@ -37,7 +37,10 @@ struct StabilityEstimate {
   double dt_paper_eq38 = 0.0;      // 0.75 min sqrt(m / k_n), s
   // The limit without the dashpots that sit inside a Coulomb cap (sliding, rolling force,
   // rolling moment): beyond dt_critical but below this, such a dashpot cannot blow up; it
-  // saturates at its cap and alternates sign (a chatter of amplitude cap dt / I), s.
+  // saturates at its cap and alternates sign (a chatter of amplitude cap dt / I), s. Its
+  // amplitude is bounded, the energy it creates is not: on the S.G. panel with c_theta 0.4
+  // N m s/rad the energy created passes the energy put in within 3000 steps above 0.63 x this,
+  // within 10,000 above 0.41 x (docs/speed-accuracy-stability.md).
   double lambda_damping_uncapped = 0.0;  // largest eigenvalue of M^-1 C_normal, 1/s
   double dt_uncapped = 0.0;
   std::string limited_by;          // "springs", "dashpots" or "springs and dashpots"
