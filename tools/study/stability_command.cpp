@@ -1,7 +1,7 @@
 // rolldem-study stability: the stability map (docs/speed-accuracy-stability.md). For sticking
 // hexagonal lattices over k_s/k_n, k_r, k_theta, c_theta and the inertia model, and for the
-// S.G. panel (case C) and the landslide slope at their set-up state with the dashpots on and
-// off, the measured largest stable dt (stable_dt_search.h) beside rolldem's estimate and the
+// S.G. panel (case C) and the landslide slope at their set-up state (the slope also settled)
+// with the dashpots on and off, the measured largest stable dt (stable_dt_search.h) beside rolldem's estimate and the
 // paper's eq. 38. One row of stability.csv per point, rewritten whole after each point.
 #include <cstdio>
 #include <filesystem>
@@ -40,10 +40,10 @@ struct StabilityOptions {
 
 // One point of the map: how to build it and what to write beside its measurement.
 struct MapPoint {
-  std::string configuration;        // lattice | panel-C | slope-landslide
+  std::string configuration;        // lattice | panel-C | slope-landslide | slope-landslide-settled
   std::string varied;               // the parameter this line of the map varies
   std::string mass_model;           // sphere | disk
-  std::string dashpots;             // off | on
+  std::string dashpots;             // off | on | on-but-c_theta (scenes: DashpotVariant)
   ContactParams contact;
   SimulationFactory build;
 };
