@@ -6,6 +6,7 @@
 
 #include "atomic_file.h"
 #include "config_file.h"
+#include "scene_flags.h"
 
 namespace rolldem {
 
@@ -57,6 +58,7 @@ ParseOutcome parse_pair_command(int argc, const char* const* argv, PairCommand& 
   add("--force-a-y", c.force_a.y, "constant force applied to A, y, N", finite_number());
   add("--moment-a", c.moment_a, "constant moment applied to A, N m", finite_number());
   add_contact_flags(app, c.contact);
+  add_integrator_flag(app, c.integrator);
   add("--dt", c.dt, "time step, s (default: from --dt-rule)", finite_positive());
   app.add_option("--dt-rule", command.dt_rule,
                  "time step when --dt is not given: auto (rolldem's stability estimate, with a "

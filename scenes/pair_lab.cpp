@@ -62,6 +62,7 @@ PairLab::PairLab(const PairLabConfig& config)
     sim_.body_force.direction = (1.0 / sim_.body_force.magnitude) * c.gravity;
   stability_ = sim_.stability({key});
   sim_.dt = c.dt > 0.0 ? c.dt : default_dt();
+  sim_.integrator = c.integrator;
 }
 
 double PairLab::default_dt() const {
@@ -74,11 +75,13 @@ double PairLab::default_dt() const {
 }
 
 PairLabRow PairLab::row_now(const ContactLoads& l, const Grains& before) const {
-  // `before` holds x^n and v^{n-1/2}; the simulation now holds v^{n+1/2}.
+  // `before` holds x^n and v^{n-1/2}; the simulation now holds v^{n+1/2} (Euler: before holds
+  // v^{n-1}, the simulation v^n).
   const Grains& g = sim_.grains;
   PairLabRow r;
   r.t = sim_.time() - sim_.dt;
-  auto mean = [](double u, double v) { return 0.5 * (u + v); };
+  const bool euler = sim_.integrator == Integrator::euler;
+  auto mean = [euler](double u, double v) { return euler ? v : 0.5 * (u + v); };
   r.x_a = before.x[0];
   r.y_a = before.y[0];
   r.theta_a = before.theta[0];

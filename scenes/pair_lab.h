@@ -1,5 +1,5 @@
 // The two-body laboratory: grain A against grain B or against the wall y = y_b (normal +y),
-// run through the full engine (broad phase, store, force pass, leapfrog), one CSV row per
+// run through the full engine (broad phase, store, force pass, integrator), one CSV row per
 // `every` steps. Used by rolldem-pair and by the closed-form tests.
 #pragma once
 
@@ -26,12 +26,14 @@ struct PairLabConfig {
   double moment_a = 0.0;       // applied to A, N m
   ContactParams contact;       // Table I by default
   double dt = 0.0;             // s; 0: from the stability estimate
+  Integrator integrator = Integrator::leapfrog;
   double t_end = 0.0;          // s
   int every = 1;               // steps between rows
 };
 
-// One row of output: everything at time t = n dt (positions x^n, velocities the mean of the
-// half steps around n, the loads the law gave at step n).
+// One row of output: everything at time t = n dt (positions x^n, velocities v^n: for leapfrog
+// and velocity Verlet the mean of the half steps around n, for Euler the stored one; the loads
+// the law gave at step n).
 struct PairLabRow {
   double t = 0.0;
   double x_a = 0, y_a = 0, theta_a = 0, vx_a = 0, vy_a = 0, omega_a = 0;

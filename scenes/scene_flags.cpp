@@ -8,6 +8,16 @@
 
 namespace rolldem {
 
+void add_integrator_flag(CLI::App& app, Integrator& method) {
+  add_choice_option(app, "--integrator", method,
+                    {{"leapfrog", Integrator::leapfrog},
+                     {"velocity-verlet", Integrator::velocity_verlet},
+                     {"euler", Integrator::euler}},
+                    "time integration: leapfrog (central difference); velocity-verlet (the same "
+                    "positions, whole-step velocities in the energy ledger); euler (forward Euler, "
+                    "unstable at any dt: for the speed-accuracy study)");
+}
+
 void add_scene_run_flags(CLI::App& app, SceneRunOptions& run, SceneRunFlags& flags,
                          const std::string& loaded, const std::string& default_out) {
   app.add_option("--dt", run.dt, "time step, s (default: from --dt-rule)")->check(finite_positive());
@@ -20,6 +30,7 @@ void add_scene_run_flags(CLI::App& app, SceneRunOptions& run, SceneRunFlags& fla
                  "clamp: c_theta lowered to what the explicit scheme carries at dt (the tables' 0.4 "
                  "is ~1000x critical); paper: keep it (it then saturates at its cap and chatters)")
       ->check(CLI::IsMember({"clamp", "paper"}))->capture_default_str();
+  add_integrator_flag(app, run.integrator);
   app.add_option("--until", run.until,
                  "displacement of " + loaded + " to stop at, m (default: the last snapshot)")
       ->check(finite_positive());

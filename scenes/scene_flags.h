@@ -18,8 +18,11 @@ struct SceneRunFlags {
   bool no_pictures = false;
 };
 
-// Adds --dt --dt-rule --dt-safety --moment-dashpot --until --steps --snapshots --load-interval
-// --threads --out --no-pictures (rolldem-panel's parse layer and rolldem-slope both use them). `loaded`: what the loading displacement is of, for the help
+// --integrator leapfrog|velocity-verlet|euler (src/integrator.h), for the scenes and rolldem-pair.
+void add_integrator_flag(CLI::App& app, Integrator& method);
+
+// Adds --dt --dt-rule --dt-safety --moment-dashpot --integrator --until --steps --snapshots
+// --load-interval --threads --out --no-pictures (rolldem-panel's parse layer and rolldem-slope both use them). `loaded`: what the loading displacement is of, for the help
 // ("the top plate", "the footing's point A"); `default_out`: the output folder's default, for
 // the help.
 void add_scene_run_flags(CLI::App& app, SceneRunOptions& run, SceneRunFlags& flags,

@@ -237,7 +237,8 @@ std::vector<std::string> run_identity(const SceneRunOptions& o, const std::strin
   }
   for (const std::string& entry :
        {"dt=" + exact_number(o.dt), "dt_rule=" + o.dt_rule, "dt_safety=" + exact_number(o.dt_safety),
-        "moment_dashpot=" + o.moment_dashpot, "load_interval=" + exact_number(o.load_interval),
+        "moment_dashpot=" + o.moment_dashpot, "integrator=" + std::string(integrator_name(o.integrator)),
+        "load_interval=" + exact_number(o.load_interval),
         "snapshots=" + snapshots})
     out.push_back(entry);
   return out;
@@ -381,6 +382,7 @@ std::string run_json(const Simulation& sim, const SceneRunOptions& o, const RunS
        << "  \"parameters\": {" << parameters << "},\n  \"until\": " << o.until << ",\n"
        << "  \"dt\": " << sim.dt << ",\n  \"dt_rule\": \"" << st.timestep.rule << "\",\n"
        << "  \"threads\": " << sim.threads << ",\n"
+       << "  \"integrator\": \"" << integrator_name(sim.integrator) << "\",\n"
        << "  \"stability\": {\"dt_critical\": " << json_number(e.dt_critical)
        << ", \"limited_by\": \"" << e.limited_by << "\", \"dt_springs_only\": "
        << json_number(e.dt_springs_only) << ", \"dt_uncapped\": " << json_number(e.dt_uncapped)
@@ -418,6 +420,7 @@ SceneRunResult run_scene(Simulation& sim, const SceneProbe& probe, const SceneRu
     result.message = ex.what();
     return result;
   }
+  sim.integrator = o.integrator;
   RunState st;
   try {
     st = o.restart.empty() ? fresh_state(sim, probe, o, scene_name)

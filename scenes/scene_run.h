@@ -20,6 +20,7 @@ struct SceneRunOptions {
   // clamp: lower c_theta to the largest value the explicit scheme carries at dt (an overdamped
   // moment dashpot relaxes within a step either way); paper: keep it, and let it chatter.
   std::string moment_dashpot = "clamp";
+  Integrator integrator = Integrator::leapfrog;  // src/integrator.h
   double until = 0.0;            // loading displacement to stop at, m
   long long steps = 0;           // > 0: stop after exactly this many steps instead
   std::vector<double> snapshots; // displacements with a snapshot, m

@@ -1,12 +1,36 @@
-// Leapfrog (central difference) time integration, MODEL.md section 5:
-//   v^{n+1/2} = v^{n-1/2} + dt (F^n / m + g),   x^{n+1} = x^n + dt v^{n+1/2}
+// Time integration, MODEL.md section 5. Three schemes, one step each (h = dt, a^n = F^n/m + g):
+//   leapfrog (default, central difference):  v^{n+1/2} = v^{n-1/2} + h a^n,  x^{n+1} = x^n + h v^{n+1/2}
+//   velocity-verlet, kick-drift-kick:        v^n = v^{n-1/2} + h/2 a^n,  v^{n+1/2} = v^n + h/2 a^n,
+//                                            x^{n+1} = x^n + h v^{n+1/2}
+//   euler (forward/explicit):                x^{n+1} = x^n + h v^n,  v^{n+1} = v^n + h a^n
+// The contact law is incremental (MODEL.md sections 2-3): the force pass of step n advances the
+// tangential springs by the step's displacement and the dashpots see that displacement / h, so
+// the velocity stored in Grains when the force pass runs must be (x^n - x^{n-1}) / h whatever the
+// scheme. Hence:
+//  - leapfrog and velocity Verlet store v^{n-1/2}; their dashpots see v^{n-1/2}, as in LAMMPS's
+//    velocity Verlet (fix nve/sphere computes the forces after the first half kick and drift).
+//    The two give the same positions up to rounding: Verlet's gain is the whole-step velocity
+//    v^n, which its energy ledger books (below). A higher-order predictor-corrector is not
+//    offered: its corrector moves the positions after the force pass has advanced the contact
+//    springs, so the springs and the geometry would part.
+//  - euler stores v^n, the velocity that moves x^n to x^{n+1} (the displacement the next force
+//    pass sees), and kicks it with the loads of the step before. Written with the stored w^n = v^{n-1}:
+//    w^{n+1} = w^n + h a^{n-1}, x^{n+1} = x^n + h w^{n+1}: the leapfrog with a force one step old,
+//    unstable for any h on an undamped spring (|growth factor|^2 = 1 + (h omega)^2 per step).
 // Held degrees of freedom keep their prescribed velocity.
 #pragma once
+
+#include <cstdint>
+#include <string>
 
 #include "grains.h"
 #include "vec2.h"
 
 namespace rolldem {
+
+enum class Integrator : std::uint8_t { leapfrog, velocity_verlet, euler };
+// "leapfrog", "velocity-verlet", "euler": the names of the --integrator flag, run.json and CSVs.
+const char* integrator_name(Integrator method);
 
 // A body-force acceleration that ramps linearly from zero: |a(t)| = min(max, rate t), along
 // `direction`; rate = 0 means the full value from the start (plain gravity).
@@ -17,19 +41,33 @@ struct BodyForce {
   Vec2 at(double t) const;
 };
 
-// Energy bookkeeping of one step (J). The work is taken over the step's centred displacement
-// (v^{n-1/2} + v^{n+1/2}) dt / 2, which is exactly what changes the leapfrog's kinetic energy.
+// Energy bookkeeping of one step (J). The work is taken over the mean displacement of the step,
+// (v_old + v_new) dt / 2, which is exactly what changes the kinetic energy of the kick.
 struct StepWork {
-  double kinetic_mean = 0.0;  // (KE^{n-1/2} + KE^{n+1/2}) / 2
+  // leapfrog: (KE^{n-1/2} + KE^{n+1/2}) / 2; velocity-verlet: KE^n of the whole-step velocity;
+  // euler: KE of the new velocity v^n (the ledger's stored energy is at x^n in all three).
+  double kinetic_mean = 0.0;
   double external = 0.0;      // work of body forces and applied loads
   double boundary = 0.0;      // work of the supports of held degrees of freedom
 };
 
-// Advances every grain by one step using grains.fx/fy/moment (contact loads) plus the
-// applied loads and the body force, on `threads` OpenMP threads (1 to 64). The grains are cut
-// into kWorkChunks ranges that depend on the grain count alone; each range sums its work grain
-// after grain and the ranges' sums are added in order, so every number is the same, bit for
-// bit, for any thread count.
+// The loads one step kicks the velocities with, per grain (N, N, N m) and the body-force
+// acceleration (m/s^2); the grains' constant applied loads are added. contact_fx == nullptr:
+// no kick at all (forward Euler's first step, which has no step before it).
+struct KickLoads {
+  const double* contact_fx = nullptr;
+  const double* contact_fy = nullptr;
+  const double* contact_moment = nullptr;
+  Vec2 body_acceleration;
+};
+
+// Advances every grain by one step of `method`, kicked by `kick`, on `threads` OpenMP threads
+// (1 to 64). The grains are cut into kWorkChunks ranges that depend on the grain count alone;
+// each range sums its work grain after grain and the ranges' sums are added in order, so every
+// number is the same, bit for bit, for any thread count.
+StepWork integrate_step(Integrator method, Grains& grains, const KickLoads& kick, double dt,
+                        int threads = 1);
+// The leapfrog kicked by grains.fx/fy/moment (the contact loads of the step) and the body force.
 StepWork leapfrog_step(Grains& grains, Vec2 body_acceleration, double dt, int threads = 1);
 inline constexpr int kWorkChunks = 64;
 

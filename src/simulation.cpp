@@ -11,6 +11,12 @@ void Simulation::step(std::vector<ContactLoads>* record) {
   if (!(dt > 0.0)) throw std::logic_error("Simulation::dt must be > 0 before stepping");
   last_.pairs_rebuilt = update_pairs();
 
+  const bool euler = integrator == Integrator::euler;
+  if (euler) {
+    previous_fx_ = grains.fx;
+    previous_fy_ = grains.fy;
+    previous_moment_ = grains.moment;
+  }
   grains.clear_loads();
   for (Wall& w : walls) {
     w.force = {};
@@ -23,7 +29,12 @@ void Simulation::step(std::vector<ContactLoads>* record) {
   PlateFrictionStats plate_stats;
   if (!plates.contacts.empty())
     plate_stats = apply_plate_friction(grains, plates, body_acceleration.y, dt);
-  const StepWork work = leapfrog_step(grains, body_acceleration, dt, threads);
+  KickLoads kick{grains.fx.data(), grains.fy.data(), grains.moment.data(), body_acceleration};
+  if (euler)  // the first step has no step before it: x^1 = x^0 + dt v^0, no kick
+    kick = steps_ == 0 ? KickLoads{}
+                       : KickLoads{previous_fx_.data(), previous_fy_.data(), previous_moment_.data(),
+                                   body_force.at(time_ - dt)};
+  const StepWork work = integrate_step(integrator, grains, kick, dt, threads);
   for (const Footing& f : footings) advance_footing_rotation(f, walls[f.wall], dt);
   for (Wall& w : walls) advance_wall(w, dt);
 

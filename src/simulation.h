@@ -53,8 +53,10 @@ class Simulation {
   // OpenMP threads for the force pass, 1 (serial) to 64. Results are identical bit for bit
   // whatever the number (force_pass.h, integrator.h, broad_phase.h).
   int threads = 1;
+  // Time integration scheme (integrator.h). A change between steps takes effect at the next.
+  Integrator integrator = Integrator::leapfrog;
 
-  // One leapfrog step. `record` (optional) receives every candidate pair's law output.
+  // One step of `integrator`. `record` (optional) receives every candidate pair's law output.
   void step(std::vector<ContactLoads>* record = nullptr);
   void run(std::int64_t steps);
   // Brings the candidate pairs up to date with the present positions (step() starts with it; a
@@ -84,6 +86,9 @@ class Simulation {
   BroadPhase broad_phase_;
   ContactStore store_;
   ForcePassWorkspace force_workspace_;  // invalidated whenever store_ adopts new pairs
+  // Forward Euler's kick: the contact loads of the step before (N, N, N m), copied from grains
+  // before the force pass overwrites them (grains, and so checkpoints, hold them between steps).
+  std::vector<double> previous_fx_, previous_fy_, previous_moment_;
   EnergyLedger ledger_;
   StepStats last_;
   double time_ = 0.0;

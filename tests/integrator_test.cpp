@@ -3,8 +3,11 @@
 // from v^{-1/2} = v0 - a dt/2, and is then exact for constant acceleration at every step.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
+#include <vector>
 
 #include "integrator.h"
 #include "simulation.h"
@@ -163,4 +166,215 @@ TEST(Leapfrog, HeldDofsKeepTheirVelocity) {
   EXPECT_EQ(h.vy[0], -0.01);
   EXPECT_EQ(h.vx[0], 0.0);
   EXPECT_DOUBLE_EQ(h.y[0], 1.0 - 0.01 * dt);
+}
+
+// ---- The three schemes on a free oscillator m x'' = -k x (m = 1 kg, k = omega^2) ----
+
+namespace {
+
+// Runs x(0) = 1, v(0) = 0 for `steps` steps of `dt` through integrate_step with the force
+// -k x evaluated at each step's positions, kicked as the scheme's contract says (integrator.h):
+// leapfrog and Verlet with the loads of the step, Euler with those of the step before (none at
+// the first). Leapfrog and Verlet start from v^{-1/2} = v(0) - a(0) dt/2. Returns the largest
+// |x| and the final x.
+struct Oscillation {
+  double max_abs_x = 0.0, x_end = 0.0;
+};
+Oscillation oscillate(Integrator method, double omega, double dt, long steps) {
+  Grains g;
+  g.add({1.0, 0.0}, 0.005, {1.0, 1.0});
+  const double k = omega * omega;
+  g.vx[0] = method == Integrator::euler ? 0.0 : 0.5 * dt * k;
+  double previous_fx = 0.0;
+  Oscillation out;
+  for (long n = 0; n < steps; ++n) {
+    g.clear_loads();
+    g.fx[0] = -k * g.x[0];
+    const double zero = 0.0;
+    KickLoads kick{g.fx.data(), &zero, &zero, {}};
+    const double kick_fx = previous_fx;
+    if (method == Integrator::euler) kick = n == 0 ? KickLoads{} : KickLoads{&kick_fx, &zero, &zero, {}};
+    previous_fx = g.fx[0];
+    integrate_step(method, g, kick, dt);
+    out.max_abs_x = std::max(out.max_abs_x, std::abs(g.x[0]));
+  }
+  out.x_end = g.x[0];
+  return out;
+}
+
+constexpr Integrator kAllIntegrators[] = {Integrator::leapfrog, Integrator::velocity_verlet,
+                                          Integrator::euler};
+
+}  // namespace
+
+TEST(Integrators, NamesAreTheFlagValues) {
+  EXPECT_STREQ(integrator_name(Integrator::leapfrog), "leapfrog");
+  EXPECT_STREQ(integrator_name(Integrator::velocity_verlet), "velocity-verlet");
+  EXPECT_STREQ(integrator_name(Integrator::euler), "euler");
+  EXPECT_EQ(Simulation().integrator, Integrator::leapfrog);
+}
+
+TEST(Integrators, LeapfrogAndVerletAreStableBelowTwoOverOmegaAndUnstableAbove) {
+  // Central difference: x^{n+1} - (2 - h^2 w^2) x^n + x^{n-1} = 0 has |roots| = 1 iff h w <= 2;
+  // the amplitude stays below 1/sqrt(1 - (h w/2)^2) (the modified energy's bound).
+  const double omega = 1.0;
+  for (Integrator method : {Integrator::leapfrog, Integrator::velocity_verlet}) {
+    const double below = 1.99 / omega, above = 2.01 / omega;
+    const Oscillation stable = oscillate(method, omega, below, 20000);
+    EXPECT_LE(stable.max_abs_x, 1.0 / std::sqrt(1.0 - 0.25 * 1.99 * 1.99) * (1.0 + 1e-9))
+        << integrator_name(method);
+    EXPECT_GT(oscillate(method, omega, above, 2000).max_abs_x, 1e6) << integrator_name(method);
+  }
+}
+
+TEST(Integrators, EulerGrowsAtAnyStepByTheClosedFormFactor) {
+  // [x, v]^{n+1} = [[1, h], [-h w^2, 1]] [x, v]^n: eigenvalues 1 +- i h w, so every mode's
+  // amplitude grows by sqrt(1 + (h w)^2) a step, for any h > 0.
+  const double omega = 1.0;
+  for (double h : {1e-3, 1e-2, 0.1}) {
+    const long steps = static_cast<long>(std::ceil(200.0 / h));  // ~32 periods
+    const Oscillation o = oscillate(Integrator::euler, omega, h, steps);
+    const double growth = std::pow(1.0 + h * h * omega * omega, 0.5 * steps);
+    EXPECT_GT(o.max_abs_x, 1.05) << "h = " << h;
+    // The largest |x| is the last peak: at most `growth` (x(0) = 1 is a peak), at least the
+    // growth up to half a period (pi / (w h) steps) before the end.
+    const double half_period_growth = std::pow(1.0 + h * h * omega * omega, 0.5 * std::numbers::pi / (omega * h) + 1.0);
+    EXPECT_LE(o.max_abs_x, growth * (1.0 + 1e-9)) << "h = " << h;
+    EXPECT_GE(o.max_abs_x, growth / half_period_growth) << "h = " << h;
+  }
+}
+
+TEST(Integrators, OrderOfConvergenceOnTheOscillator) {
+  // Error of x(T) at T = 0.3 period (not a whole period, where x = cos is flat in the phase
+  // and the leapfrog's phase error of order 2 shows as order 4): leapfrog and Verlet second
+  // order, Euler first order.
+  const double omega = 2.0 * std::numbers::pi, T = 0.3;
+  for (Integrator method : kAllIntegrators) {
+    double errors[2];
+    for (int k = 0; k < 2; ++k) {
+      const long steps = 200L << k;
+      errors[k] = std::abs(oscillate(method, omega, T / steps, steps).x_end - std::cos(omega * T));
+    }
+    const double order = std::log2(errors[0] / errors[1]);
+    std::printf("  [order] %s on the oscillator: %.4f\n", integrator_name(method), order);
+    EXPECT_NEAR(order, method == Integrator::euler ? 1.0 : 2.0, 0.05) << integrator_name(method);
+  }
+}
+
+TEST(Integrators, VerletHasTheLeapfrogsPositionsAndBooksTheWholeStepEnergy) {
+  const double omega = 3.0, dt = 0.01;
+  const Oscillation lf = oscillate(Integrator::leapfrog, omega, dt, 1000);
+  const Oscillation vv = oscillate(Integrator::velocity_verlet, omega, dt, 1000);
+  EXPECT_NEAR(vv.x_end, lf.x_end, 1e-12);
+  // One kick of 1 kg at v^{-1/2} = 0.2, a = -0.5: KE^0 = (0.2 - 0.25 dt)^2 / 2 for Verlet,
+  // (0.2^2 + (0.2 - 0.5 dt)^2) / 4 for leapfrog, (0.2 - 0.5 dt)^2 / 2 for Euler.
+  for (Integrator method : kAllIntegrators) {
+    Grains g;
+    g.add({0.0, 0.0}, 0.005, {1.0, 1.0});
+    g.vx[0] = 0.2;
+    const double minus = -0.5, zero = 0.0;
+    const StepWork w = integrate_step(method, g, {&minus, &zero, &zero, {}}, 0.1);
+    const double v1 = 0.2 - 0.05, v_half = 0.2 - 0.025;
+    const double want = method == Integrator::leapfrog ? 0.25 * (0.04 + v1 * v1)
+                        : method == Integrator::velocity_verlet ? 0.5 * v_half * v_half
+                                                                : 0.5 * v1 * v1;
+    EXPECT_DOUBLE_EQ(w.kinetic_mean, want) << integrator_name(method);
+    EXPECT_DOUBLE_EQ(g.x[0], 0.1 * v1) << integrator_name(method);
+  }
+}
+
+namespace {
+// A grain resting on the wall y = 0 under gravity, undamped, released 30% above its static
+// overlap: it rings on the normal spring (a one-sided spring it never leaves).
+Simulation resting_grain(Integrator method, double dt) {
+  Simulation sim;
+  const double r = 0.005, k_n = 1e4, g = 9.81;
+  const MassProperties mass = mass_of(r);
+  sim.grains.add({0.0, r - 0.7 * mass.m * g / k_n}, r, mass);
+  Wall w;
+  w.p0 = {-1.0, 0.0};
+  w.p1 = {1.0, 0.0};
+  sim.walls.push_back(w);
+  ContactParams p;
+  p.normal_law = NormalLaw::linear;
+  p.k_n = k_n;
+  p.c_n = p.k_s = p.c_s = p.k_r = p.c_r = p.k_theta = p.c_theta = 0.0;
+  sim.grain_contact = sim.wall_contact = p;
+  sim.body_force.magnitude = g;
+  sim.dt = dt;
+  sim.integrator = method;
+  return sim;
+}
+}  // namespace
+
+TEST(Integrators, EulerGainsEnergyInTheEngineWhereLeapfrogAndVerletKeepIt) {
+  // omega = sqrt(k_n/m) = 3090 rad/s; dt = 0.05/omega, 5 periods (628 steps). Leapfrog and
+  // Verlet keep the amplitude (within 1/sqrt(1 - (h w/2)^2) - 1 = 3e-4); Euler's grows by
+  // (1 + (h w)^2)^{n/2} = e^{0.78} = 2.2 and stays below the static overlap (no lift-off).
+  const double omega = std::sqrt(1e4 / mass_of(0.005).m), dt = 0.05 / omega;
+  const long steps = static_cast<long>(5 * 2 * std::numbers::pi / 0.05);
+  for (Integrator method : kAllIntegrators) {
+    Simulation sim = resting_grain(method, dt);
+    const double y0 = sim.grains.y[0];
+    double lowest = y0;
+    for (long n = 0; n < steps; ++n) {
+      sim.step();
+      lowest = std::min(lowest, sim.grains.y[0]);
+    }
+    const double static_y = 0.005 - mass_of(0.005).m * 9.81 / 1e4;
+    const double amplitude_ratio = (static_y - lowest) / (y0 - static_y);
+    if (method == Integrator::euler) {
+      // The last lowest point: within half a period (63 steps) of the end's growth.
+      EXPECT_LE(amplitude_ratio, std::pow(1.0025, 0.5 * steps) * 1.01) << "Euler";
+      EXPECT_GE(amplitude_ratio, std::pow(1.0025, 0.5 * (steps - 64)) * 0.99) << "Euler";
+    } else {
+      EXPECT_NEAR(amplitude_ratio, 1.0, 0.01) << integrator_name(method);
+    }
+  }
+}
+
+TEST(Integrators, EveryThreadCountGivesTheSameBits) {
+  for (Integrator method : kAllIntegrators) {
+    std::vector<double> reference;
+    for (int threads : {1, 3, 8}) {
+      Simulation sim;
+      ContactParams p;  // a soft law, stable at dt (sqrt(m/k_n) = 3e-4 s)
+      p.normal_law = NormalLaw::linear;
+      p.k_n = 1e4;
+      p.c_n = 0.01;
+      p.k_s = 4e3;
+      p.c_s = 0.01;
+      p.k_r = p.c_r = p.k_theta = p.c_theta = 0.0;
+      sim.grain_contact = sim.wall_contact = p;
+      for (int k = 0; k < 150; ++k) {
+        const std::size_t i = sim.grains.add({0.0099 * (k % 15), 0.0099 * (k / 15)}, 0.005, mass_of(0.005));
+        sim.grains.vx[i] = 0.01 * ((k * 7) % 5 - 2);
+        sim.grains.omega[i] = 0.3 * ((k * 3) % 7 - 3);
+      }
+      sim.dt = 2e-5;
+      sim.threads = threads;
+      sim.integrator = method;
+      sim.run(200);
+      std::vector<double> state = sim.grains.x;
+      state.insert(state.end(), sim.grains.omega.begin(), sim.grains.omega.end());
+      state.push_back(sim.energy().balance());
+      if (reference.empty()) reference = state;
+      ASSERT_EQ(state, reference) << integrator_name(method) << ", threads " << threads;
+    }
+  }
+}
+
+TEST(Integrators, EulersFirstStepDriftsWithTheInitialVelocityAndNoKick) {
+  Simulation sim;
+  sim.grains.add({0.0, 0.0}, 0.005, mass_of(0.005));
+  sim.grains.vy[0] = 2.0;
+  sim.body_force.magnitude = 9.81;
+  sim.dt = 1e-3;
+  sim.integrator = Integrator::euler;
+  sim.step();
+  EXPECT_DOUBLE_EQ(sim.grains.y[0], 2e-3);
+  EXPECT_DOUBLE_EQ(sim.grains.vy[0], 2.0);
+  sim.step();  // v^1 = v^0 + dt g, x^2 = x^1 + dt v^1
+  EXPECT_DOUBLE_EQ(sim.grains.vy[0], 2.0 - 9.81e-3);
+  EXPECT_DOUBLE_EQ(sim.grains.y[0], 2e-3 + 1e-3 * (2.0 - 9.81e-3));
 }

@@ -35,6 +35,7 @@ struct RunSpec {
   double checkpoint_every = 0.0;  // m
   std::string rate = "1";         // the parameter a restart checks (the scene keeps 1 m/s)
   std::function<void(const Simulation&)> each_step = {};  // called once a step, after it
+  Integrator integrator = Integrator::leapfrog;
 };
 
 // The L.G. panel loaded at 1 m/s with dt 2e-6 s: a load row every 5 steps, a snapshot at
@@ -57,6 +58,7 @@ Outcome run_panel(const fs::path& out, const RunSpec& spec) {
   o.parameters = {{"rate", spec.rate}};
   o.restart = spec.restart;
   o.checkpoint_every = spec.checkpoint_every;
+  o.integrator = spec.integrator;
   const SceneProbe probe{[&] { return def.rate * sim.time(); },
                          [&] {
                            if (spec.each_step) spec.each_step(sim);
@@ -133,6 +135,35 @@ TEST_F(SceneRun, PeriodicCheckpointByDisplacementRestartsBitForBit) {
   EXPECT_EQ(copied_at, 50);
   EXPECT_EQ(periodic.load_csv, straight_.load_csv) << "checkpoints do not change the run";
   expect_same_as_straight(run_panel(dir_ / "continued", {.restart = first}));
+}
+
+TEST_F(SceneRun, RestartRefusesAnotherIntegratorAndContinuesEulerBitForBit) {
+  const Outcome other = run_panel(dir_ / "verlet", {.restart = dir_ / "straight" / "checkpoint.bin",
+                                                    .integrator = Integrator::velocity_verlet});
+  EXPECT_EQ(other.result.exit_code, 2);
+  EXPECT_NE(other.result.message.find(
+                "written by a run with integrator=leapfrog, this one has integrator=velocity-verlet"),
+            std::string::npos)
+      << other.result.message;
+  // Forward Euler kicks with the loads of the step before: the checkpoint must carry them.
+  // 12 steps: Euler's kinetic energy outgrows the work put in, and the run's health check stops
+  // it as unstable, at step 20 at this dt (0.6 of the estimated limit).
+  const Outcome straight = run_panel(dir_ / "euler", {.steps = 12, .integrator = Integrator::euler});
+  ASSERT_EQ(straight.result.exit_code, 0) << straight.result.message;
+  run_panel(dir_ / "euler-half", {.steps = 7, .integrator = Integrator::euler});
+  const Outcome continued = run_panel(dir_ / "euler-continued",
+                                      {.steps = 12, .restart = dir_ / "euler-half" / "checkpoint.bin",
+                                       .integrator = Integrator::euler});
+  EXPECT_EQ(continued.result.exit_code, 0) << continued.result.message;
+  EXPECT_EQ(continued.load_csv, straight.load_csv);
+  ASSERT_EQ(continued.state.size(), straight.state.size());
+  for (std::size_t k = 0; k < continued.state.size(); ++k)
+    EXPECT_EQ(continued.state[k].second, straight.state[k].second) << continued.state[k].first;
+  EXPECT_NE(straight.state, run_panel(dir_ / "leapfrog", {.steps = 12}).state)
+      << "Euler must differ from the leapfrog";
+  // run.json names the integrator.
+  EXPECT_NE(file_contents(dir_ / "euler" / "run.json").find("\"integrator\": \"euler\""),
+            std::string::npos);
 }
 
 TEST_F(SceneRun, RestartRefusesAnotherRunsOrADamagedCheckpoint) {
