@@ -34,7 +34,11 @@ expect_code 2 "too many steps" --y-a 0.0101 --t-end 1e3
 expect_code 2 "output is a folder" --y-a 0.0101 --t-end 1e-6 --out /tmp
 expect_code 2 "output is a device" --y-a 0.0101 --t-end 1e-6 --out /dev/null
 expect_code 2 "unwritable output folder" --y-a 0.0101 --t-end 1e-6 --out /proc/x.csv
+expect_code 2 "unknown integrator" --integrator rk4 --y-a 0.0101 --t-end 1e-6
 expect_code 0 "help" --help
+for integrator in leapfrog velocity-verlet euler; do
+  expect_code 0 "--integrator $integrator" --y-a 0.0101 --t-end 1e-5 --integrator "$integrator"
+done
 expect_code 0 "dt above the limit, allowed" --y-a 0.0101 --c-theta 0 --dt 1e-5 --t-end 1e-5 --allow-unstable
 
 # Standard output on a full disk: reported, exit code 4 (never a silent truncation).

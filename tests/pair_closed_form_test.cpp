@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "closed_forms.h"
 #include "pair_lab.h"
 
 using namespace rolldem;
@@ -72,40 +73,7 @@ void expect_small(const std::string& what, double got, double bound) {
 }
 
 // ---------------------------------------------------------------------------------------
-// Case 1: the 1-DOF impact m u'' = -max(0, k u + c u'), u(0) = 0, u'(0) = v0 (docs s.1).
-struct ImpactClosedForm {
-  double omega = 0, gamma = 0, omega_d = 0;
-  double t_force = 0;      // t*: the force reaches zero (clipping starts), s
-  double t_overlap = 0;    // the overlap returns to zero: t* + c/k, s
-  double restitution = 0;  // clipped-dashpot restitution coefficient
-  double f_peak = 0;       // N
-  double t_unclipped = 0;  // pi/omega_d: the overlap duration if the dashpot could pull, s
-  double e_unclipped = 0;  // exp(-gamma pi/omega_d)
-};
-
-ImpactClosedForm impact_closed_form(double k, double c, double m_eff, double v0) {
-  ImpactClosedForm f;
-  f.omega = std::sqrt(k / m_eff);
-  f.gamma = c / (2.0 * m_eff);
-  f.omega_d = std::sqrt(f.omega * f.omega - f.gamma * f.gamma);
-  const double w2 = f.omega * f.omega, g = f.gamma, wd = f.omega_d;
-  // F(t) = m_eff (v0/wd) e^{-g t} [a sin(wd t) + b cos(wd t)]
-  const double a = w2 - 2.0 * g * g, b = 2.0 * g * wd;
-  const double phi_star = kPi - std::atan2(b, a);
-  f.t_force = phi_star / wd;
-  f.t_overlap = f.t_force + c / k;
-  f.restitution = std::exp(-g * f.t_force) * (g / wd * std::sin(phi_star) - std::cos(phi_star));
-  const double phi_peak = std::atan2(wd * (w2 - 4.0 * g * g), g * (3.0 * w2 - 4.0 * g * g));
-  if (phi_peak > 0.0) {
-    f.f_peak = m_eff * v0 / wd * std::exp(-g * phi_peak / wd) *
-               (a * std::sin(phi_peak) + b * std::cos(phi_peak));
-  } else {
-    f.f_peak = c * v0;  // over-damped enough that the force is largest at first touch
-  }
-  f.t_unclipped = kPi / wd;
-  f.e_unclipped = std::exp(-g * kPi / wd);
-  return f;
-}
+// Case 1: the 1-DOF impact (docs s.1): closed form in tools/study/closed_forms.h.
 
 // Independent reference for the same ODE: RK4 with a step of t/200000, clipped force.
 struct ImpactReference {
@@ -442,12 +410,12 @@ TEST(PairClosedFormOblique, WallSlidingThroughout) {
   const ImpactClosedForm f = impact_closed_form(kKn, s.c, A.m, v_n);
   const PairLabRow& last = s.rows.back();
   ASSERT_GT(last.vy_a, 0.0);
-  ASSERT_GT(v_t - mu * (1 + f.restitution) * v_n * (1 + A.m * r * r / A.I), 0.0);
+  const ObliqueSlidingClosedForm o = oblique_sliding_closed_form(f.restitution, v_n, v_t, mu, A.m, A.I, r);
+  ASSERT_TRUE(o.slides_throughout);
   expect_sliding_throughout(s.rows, mu);
-  const double impulse = (1.0 + f.restitution) * v_n;  // J_n / m
   expect_close("wall sliding rebound normal velocity e v_n", last.vy_a, f.restitution * v_n);
-  expect_close("wall sliding dv_t = -mu (1+e) v_n", last.vx_a - v_t, -mu * impulse);
-  expect_close("wall sliding omega' = -mu (1+e) v_n m r/I", last.omega_a, -mu * impulse * A.m * r / A.I);
+  expect_close("wall sliding dv_t = -mu (1+e) v_n", last.vx_a - v_t, o.v_t_after - v_t);
+  expect_close("wall sliding omega' = -mu (1+e) v_n m r/I", last.omega_a, o.omega_after);
 }
 
 TEST(PairClosedFormOblique, WallStickingTunedSpring) {
@@ -641,10 +609,10 @@ RollToStop roll_to_stop() {
   p.rolling_eccentricity = s.e;
   Resting rest = resting_on_wall(p, s.r, {0.0, -s.g});
   s.body = rest.body;
-  const double m = s.body.m, I = s.body.I;
-  s.decel = s.e * m * s.g * s.r / (I + m * s.r * s.r);
-  s.t_stop = s.v0 / s.decel;
-  s.d_stop = s.v0 * s.v0 / (2.0 * s.decel);
+  const RollToStopClosedForm f = roll_to_stop_closed_form(s.e, s.g, s.v0, s.body.m, s.body.I, s.r);
+  s.decel = f.deceleration;
+  s.t_stop = f.t_stop;
+  s.d_stop = f.d_stop;
   rest.cfg.velocity_a = {s.v0, 0.0};
   rest.cfg.omega_a = -s.v0 / s.r;
   rest.cfg.dt = 1e-6;
