@@ -25,29 +25,21 @@ std::string two_body_csv_line(const TwoBodyRow& r) {
 
 namespace {
 
-constexpr double kRadius = 0.005;  // m
-constexpr double kKn = 5e6;        // N/m, Table II
-constexpr double kGravity = 9.81;  // m/s^2
-// impact
-constexpr double kImpactSpeed = 0.4, kZeta = 0.1;  // m/s, damping ratio
-// oblique
-constexpr double kObliqueVn = 0.2, kObliqueVt = 1.5, kMu = 0.5;  // m/s, m/s, 1
-// rolling
-constexpr double kRollSpeed = 0.01, kEccentricity = 2e-4;  // m/s, m
+using namespace two_body_case;
 
-MassProperties grain_mass() { return mass_properties(MassModel::sphere, 2000.0, kRadius, 1.0); }
+MassProperties grain_mass() { return mass_properties(MassModel::sphere, density, radius, 1.0); }
 
 // Every mechanism off but the linear normal spring.
 ContactParams bare_linear() {
   ContactParams p;
   p.normal_law = NormalLaw::linear;
-  p.k_n = kKn;
+  p.k_n = k_n;
   p.c_n = p.k_s = p.c_s = p.mu_s = p.k_r = p.c_r = p.mu_r = p.k_theta = p.c_theta = 0.0;
   p.rolling_eccentricity = 0.0;
   return p;
 }
 
-double impact_dashpot() { return 2.0 * kZeta * std::sqrt(kKn * grain_mass().m); }  // N s/m
+double impact_dashpot() { return 2.0 * zeta * std::sqrt(k_n * grain_mass().m); }  // N s/m
 // The head-on impact's dashpot, N s/m.
 double head_on_dashpot(TwoBodyFamily family) {
   return family == TwoBodyFamily::impact ? impact_dashpot() : 0.0;
@@ -58,29 +50,29 @@ PairLabConfig case_config(TwoBodyFamily family) {
   const MassProperties A = grain_mass();
   PairLabConfig c;
   c.wall = true;
-  c.r_a = kRadius;
+  c.r_a = radius;
   c.position_b = {0.0, 0.0};
   c.contact = bare_linear();
   switch (family) {
     case TwoBodyFamily::impact:
     case TwoBodyFamily::undamped_impact: {
-      const ImpactClosedForm f = impact_closed_form(kKn, head_on_dashpot(family), A.m, kImpactSpeed);
+      const ImpactClosedForm f = impact_closed_form(k_n, head_on_dashpot(family), A.m, impact_speed);
       c.contact.c_n = head_on_dashpot(family);
       // Two contact durations of free flight first, the same for every dt.
-      const double gap = 2.0 * kImpactSpeed * f.t_unclipped;
-      c.position_a = {0.0, kRadius + gap};
-      c.velocity_a = {0.0, -kImpactSpeed};
-      c.t_end = gap / kImpactSpeed + 1.5 * f.t_unclipped;
+      const double gap = 2.0 * impact_speed * f.t_unclipped;
+      c.position_a = {0.0, radius + gap};
+      c.velocity_a = {0.0, -impact_speed};
+      c.t_end = gap / impact_speed + 1.5 * f.t_unclipped;
       break;
     }
     case TwoBodyFamily::oblique: {
-      const ImpactClosedForm f = impact_closed_form(kKn, impact_dashpot(), A.m, kObliqueVn);
+      const ImpactClosedForm f = impact_closed_form(k_n, impact_dashpot(), A.m, oblique_v_n);
       c.contact.c_n = impact_dashpot();
       c.contact.k_s = 2e6;
       c.contact.c_s = 2.0;
-      c.contact.mu_s = kMu;
-      c.position_a = {0.0, kRadius};
-      c.velocity_a = {kObliqueVt, -kObliqueVn};
+      c.contact.mu_s = mu_s;
+      c.position_a = {0.0, radius};
+      c.velocity_a = {oblique_v_t, -oblique_v_n};
       c.t_end = 1.2 * f.t_unclipped;
       break;
     }
@@ -88,15 +80,15 @@ PairLabConfig case_config(TwoBodyFamily family) {
       c.contact.c_n = 0.4;
       c.contact.k_s = 2e6;
       c.contact.c_s = 0.4;
-      c.contact.mu_s = kMu;
+      c.contact.mu_s = mu_s;
       c.contact.k_theta = 1.0;
-      c.contact.rolling_eccentricity = kEccentricity;
-      c.gravity = {0.0, -kGravity};
-      c.position_a = {0.0, kRadius - A.m * kGravity / kKn};  // at its static overlap
-      c.velocity_a = {kRollSpeed, 0.0};
-      c.omega_a = -kRollSpeed / kRadius;
+      c.contact.rolling_eccentricity = eccentricity;
+      c.gravity = {0.0, -gravity};
+      c.position_a = {0.0, radius - A.m * gravity / k_n};  // at its static overlap
+      c.velocity_a = {roll_speed, 0.0};
+      c.omega_a = -roll_speed / radius;
       const RollToStopClosedForm f =
-          roll_to_stop_closed_form(kEccentricity, kGravity, kRollSpeed, A.m, A.I, kRadius);
+          roll_to_stop_closed_form(eccentricity, gravity, roll_speed, A.m, A.I, radius);
       c.t_end = 1.25 * f.t_stop;
       break;
     }
@@ -115,7 +107,7 @@ bool finite_row(const PairLabRow& r) {
 
 TwoBodyScales two_body_scales(TwoBodyFamily family) {
   const PairLab lab(case_config(family));
-  return {lab.stability().dt_critical, std::numbers::pi * std::sqrt(grain_mass().m / kKn)};
+  return {lab.stability().dt_critical, std::numbers::pi * std::sqrt(grain_mass().m / k_n)};
 }
 
 std::vector<TwoBodyRow> run_two_body(TwoBodyFamily family, Integrator integrator, double dt_fraction) {
@@ -170,24 +162,24 @@ std::vector<TwoBodyRow> run_two_body(TwoBodyFamily family, Integrator integrator
   switch (family) {
     case TwoBodyFamily::impact:
     case TwoBodyFamily::undamped_impact: {
-      const ImpactClosedForm f = impact_closed_form(kKn, head_on_dashpot(family), A.m, kImpactSpeed);
+      const ImpactClosedForm f = impact_closed_form(k_n, head_on_dashpot(family), A.m, impact_speed);
       const bool separated = !std::isnan(overlap_end);
       const bool damped = family == TwoBodyFamily::impact;
       return {row(damped ? "restitution" : "restitution-undamped",
-                  separated ? last.vy_a / kImpactSpeed : NAN, f.restitution, "no separation before t_end"),
+                  separated ? last.vy_a / impact_speed : NAN, f.restitution, "no separation before t_end"),
               row(damped ? "contact-time" : "contact-time-undamped", overlap_end - overlap_begin,
                   f.t_overlap, "no separation before t_end")};
     }
     case TwoBodyFamily::oblique: {
-      const ImpactClosedForm f = impact_closed_form(kKn, impact_dashpot(), A.m, kObliqueVn);
+      const ImpactClosedForm f = impact_closed_form(k_n, impact_dashpot(), A.m, oblique_v_n);
       const ObliqueSlidingClosedForm o =
-          oblique_sliding_closed_form(f.restitution, kObliqueVn, kObliqueVt, kMu, A.m, A.I, kRadius);
+          oblique_sliding_closed_form(f.restitution, oblique_v_n, oblique_v_t, mu_s, A.m, A.I, radius);
       return {row("oblique-spin", last.u_n <= 0.0 ? last.omega_a : NAN, o.omega_after,
                   "no separation before t_end")};
     }
     case TwoBodyFamily::rolling: {
       const RollToStopClosedForm f =
-          roll_to_stop_closed_form(kEccentricity, kGravity, kRollSpeed, A.m, A.I, kRadius);
+          roll_to_stop_closed_form(eccentricity, gravity, roll_speed, A.m, A.I, radius);
       return {row("roll-stop-distance", stop_x, f.d_stop, "no stop before 1.25 t_stop")};
     }
   }

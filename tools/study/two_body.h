@@ -24,6 +24,21 @@
 
 namespace rolldem {
 
+// The cases' parameters, shared by the rolldem and the Box2D runs.
+namespace two_body_case {
+inline constexpr double radius = 0.005;        // m
+inline constexpr double density = 2000.0;      // kg/m^3
+inline constexpr double k_n = 5e6;             // N/m, Table II
+inline constexpr double gravity = 9.81;        // m/s^2
+inline constexpr double impact_speed = 0.4;    // m/s
+inline constexpr double zeta = 0.1;            // damping ratio of the damped impact
+inline constexpr double oblique_v_n = 0.2;     // m/s
+inline constexpr double oblique_v_t = 1.5;     // m/s
+inline constexpr double mu_s = 0.5;            // sliding friction of the oblique and rolling cases
+inline constexpr double roll_speed = 0.01;     // m/s
+inline constexpr double eccentricity = 2e-4;   // rolling eccentricity e, m
+}  // namespace two_body_case
+
 enum class TwoBodyFamily { impact, undamped_impact, oblique, rolling };
 inline constexpr TwoBodyFamily kTwoBodyFamilies[] = {TwoBodyFamily::impact, TwoBodyFamily::undamped_impact,
                                                      TwoBodyFamily::oblique, TwoBodyFamily::rolling};

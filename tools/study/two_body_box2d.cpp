@@ -16,13 +16,10 @@ namespace rolldem {
 
 namespace {
 
-constexpr double kRadius = 0.005, kKn = 5e6, kGravity = 9.81;  // m, N/m (for the scales), m/s^2
-constexpr double kImpactSpeed = 0.4, kZeta = 0.1;               // m/s, as two_body.cpp
-constexpr double kObliqueVn = 0.2, kObliqueVt = 1.5, kMu = 0.5;
-constexpr double kRollSpeed = 0.01, kEccentricity = 2e-4;
+using namespace two_body_case;
 constexpr int kVelocityIterations = 8, kPositionIterations = 3;
 
-double sphere_mass() { return mass_properties(MassModel::sphere, 2000.0, kRadius, 1.0).m; }
+double sphere_mass() { return mass_properties(MassModel::sphere, density, radius, 1.0).m; }
 
 struct Ball {
   b2World world{b2Vec2(0.0f, 0.0f)};
@@ -59,11 +56,11 @@ void build(Ball& b, double y0, b2Vec2 v, double omega, double mu, double e, doub
   def.angularVelocity = static_cast<float>(omega);
   b.body = b.world.CreateBody(&def);
   b2CircleShape circle;
-  circle.m_radius = static_cast<float>(kRadius);
+  circle.m_radius = static_cast<float>(radius);
   b2FixtureDef fixture;
   fixture.shape = &circle;
   // The sphere's mass on Box2D's area: density m / (pi r^2) per unit area.
-  fixture.density = static_cast<float>(sphere_mass() / (std::numbers::pi * kRadius * kRadius));
+  fixture.density = static_cast<float>(sphere_mass() / (std::numbers::pi * radius * radius));
   fixture.friction = static_cast<float>(mu);
   fixture.restitution = static_cast<float>(e);
   fixture.restitutionThreshold = static_cast<float>(threshold);
@@ -85,12 +82,12 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
 }  // namespace
 
 std::vector<TwoBodyRow> run_box2d_two_body(double dt) {
-  const double m = sphere_mass(), c_n = 2.0 * kZeta * std::sqrt(kKn * m);
+  const double m = sphere_mass(), c_n = 2.0 * zeta * std::sqrt(k_n * m);
   const float h = static_cast<float>(dt);
   TwoBodyRow base;
   base.dt = dt;
   base.dt_over_critical = NAN;  // a rigid-contact solver has no explicit stability limit
-  base.dt_over_contact = dt / (std::numbers::pi * std::sqrt(m / kKn));
+  base.dt_over_contact = dt / (std::numbers::pi * std::sqrt(m / k_n));
   std::vector<TwoBodyRow> rows;
   auto add = [&](const char* case_name, const std::string& engine, double measured, double want,
                  double wall, std::string note) {
@@ -107,14 +104,14 @@ std::vector<TwoBodyRow> run_box2d_two_body(double dt) {
 
   // Head-on impact, asked for the closed form's restitution: with the default threshold
   // (1 m/s > 0.4 m/s) and without it.
-  const ImpactClosedForm impact = impact_closed_form(kKn, c_n, m, kImpactSpeed);
+  const ImpactClosedForm impact = impact_closed_form(k_n, c_n, m, impact_speed);
   for (const double threshold : {1.0, 0.0}) {
     const auto start = std::chrono::steady_clock::now();
     Ball b;
     const double gap = 0.01;  // m of free flight
-    build(b, kRadius + kSkin + gap, b2Vec2(0.0f, static_cast<float>(-kImpactSpeed)), 0.0, 0.0,
+    build(b, radius + kSkin + gap, b2Vec2(0.0f, static_cast<float>(-impact_speed)), 0.0, 0.0,
           impact.restitution, threshold, 0.0);
-    const double t_end = gap / kImpactSpeed + 0.05;
+    const double t_end = gap / impact_speed + 0.05;
     int contact_steps = 0;
     bool separated = false, met = false;
     for (double t = 0.0; t < t_end; t += dt) {
@@ -127,7 +124,7 @@ std::vector<TwoBodyRow> run_box2d_two_body(double dt) {
     }
     const double wall = seconds_since(start);
     const std::string engine = threshold > 0.0 ? "box2d" : "box2d-threshold-0";
-    const double e = b.body->GetLinearVelocity().y / kImpactSpeed;
+    const double e = b.body->GetLinearVelocity().y / impact_speed;
     add("restitution", engine, e, impact.restitution, wall,
         threshold > 0.0 ? "v0 0.4 m/s below restitutionThreshold 1 m/s: plastic" : "");
     add("contact-time", engine, separated ? contact_steps * dt : NAN, impact.t_overlap, wall,
@@ -138,15 +135,15 @@ std::vector<TwoBodyRow> run_box2d_two_body(double dt) {
   for (const double threshold : {1.0, 0.0}) {
     const auto start = std::chrono::steady_clock::now();
     Ball b;
-    const ImpactClosedForm f = impact_closed_form(kKn, c_n, m, kObliqueVn);
-    build(b, kRadius + kSkin + 0.002,
-          b2Vec2(static_cast<float>(kObliqueVt), static_cast<float>(-kObliqueVn)), 0.0, kMu,
+    const ImpactClosedForm f = impact_closed_form(k_n, c_n, m, oblique_v_n);
+    build(b, radius + kSkin + 0.002,
+          b2Vec2(static_cast<float>(oblique_v_t), static_cast<float>(-oblique_v_n)), 0.0, mu_s,
           f.restitution, threshold, 0.0);
-    for (double t = 0.0; t < 0.002 / kObliqueVn + 0.02; t += dt)
+    for (double t = 0.0; t < 0.002 / oblique_v_n + 0.02; t += dt)
       b.world.Step(h, kVelocityIterations, kPositionIterations);
     const double I = b.body->GetInertia();  // about the centre (the body's origin)
     const ObliqueSlidingClosedForm o =
-        oblique_sliding_closed_form(f.restitution, kObliqueVn, kObliqueVt, kMu, m, I, kRadius);
+        oblique_sliding_closed_form(f.restitution, oblique_v_n, oblique_v_t, mu_s, m, I, radius);
     add("oblique-spin", threshold > 0.0 ? "box2d" : "box2d-threshold-0", b.body->GetAngularVelocity(),
         o.omega_after, seconds_since(start),
         threshold > 0.0 ? "v_n 0.2 m/s below restitutionThreshold: e = 0 in the friction impulse" : "");
@@ -156,13 +153,13 @@ std::vector<TwoBodyRow> run_box2d_two_body(double dt) {
   for (const bool damped : {false, true}) {
     const auto start = std::chrono::steady_clock::now();
     Ball b;
-    build(b, kRadius + kSkin, b2Vec2(static_cast<float>(kRollSpeed), 0.0f), -kRollSpeed / kRadius,
-          kMu, 0.0, 1.0, kGravity);
+    build(b, radius + kSkin, b2Vec2(static_cast<float>(roll_speed), 0.0f), -roll_speed / radius,
+          mu_s, 0.0, 1.0, gravity);
     const double I = b.body->GetInertia();
-    const RollToStopClosedForm f = roll_to_stop_closed_form(kEccentricity, kGravity, kRollSpeed, m, I, kRadius);
+    const RollToStopClosedForm f = roll_to_stop_closed_form(eccentricity, gravity, roll_speed, m, I, radius);
     if (damped) {
-      const double k = kRollSpeed / f.d_stop;  // 1/s: v0 / k = d_stop
-      b.body->SetAngularDamping(static_cast<float>(k * (I + m * kRadius * kRadius) / I));
+      const double k = roll_speed / f.d_stop;  // 1/s: v0 / k = d_stop
+      b.body->SetAngularDamping(static_cast<float>(k * (I + m * radius * radius) / I));
     }
     // Long enough for Box2D's sleep rule (b2_timeToSleep 0.5 s below b2_linearSleepTolerance
     // 0.01 m/s, which v0 = 0.01 m/s sits at) to act.
