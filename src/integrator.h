@@ -17,7 +17,8 @@
 //    pass sees), and kicks it with the loads of the step before. Written with the stored w^n = v^{n-1}:
 //    w^{n+1} = w^n + h a^{n-1}, x^{n+1} = x^n + h w^{n+1}: the leapfrog with a force one step old,
 //    unstable for any h on an undamped spring (|growth factor|^2 = 1 + (h omega)^2 per step).
-// Held degrees of freedom keep their prescribed velocity.
+// Held degrees of freedom keep their prescribed velocity. The scheme is the grains': walls move
+// as prescribed, and a footing's rotation keeps its own leapfrog (src/footing.h).
 #pragma once
 
 #include <cstdint>

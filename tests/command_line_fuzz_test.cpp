@@ -22,7 +22,7 @@ const std::vector<std::string> kValues = {
     "NaN", "inf", "-inf", "0x1p-3", "1e", "e5", ".", "-", "--", "", " ", "abc", "1,2", "0.01,0.02",
     ",", "0.1,,0.2", "1 2", "3steps", "0.003m", "20000steps", "-5steps", "1.5steps", "m", "steps",
     "small", "large", "random", "rows", "columns", "none", "A", "C", "paper", "torque", "auto",
-    "exp", "linear", "disk", "wall", "sphere", "clamp", "64", "65", "1125899906842624",
+    "exp", "linear", "disk", "wall", "sphere", "clamp", "euler", "velocity-verlet", "64", "65", "1125899906842624",
     "99999999999999999999", "18446744073709551616", "/nonexistent/file.bin", "=", "--=1",
     std::string(600, '9'), std::string("\xff\xfe\x01", 3), std::string("1\0" "2", 3)};
 
@@ -30,7 +30,7 @@ std::vector<std::string> panel_flags() {
   return {"--grains", "--seed", "--orientation", "--rolling", "--normal-law", "--k-n", "--c-n",
           "--k-s", "--c-s", "--mu-s", "--k-r", "--c-r", "--mu-r", "--k-theta", "--c-theta",
           "--rolling-eccentricity", "--rolling-force", "--plate-mu", "--rate", "--dt",
-          "--dt-rule", "--dt-safety", "--moment-dashpot", "--until", "--steps", "--snapshots",
+          "--dt-rule", "--dt-safety", "--moment-dashpot", "--integrator", "--until", "--steps", "--snapshots",
           "--load-interval", "--threads", "--out", "--checkpoint-every", "--restart",
           "--no-pictures", "--bogus", "-x"};
 }
@@ -40,8 +40,8 @@ std::vector<std::string> pair_flags() {
           "--x-b", "--y-b", "--vx-a", "--vy-a", "--omega-a", "--vx-b", "--vy-b", "--omega-b",
           "--fixed-b", "--gravity-x", "--gravity-y", "--force-a-x", "--force-a-y", "--moment-a",
           "--k-n", "--c-n", "--k-s", "--mu-s", "--k-r", "--k-theta", "--c-theta",
-          "--rolling-eccentricity", "--rolling-force", "--normal-law", "--dt", "--dt-rule",
-          "--t-end", "--every", "--allow-unstable", "--stability", "--out", "--bogus"};
+          "--rolling-eccentricity", "--rolling-force", "--normal-law", "--integrator", "--dt",
+          "--dt-rule", "--t-end", "--every", "--allow-unstable", "--stability", "--out", "--bogus"};
 }
 
 // A random command line after `base`: flags with values, flags without, stray values,
