@@ -24,13 +24,14 @@ csv="$dir/q/two_body.csv"
 [ -f "$csv" ] && [ -f "$dir/q/orders.csv" ] || fail "outputs missing"
 if [ -f "$csv" ]; then
   header_columns=$(head -1 "$csv" | awk -F, '{print NF}')
-  [ "$(head -1 "$csv")" = "case,engine,dt,dt_over_critical,dt_over_contact,measured,closed_form,rel_error,wall_seconds,note" ] ||
+  [ "$(head -1 "$csv")" = "case,engine,dt,dt_over_critical,dt_over_contact,gap_phase,measured,closed_form,rel_error,wall_seconds,note" ] ||
     fail "header: $(head -1 "$csv")"
   bad_rows=$(tail -n +2 "$csv" | awk -F, -v n="$header_columns" 'NF != n' | wc -l)
   [ "$bad_rows" -eq 0 ] || fail "$bad_rows rows without $header_columns columns"
-  # 3 integrators x 3 dt x (2 + 2 + 1 + 1) values, and Box2D's 8 rows at each of 2 steps.
+  # 3 integrators x 3 dt x (2 gap phases x (2 + 2 + 1) impact values + 1 rolling), and Box2D's
+  # 8 rows at each of 2 steps.
   rows=$(($(wc -l <"$csv") - 1))
-  [ "$rows" -eq 70 ] || fail "$rows rows, wanted 70"
+  [ "$rows" -eq 115 ] || fail "$rows rows, wanted 115"
   for engine in leapfrog velocity-verlet euler box2d; do
     grep -q ",$engine," "$csv" || fail "no $engine rows"
   done

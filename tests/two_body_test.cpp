@@ -31,7 +31,7 @@ TEST(TwoBodyStudy, CsvLineHasTheHeadersColumns) {
   EXPECT_EQ(line.rfind("restitution,leapfrog,", 0), 0u);
 }
 
-TEST(TwoBodyStudy, OrderIsTheLogLogSlopeOverUsablePoints) {
+TEST(TwoBodyStudy, OrderIsTheLogLogSlopeOfTheEnvelopeOverUsablePoints) {
   std::vector<TwoBodyRow> rows;
   for (double dt : {1e-6, 2e-6, 4e-6, 8e-6}) {
     TwoBodyRow r;
@@ -49,6 +49,10 @@ TEST(TwoBodyStudy, OrderIsTheLogLogSlopeOverUsablePoints) {
   TwoBodyRow nan_row = rows.front();
   nan_row.rel_error = NAN;
   rows.push_back(nan_row);
+  TwoBodyRow other_phase = rows.front();  // a smaller error at the same dt: the envelope keeps the larger
+  other_phase.gap_phase = 0.5;
+  other_phase.rel_error *= 0.1;
+  rows.push_back(other_phase);
   TwoBodyRow floor_row = rows.front();
   floor_row.dt = 1e-9;
   floor_row.rel_error = 1e-13;

@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
 """rolldem-study two-body's chart: DIR/two_body.png, one panel per case, the relative error
-against dt (log-log), one line per integrator with its observed order of convergence (slope of
-the least-squares fit, from DIR/orders.csv) in the legend, Box2D's runs as markers. Points
-without a finite error (unstable runs, no measure) are left out; Box2D's notes are listed."""
+against dt (log-log), one line per integrator through the largest error over the gap phases at
+each dt (the envelope the fitted order in the legend is from, DIR/orders.csv), each phase's error
+as a faint dot, Box2D's runs as markers. Points without a finite error (unstable runs, no
+measure) are left out."""
 import argparse
 import csv
 import math
@@ -33,12 +34,18 @@ def main():
         engines = sorted({r["engine"] for r in rows if r["case"] == case},
                          key=lambda e: list(STYLE).index(e) if e in STYLE else 99)
         for engine in engines:
-            points = sorted((float(r["dt"]), float(r["rel_error"])) for r in rows
-                            if r["case"] == case and r["engine"] == engine)
+            points = [(float(r["dt"]), float(r["rel_error"])) for r in rows
+                      if r["case"] == case and r["engine"] == engine
+                      and (not r["note"] or engine.startswith("box2d"))]  # Box2D's notes inform
             points = [(dt, err) for dt, err in points if math.isfinite(err) and err > 0.0]
             if not points:
                 continue
             colour, marker = STYLE.get(engine, ("grey", "o-"))
+            ax.plot([p[0] for p in points], [p[1] for p in points], ".", color=colour, alpha=0.3)
+            envelope = {}
+            for dt, err in points:
+                envelope[dt] = max(envelope.get(dt, 0.0), err)
+            points = sorted(envelope.items())
             order = orders.get((case, engine), {}).get("order", "nan")
             label = engine if engine.startswith("box2d") else f"{engine} (slope {float(order):.2f})"
             ax.plot([p[0] for p in points], [p[1] for p in points], marker, color=colour,

@@ -1,5 +1,6 @@
 #include "two_body.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -13,13 +14,14 @@
 namespace rolldem {
 
 const char* const kTwoBodyCsvHeader =
-    "case,engine,dt,dt_over_critical,dt_over_contact,measured,closed_form,rel_error,wall_seconds,note";
+    "case,engine,dt,dt_over_critical,dt_over_contact,gap_phase,measured,closed_form,rel_error,"
+    "wall_seconds,note";
 
 std::string two_body_csv_line(const TwoBodyRow& r) {
   char b[512];
-  std::snprintf(b, sizeof b, "%s,%s,%.9g,%.9g,%.9g,%.12g,%.12g,%.6g,%.6g,%s", r.case_name.c_str(),
-                r.engine.c_str(), r.dt, r.dt_over_critical, r.dt_over_contact, r.measured,
-                r.closed_form, r.rel_error, r.wall_seconds, r.note.c_str());
+  std::snprintf(b, sizeof b, "%s,%s,%.9g,%.9g,%.9g,%.4g,%.12g,%.12g,%.6g,%.6g,%s",
+                r.case_name.c_str(), r.engine.c_str(), r.dt, r.dt_over_critical, r.dt_over_contact,
+                r.gap_phase, r.measured, r.closed_form, r.rel_error, r.wall_seconds, r.note.c_str());
   return b;
 }
 
@@ -110,11 +112,18 @@ TwoBodyScales two_body_scales(TwoBodyFamily family) {
   return {lab.stability().dt_critical, std::numbers::pi * std::sqrt(grain_mass().m / k_n)};
 }
 
-std::vector<TwoBodyRow> run_two_body(TwoBodyFamily family, Integrator integrator, double dt_fraction) {
+bool has_gap_phase(TwoBodyFamily family) { return family != TwoBodyFamily::rolling; }
+
+std::vector<TwoBodyRow> run_two_body(TwoBodyFamily family, Integrator integrator, double dt_fraction,
+                                     double gap_phase) {
   const TwoBodyScales scales = two_body_scales(family);
   PairLabConfig config = case_config(family);
   config.dt = dt_fraction * scales.dt_critical;
   config.integrator = integrator;
+  if (!has_gap_phase(family)) gap_phase = 0.0;
+  // Farther by gap_phase steps of approach at the normal speed, and as much longer a run.
+  config.position_a.y -= gap_phase * config.velocity_a.y * config.dt;
+  config.t_end += gap_phase * config.dt;
   const MassProperties A = grain_mass();
 
   // What the rows give, gathered as they stream by (a rolling run has ~1e5 of them).
@@ -146,6 +155,7 @@ std::vector<TwoBodyRow> run_two_body(TwoBodyFamily family, Integrator integrator
   base.dt = lab.dt();
   base.dt_over_critical = lab.dt() / scales.dt_critical;
   base.dt_over_contact = lab.dt() / scales.contact_duration;
+  base.gap_phase = gap_phase;
   base.wall_seconds = wall;
   auto row = [&](const char* name, double measured, double want, const char* missing) {
     TwoBodyRow out = base;
@@ -187,29 +197,28 @@ std::vector<TwoBodyRow> run_two_body(TwoBodyFamily family, Integrator integrator
 }
 
 std::vector<ConvergenceOrder> convergence_orders(const std::vector<TwoBodyRow>& rows, double floor) {
-  std::map<std::pair<std::string, std::string>, std::vector<const TwoBodyRow*>> groups;
+  // Per case and engine (in the order first seen): dt -> the largest usable error over phases.
+  std::map<std::pair<std::string, std::string>, std::map<double, double>> envelopes;
   std::vector<std::pair<std::string, std::string>> order_seen;
   for (const TwoBodyRow& r : rows) {
     auto key = std::make_pair(r.case_name, r.engine);
-    if (!groups.count(key)) order_seen.push_back(key);
-    groups[key].push_back(&r);
+    if (!envelopes.count(key)) order_seen.push_back(key);
+    std::map<double, double>& envelope = envelopes[key];
+    if (!r.note.empty() || !std::isfinite(r.rel_error) || r.rel_error <= floor) continue;
+    envelope[r.dt] = std::max(envelope.count(r.dt) ? envelope[r.dt] : 0.0, r.rel_error);
   }
   std::vector<ConvergenceOrder> out;
   for (const auto& key : order_seen) {
     ConvergenceOrder c{key.first, key.second, NAN, 0, NAN};
-    double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0, largest_dt = 0;
-    for (const TwoBodyRow* r : groups[key]) {
-      if (!r->note.empty() || !std::isfinite(r->rel_error) || r->rel_error <= floor) continue;
-      const double x = std::log(r->dt), y = std::log(r->rel_error);
+    double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
+    for (const auto& [dt, error] : envelopes[key]) {
+      const double x = std::log(dt), y = std::log(error);
       n += 1;
       sx += x;
       sy += y;
       sxx += x * x;
       sxy += x * y;
-      if (r->dt > largest_dt) {
-        largest_dt = r->dt;
-        c.error_at_largest_dt = r->rel_error;
-      }
+      c.error_at_largest_dt = error;  // the map is in ascending dt
     }
     c.points = static_cast<int>(n);
     if (n >= 2 && n * sxx - sx * sx > 0.0) c.order = (n * sxy - sx * sy) / (n * sxx - sx * sx);

@@ -51,6 +51,9 @@ struct TwoBodyRow {
   double dt = 0.0;                // s
   double dt_over_critical = 0.0;  // dt / rolldem's stability estimate for the case (leapfrog's)
   double dt_over_contact = 0.0;   // dt / the normal contact duration pi sqrt(m / k_n)
+  // Where in a step the contact begins: the impacts start gap_phase x (one step's approach)
+  // farther away (0 to 1; 0 for the rolling case).
+  double gap_phase = 0.0;
   double measured = 0.0, closed_form = 0.0;  // the case's unit (1, s, rad/s, m)
   double rel_error = 0.0;         // |measured - closed_form| / |closed_form|
   double wall_seconds = 0.0;      // of the run the value comes from
@@ -68,17 +71,23 @@ TwoBodyScales two_body_scales(TwoBodyFamily family);
 
 // Runs a family's case with `integrator` at dt = dt_fraction x its dt_critical; the impacts give
 // two rows each, the others one. A run that goes unstable (non-finite state) or never gives its
-// measure (no separation, no stop) has measured = NaN and a note.
+// measure (no separation, no stop) has measured = NaN and a note. `gap_phase` (0 to 1, impacts
+// and the oblique impact only) moves the start away by that fraction of a step's approach, so
+// that the contact begins elsewhere inside a step.
 std::vector<TwoBodyRow> run_two_body(TwoBodyFamily family, Integrator integrator,
-                                     double dt_fraction);
+                                     double dt_fraction, double gap_phase = 0.0);
+// Whether gap_phase changes a family's run.
+bool has_gap_phase(TwoBodyFamily family);
 
 // Observed order of convergence: the least-squares slope of log(rel_error) against log(dt)
-// over the rows of one case and engine with a finite error above `floor` (rounding) and no note.
+// over the rows of one case and engine with a finite error above `floor` (rounding) and no note,
+// taking at each dt the largest error over the gap phases (the error's envelope: a single
+// phase's error changes sign with where the contact falls inside a step).
 struct ConvergenceOrder {
   std::string case_name, engine;
   double order = 0.0;  // NaN when fewer than 2 points
   int points = 0;
-  double error_at_largest_dt = 0.0;  // rel_error of the largest dt used
+  double error_at_largest_dt = 0.0;  // the envelope's rel_error at the largest dt used
 };
 std::vector<ConvergenceOrder> convergence_orders(const std::vector<TwoBodyRow>& rows,
                                                  double floor = 1e-10);

@@ -24,6 +24,11 @@ constexpr const char* kProgram = "rolldem-study two-body";
 // halved down to 1/128 of it; --quick keeps every other one but the last.
 const std::vector<double> kFractions = {0.8, 0.4, 0.2, 0.1, 0.05, 0.025, 0.0125, 0.00625};
 const std::vector<double> kQuickFractions = {0.8, 0.2, 0.05};
+// Where inside a step the impacts begin (two_body.h's gap_phase); the orders use the largest
+// error over them.
+const std::vector<double> kPhases = {0.0, 0.25, 0.5, 0.75};
+const std::vector<double> kQuickPhases = {0.0, 0.5};
+const std::vector<double> kNoPhase = {0.0};
 // Box2D at the usual 60 Hz and at DEM-like steps, s.
 const std::vector<double> kBox2dSteps = {1.0 / 60.0, 1e-3, 1e-4, 1e-5};
 const std::vector<double> kQuickBox2dSteps = {1.0 / 60.0, 1e-4};
@@ -36,7 +41,8 @@ int run(int argc, char** argv) {
                kProgram};
   bool quick = false, no_pictures = false;
   std::string out = "out/study-two-body";
-  app.add_flag("--quick", quick, "a reduced matrix (3 dt per integrator, 2 for Box2D): seconds");
+  app.add_flag("--quick", quick,
+               "a reduced matrix (3 dt and 2 gap phases per integrator, 2 dt for Box2D): seconds");
   app.add_option("--out", out, "output folder")->capture_default_str();
   app.add_flag("--no-pictures", no_pictures, "skip the PNG chart");
   if (const ParseOutcome parsed = parse_command_line(app, argc, argv); !parsed.go_on())
@@ -49,16 +55,17 @@ int run(int argc, char** argv) {
   for (TwoBodyFamily family : kTwoBodyFamilies)
     for (Integrator integrator : {Integrator::leapfrog, Integrator::velocity_verlet, Integrator::euler})
       for (double fraction : quick ? kQuickFractions : kFractions)
-        for (TwoBodyRow& r : run_two_body(family, integrator, fraction)) {
-          if (integrator != Integrator::euler && r.note.rfind("unstable", 0) == 0) unexpected_blow_up = true;
-          rows.push_back(std::move(r));
-        }
+        for (double phase : has_gap_phase(family) ? (quick ? kQuickPhases : kPhases) : kNoPhase)
+          for (TwoBodyRow& r : run_two_body(family, integrator, fraction, phase)) {
+            if (integrator != Integrator::euler && r.note.rfind("unstable", 0) == 0) unexpected_blow_up = true;
+            rows.push_back(std::move(r));
+          }
   for (double dt : quick ? kQuickBox2dSteps : kBox2dSteps)
     for (TwoBodyRow& r : run_box2d_two_body(dt)) rows.push_back(std::move(r));
 
   std::string csv = std::string(kTwoBodyCsvHeader) + "\n";
   for (const TwoBodyRow& r : rows) csv += two_body_csv_line(r) + "\n";
-  std::string orders = "case,engine,order,points,error_at_largest_dt\n";
+  std::string orders = "case,engine,order,points,error_at_largest_dt\n";  // envelope over phases
   std::printf("%-22s %-22s %8s %6s %14s\n", "case", "engine", "order", "points", "err(largest dt)");
   for (const ConvergenceOrder& c : convergence_orders(rows)) {
     char line[256];
