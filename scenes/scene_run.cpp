@@ -101,6 +101,9 @@ Timestep choose_dt(Simulation& sim, const SceneRunOptions& o) {
                   t.estimate.dt_uncapped);
     t.warning += (t.warning.empty() ? "" : "; ") + std::string(b);
   }
+  if (o.integrator == Integrator::euler)
+    t.warning += std::string(t.warning.empty() ? "" : "; ") +
+                 "--integrator euler is unstable at any dt (the limit above is the leapfrog's)";
   return t;
 }
 

@@ -13,16 +13,16 @@
 //    v^n, which its energy ledger books (below). A higher-order predictor-corrector is not
 //    offered: its corrector moves the positions after the force pass has advanced the contact
 //    springs, so the springs and the geometry would part.
-//  - euler stores v^n, the velocity that moves x^n to x^{n+1} (the displacement the next force
-//    pass sees), and kicks it with the loads of the step before. Written with the stored w^n = v^{n-1}:
-//    w^{n+1} = w^n + h a^{n-1}, x^{n+1} = x^n + h w^{n+1}: the leapfrog with a force one step old,
-//    unstable for any h on an undamped spring (|growth factor|^2 = 1 + (h omega)^2 per step).
+//  - euler: while step n's force pass runs, Grains holds x^n and v^{n-1} (which moved x^{n-1} to
+//    x^n: the displacement that pass sees). The step kicks v^{n-1} to v^n with the loads of step
+//    n - 1 (Simulation keeps them), drifts x^{n+1} = x^n + h v^n and leaves F^n in Grains. With
+//    w^n = v^{n-1}: w^{n+1} = w^n + h a^{n-1}, x^{n+1} = x^n + h w^{n+1}, the leapfrog with a force
+//    one step old, unstable for any h on an undamped spring (|growth factor|^2 = 1 + (h omega)^2).
 // Held degrees of freedom keep their prescribed velocity. The scheme is the grains': walls move
 // as prescribed, and a footing's rotation keeps its own leapfrog (src/footing.h).
 #pragma once
 
 #include <cstdint>
-#include <string>
 
 #include "grains.h"
 #include "vec2.h"
