@@ -425,11 +425,13 @@ TEST(PairClosedFormOblique, WallStickingTunedSpring) {
   const double r = 0.005, v_n = 0.2, v_t = 0.2, mu = 0.5;
   const Inertia A = sphere(r);
   const double m_t = A.m * A.I / (A.I + A.m * r * r);
+  const ObliqueStickingClosedForm f = oblique_sticking_closed_form(kKn, v_n, v_t, mu, A.m, A.I, r);
+  ASSERT_TRUE(f.sticks_throughout);
   PairLabConfig cfg;
   cfg.wall = true;
   cfg.r_a = r;
   cfg.contact = bare_linear(kKn);
-  cfg.contact.k_s = kKn * m_t / A.m;
+  cfg.contact.k_s = f.k_s;
   cfg.contact.mu_s = mu;
   const double t_c = kPi * std::sqrt(A.m / kKn);
   cfg.dt = t_c / 2000;
@@ -439,7 +441,7 @@ TEST(PairClosedFormOblique, WallStickingTunedSpring) {
   PairLab lab(cfg);
   const std::vector<PairLabRow> rows = lab.run_all();
   const double peak = peak_force(rows);
-  const double ratio = -(m_t / A.m) * (v_t / v_n);
+  const double ratio = f.force_ratio;
   double worst = 0.0;
   for (const PairLabRow& row : rows)
     if (row.f_n > 0.05 * peak) {
@@ -449,8 +451,8 @@ TEST(PairClosedFormOblique, WallStickingTunedSpring) {
   std::printf("  [closed-form] wall sticking F_T/F_N = %.6f: worst rel.err %.2e\n", ratio, worst);
   EXPECT_LE(worst, kTol);
   const PairLabRow& last = rows.back();
-  expect_close("wall sticking rebound v_t' = v_t (1 - 2 m_t/m)", last.vx_a, v_t * (1.0 - 2.0 * m_t / A.m));
-  expect_close("wall sticking omega' = -2 v_t m_t r/I", last.omega_a, -2.0 * v_t * m_t * r / A.I);
+  expect_close("wall sticking rebound v_t' = v_t (1 - 2 m_t/m)", last.vx_a, f.v_t_after);
+  expect_close("wall sticking omega' = -2 v_t m_t r/I", last.omega_a, f.omega_after);
   expect_close("wall sticking slip reversed v_t' + r w' = -v_t", last.vx_a + r * last.omega_a, -v_t);
   expect_close("wall sticking peak F_T = m_t v_t omega",
                std::max_element(rows.begin(), rows.end(),

@@ -28,10 +28,10 @@ if [ -f "$csv" ]; then
     fail "header: $(head -1 "$csv")"
   bad_rows=$(tail -n +2 "$csv" | awk -F, -v n="$header_columns" 'NF != n' | wc -l)
   [ "$bad_rows" -eq 0 ] || fail "$bad_rows rows without $header_columns columns"
-  # 3 integrators x 3 dt x (2 gap phases x (2 + 2 + 1) impact values + 1 rolling), and Box2D's
-  # 8 rows at each of 2 steps.
+  # 3 integrators x 3 dt x (2 gap phases x (2 + 2 + 1 + 1) impact values + 1 rolling), and
+  # Box2D's 10 rows at each of 2 steps.
   rows=$(($(wc -l <"$csv") - 1))
-  [ "$rows" -eq 115 ] || fail "$rows rows, wanted 115"
+  [ "$rows" -eq 137 ] || fail "$rows rows, wanted 137"
   for engine in leapfrog velocity-verlet euler box2d; do
     grep -q ",$engine," "$csv" || fail "no $engine rows"
   done

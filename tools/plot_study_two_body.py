@@ -13,7 +13,7 @@ from plot_common import save_png
 import matplotlib.pyplot as plt  # noqa: E402
 
 CASES = ["restitution", "contact-time", "restitution-undamped", "contact-time-undamped",
-         "oblique-spin", "roll-stop-distance"]
+         "oblique-spin", "oblique-spin-sticking", "roll-stop-distance"]
 STYLE = {"leapfrog": ("C0", "o-"), "velocity-verlet": ("C1", "s--"), "euler": ("C3", "^-"),
          "box2d": ("k", "x"), "box2d-threshold-0": ("C2", "+"), "box2d-angular-damping": ("C4", "d")}
 
@@ -29,7 +29,8 @@ def main():
     folder = parser.parse_args().folder
     rows = read_rows(os.path.join(folder, "two_body.csv"))
     orders = {(o["case"], o["engine"]): o for o in read_rows(os.path.join(folder, "orders.csv"))}
-    fig, axes = plt.subplots(2, 3, figsize=(15, 8), constrained_layout=True)
+    fig, axes = plt.subplots(2, 4, figsize=(19, 8), constrained_layout=True)
+    axes.flat[-1].set_visible(False)
     for ax, case in zip(axes.flat, CASES):
         engines = sorted({r["engine"] for r in rows if r["case"] == case},
                          key=lambda e: list(STYLE).index(e) if e in STYLE else 99)

@@ -39,6 +39,18 @@ ObliqueSlidingClosedForm oblique_sliding_closed_form(double restitution, double 
   return f;
 }
 
+ObliqueStickingClosedForm oblique_sticking_closed_form(double k_n, double v_n, double v_t,
+                                                       double mu, double m, double I, double r) {
+  ObliqueStickingClosedForm f;
+  const double m_t = m * I / (I + m * r * r);  // kg
+  f.k_s = k_n * m_t / m;
+  f.force_ratio = -(m_t / m) * (v_t / v_n);
+  f.v_t_after = v_t * (1.0 - 2.0 * m_t / m);
+  f.omega_after = -2.0 * v_t * m_t * r / I;
+  f.sticks_throughout = std::abs(f.force_ratio) < mu;
+  return f;
+}
+
 RollToStopClosedForm roll_to_stop_closed_form(double e, double g, double v0, double m, double I,
                                               double r) {
   RollToStopClosedForm f;

@@ -32,6 +32,20 @@ struct ObliqueSlidingClosedForm {
 ObliqueSlidingClosedForm oblique_sliding_closed_form(double restitution, double v_n, double v_t,
                                                      double mu, double m, double I, double r);
 
+// The same impact without damping, with a linear normal spring k_n (N/m) and the tangential
+// spring tuned to k_s = k_n I/(I + m r^2) (docs s.2.2): the slip oscillator (mass
+// m_t = m I/(I + m r^2)) then has the normal frequency, so F_T/F_N = -(m_t/m)(v_t/v_n) all
+// through the contact, which sticks iff that is below mu; the slip velocity reverses.
+struct ObliqueStickingClosedForm {
+  double k_s = 0;            // the tuned tangential stiffness, N/m
+  double force_ratio = 0;    // F_T / F_N
+  double v_t_after = 0;      // v_t (1 - 2 m_t/m), m/s
+  double omega_after = 0;    // -2 v_t m_t r / I, rad/s
+  bool sticks_throughout = false;  // |F_T/F_N| < mu
+};
+ObliqueStickingClosedForm oblique_sticking_closed_form(double k_n, double v_n, double v_t,
+                                                       double mu, double m, double I, double r);
+
 // A grain rolling without slip on a wall under gravity g (m/s^2), from speed v0 (m/s), braked by
 // the rolling moment at its cap e F_N = e m g (e the rolling eccentricity, m) (docs s.4):
 // (I + m r^2) v' = -e m g r, so a constant deceleration until it stops.

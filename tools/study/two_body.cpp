@@ -78,6 +78,16 @@ PairLabConfig case_config(TwoBodyFamily family) {
       c.t_end = 1.2 * f.t_unclipped;
       break;
     }
+    case TwoBodyFamily::sticking: {
+      const ObliqueStickingClosedForm f =
+          oblique_sticking_closed_form(k_n, oblique_v_n, sticking_v_t, mu_s, A.m, A.I, radius);
+      c.contact.k_s = f.k_s;
+      c.contact.mu_s = mu_s;
+      c.position_a = {0.0, radius};
+      c.velocity_a = {sticking_v_t, -oblique_v_n};
+      c.t_end = 1.2 * std::numbers::pi * std::sqrt(A.m / k_n);
+      break;
+    }
     case TwoBodyFamily::rolling: {
       c.contact.c_n = 0.4;
       c.contact.k_s = 2e6;
@@ -185,6 +195,12 @@ std::vector<TwoBodyRow> run_two_body(TwoBodyFamily family, Integrator integrator
       const ObliqueSlidingClosedForm o =
           oblique_sliding_closed_form(f.restitution, oblique_v_n, oblique_v_t, mu_s, A.m, A.I, radius);
       return {row("oblique-spin", last.u_n <= 0.0 ? last.omega_a : NAN, o.omega_after,
+                  "no separation before t_end")};
+    }
+    case TwoBodyFamily::sticking: {
+      const ObliqueStickingClosedForm f =
+          oblique_sticking_closed_form(k_n, oblique_v_n, sticking_v_t, mu_s, A.m, A.I, radius);
+      return {row("oblique-spin-sticking", last.u_n <= 0.0 ? last.omega_a : NAN, f.omega_after,
                   "no separation before t_end")};
     }
     case TwoBodyFamily::rolling: {

@@ -12,6 +12,8 @@
 //            the dashpot.
 //   oblique: v_n = 0.2, v_t = 1.5 m/s, mu_s = 0.5, k_s = 2e6 N/m, c_s = 2 N s/m: sliding
 //            throughout; row `oblique-spin` (the spin after the impact).
+//   sticking: v_n = v_t = 0.2 m/s, no damping, k_s tuned to k_n I/(I + m r^2), mu_s = 0.5: the
+//            contact sticks throughout and the slip reverses; row `oblique-spin-sticking`.
 //   rolling: rolling at v0 = 0.01 m/s on the wall under g = 9.81 m/s^2, rolling moment capped at
 //            e F_N, e = 2e-4 m (k_theta = 1 N m/rad, k_s = 2e6 N/m, mu_s = 0.5, c_n = c_s =
 //            0.4): row `roll-stop-distance`.
@@ -34,18 +36,20 @@ inline constexpr double impact_speed = 0.4;    // m/s
 inline constexpr double zeta = 0.1;            // damping ratio of the damped impact
 inline constexpr double oblique_v_n = 0.2;     // m/s
 inline constexpr double oblique_v_t = 1.5;     // m/s
+inline constexpr double sticking_v_t = 0.2;    // m/s (v_n as oblique_v_n)
 inline constexpr double mu_s = 0.5;            // sliding friction of the oblique and rolling cases
 inline constexpr double roll_speed = 0.01;     // m/s
 inline constexpr double eccentricity = 2e-4;   // rolling eccentricity e, m
 }  // namespace two_body_case
 
-enum class TwoBodyFamily { impact, undamped_impact, oblique, rolling };
-inline constexpr TwoBodyFamily kTwoBodyFamilies[] = {TwoBodyFamily::impact, TwoBodyFamily::undamped_impact,
-                                                     TwoBodyFamily::oblique, TwoBodyFamily::rolling};
+enum class TwoBodyFamily { impact, undamped_impact, oblique, sticking, rolling };
+inline constexpr TwoBodyFamily kTwoBodyFamilies[] = {
+    TwoBodyFamily::impact, TwoBodyFamily::undamped_impact, TwoBodyFamily::oblique,
+    TwoBodyFamily::sticking, TwoBodyFamily::rolling};
 
 struct TwoBodyRow {
   // restitution | contact-time | restitution-undamped | contact-time-undamped | oblique-spin |
-  // roll-stop-distance
+  // oblique-spin-sticking | roll-stop-distance
   std::string case_name;
   std::string engine;             // an integrator's name, or box2d... (two_body_box2d.h)
   double dt = 0.0;                // s
@@ -71,8 +75,8 @@ TwoBodyScales two_body_scales(TwoBodyFamily family);
 
 // Runs a family's case with `integrator` at dt = dt_fraction x its dt_critical; the impacts give
 // two rows each, the others one. A run that goes unstable (non-finite state) or never gives its
-// measure (no separation, no stop) has measured = NaN and a note. `gap_phase` (0 to 1, impacts
-// and the oblique impact only) moves the start away by that fraction of a step's approach, so
+// measure (no separation, no stop) has measured = NaN and a note. `gap_phase` (0 to 1, all but
+// the rolling case) moves the start away by that fraction of a step's approach, so
 // that the contact begins elsewhere inside a step.
 std::vector<TwoBodyRow> run_two_body(TwoBodyFamily family, Integrator integrator,
                                      double dt_fraction, double gap_phase = 0.0);

@@ -131,22 +131,32 @@ std::vector<TwoBodyRow> run_box2d_two_body(double dt) {
         separated ? "rigid contact: touching for whole steps" : "never separates (plastic)");
   }
 
-  // Oblique impact sliding throughout, against Box2D's disk inertia.
-  for (const double threshold : {1.0, 0.0}) {
+  // Oblique impacts against Box2D's disk inertia I: sliding throughout (restitution the damped
+  // impact's), and sticking (undamped, e = 1; the compliant closed form reverses the slip, a rigid
+  // contact can at best stop it: half the spin).
+  auto oblique = [&](const char* case_name, double v_t, double e, double threshold,
+                     double (*closed_form_spin)(double e, double v_t, double I)) {
     const auto start = std::chrono::steady_clock::now();
     Ball b;
-    const ImpactClosedForm f = impact_closed_form(k_n, c_n, m, oblique_v_n);
-    build(b, radius + kSkin + 0.002,
-          b2Vec2(static_cast<float>(oblique_v_t), static_cast<float>(-oblique_v_n)), 0.0, mu_s,
-          f.restitution, threshold, 0.0);
+    build(b, radius + kSkin + 0.002, b2Vec2(static_cast<float>(v_t), static_cast<float>(-oblique_v_n)),
+          0.0, mu_s, e, threshold, 0.0);
     for (double t = 0.0; t < 0.002 / oblique_v_n + 0.02; t += dt)
       b.world.Step(h, kVelocityIterations, kPositionIterations);
     const double I = b.body->GetInertia();  // about the centre (the body's origin)
-    const ObliqueSlidingClosedForm o =
-        oblique_sliding_closed_form(f.restitution, oblique_v_n, oblique_v_t, mu_s, m, I, radius);
-    add("oblique-spin", threshold > 0.0 ? "box2d" : "box2d-threshold-0", b.body->GetAngularVelocity(),
-        o.omega_after, seconds_since(start),
+    add(case_name, threshold > 0.0 ? "box2d" : "box2d-threshold-0", b.body->GetAngularVelocity(),
+        closed_form_spin(e, v_t, I), seconds_since(start),
         threshold > 0.0 ? "v_n 0.2 m/s below restitutionThreshold: e = 0 in the friction impulse" : "");
+  };
+  const double e_oblique = impact_closed_form(k_n, c_n, m, oblique_v_n).restitution;
+  for (const double threshold : {1.0, 0.0}) {
+    oblique("oblique-spin", oblique_v_t, e_oblique, threshold, [](double e, double v_t, double I) {
+      const double m = sphere_mass();
+      return oblique_sliding_closed_form(e, oblique_v_n, v_t, mu_s, m, I, radius).omega_after;
+    });
+    oblique("oblique-spin-sticking", sticking_v_t, 1.0, threshold, [](double, double v_t, double I) {
+      const double m = sphere_mass();
+      return oblique_sticking_closed_form(k_n, oblique_v_n, v_t, mu_s, m, I, radius).omega_after;
+    });
   }
 
   // Rolling to a stop on the edge under gravity.
