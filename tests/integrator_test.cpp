@@ -316,19 +316,30 @@ TEST(Integrators, EulerGainsEnergyInTheEngineWhereLeapfrogAndVerletKeepIt) {
   for (Integrator method : kAllIntegrators) {
     Simulation sim = resting_grain(method, dt);
     const double y0 = sim.grains.y[0];
-    double lowest = y0;
-    for (long n = 0; n < steps; ++n) {
+    double lowest = y0, worst_drift = 0.0, first_period_drift = 0.0;
+    sim.step();
+    const double balance0 = sim.energy().balance();
+    const long period = static_cast<long>(2 * std::numbers::pi / 0.05);
+    for (long n = 1; n < steps; ++n) {
       sim.step();
       lowest = std::min(lowest, sim.grains.y[0]);
+      worst_drift = std::max(worst_drift, std::abs(sim.energy().balance() - balance0));
+      if (n < period) first_period_drift = worst_drift;
     }
     const double static_y = 0.005 - mass_of(0.005).m * 9.81 / 1e4;
     const double amplitude_ratio = (static_y - lowest) / (y0 - static_y);
+    // The ledger's balance (energy.h): an O((h w)^2) swing within a period for the symplectic
+    // schemes that stays bounded; Euler's created energy makes it grow period after period.
+    std::printf("  [ledger] %s: balance drift over 5 periods %.3g x that of the first\n",
+                integrator_name(method), worst_drift / first_period_drift);
     if (method == Integrator::euler) {
       // The last lowest point: within half a period (63 steps) of the end's growth.
       EXPECT_LE(amplitude_ratio, std::pow(1.0025, 0.5 * steps) * 1.01) << "Euler";
       EXPECT_GE(amplitude_ratio, std::pow(1.0025, 0.5 * (steps - 64)) * 0.99) << "Euler";
+      EXPECT_GT(worst_drift, 3.0 * first_period_drift) << "Euler";
     } else {
       EXPECT_NEAR(amplitude_ratio, 1.0, 0.01) << integrator_name(method);
+      EXPECT_LT(worst_drift, 1.05 * first_period_drift) << integrator_name(method);
     }
   }
 }
