@@ -108,14 +108,16 @@ PairLabConfig case_config(TwoBodyFamily family) {
   return c;
 }
 
-double rel_error(double measured, double want) { return std::abs(measured - want) / std::abs(want); }
-
 bool finite_row(const PairLabRow& r) {
   return std::isfinite(r.x_a) && std::isfinite(r.y_a) && std::isfinite(r.vx_a) &&
          std::isfinite(r.vy_a) && std::isfinite(r.omega_a);
 }
 
 }  // namespace
+
+double relative_error(double measured, double want) {
+  return std::abs(measured - want) / std::abs(want);
+}
 
 TwoBodyScales two_body_scales(TwoBodyFamily family) {
   const PairLab lab(case_config(family));
@@ -176,7 +178,7 @@ std::vector<TwoBodyRow> run_two_body(TwoBodyFamily family, Integrator integrator
       out.note = "unstable (non-finite state)";
     else if (std::isnan(measured))
       out.note = missing;
-    out.rel_error = rel_error(out.measured, want);
+    out.rel_error = relative_error(out.measured, want);
     return out;
   };
   switch (family) {

@@ -73,8 +73,6 @@ bool touching(b2Body* body) {
   return false;
 }
 
-double rel_error(double measured, double want) { return std::abs(measured - want) / std::abs(want); }
-
 double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
@@ -96,7 +94,7 @@ std::vector<TwoBodyRow> run_box2d_two_body(double dt) {
     r.engine = engine;
     r.measured = measured;
     r.closed_form = want;
-    r.rel_error = rel_error(measured, want);
+    r.rel_error = relative_error(measured, want);
     r.wall_seconds = wall;
     r.note = std::move(note);
     rows.push_back(r);
