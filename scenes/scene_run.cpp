@@ -104,6 +104,9 @@ Timestep choose_dt(Simulation& sim, const SceneRunOptions& o) {
                   t.estimate.dt_uncapped);
     t.warning += (t.warning.empty() ? "" : "; ") + std::string(b);
   }
+  if (o.integrator == Integrator::euler)
+    t.warning += std::string(t.warning.empty() ? "" : "; ") +
+                 "--integrator euler is unstable at any dt (the limit above is the leapfrog's)";
   return t;
 }
 
@@ -240,7 +243,8 @@ std::vector<std::string> run_identity(const SceneRunOptions& o, const std::strin
   }
   for (const std::string& entry :
        {"dt=" + exact_number(o.dt), "dt_rule=" + o.dt_rule, "dt_safety=" + exact_number(o.dt_safety),
-        "moment_dashpot=" + o.moment_dashpot, "load_interval=" + exact_number(o.load_interval),
+        "moment_dashpot=" + o.moment_dashpot, "integrator=" + std::string(integrator_name(o.integrator)),
+        "load_interval=" + exact_number(o.load_interval),
         "mass_scale=" + exact_number(o.mass_scale),
         std::string("float32_positions=") + (o.float32_positions ? "yes" : "no"),
         "snapshots=" + snapshots})
@@ -404,6 +408,7 @@ std::string run_json(const Simulation& sim, const SceneRunOptions& o, const RunS
        << "  \"parameters\": {" << parameters << "},\n  \"until\": " << o.until << ",\n"
        << "  \"dt\": " << sim.dt << ",\n  \"dt_rule\": \"" << st.timestep.rule << "\",\n"
        << "  \"threads\": " << sim.threads << ",\n"
+       << "  \"integrator\": \"" << integrator_name(sim.integrator) << "\",\n"
        << "  \"skin\": " << sim.broad_phase().skin() << ",\n"
        << "  \"mass_scale\": " << o.mass_scale << ",\n"
        << "  \"float32_positions\": " << (o.float32_positions ? "true" : "false") << ",\n"
@@ -444,6 +449,7 @@ SceneRunResult run_scene(Simulation& sim, const SceneProbe& probe, const SceneRu
     result.message = ex.what();
     return result;
   }
+  sim.integrator = o.integrator;
   RunState st;
   try {
     st = o.restart.empty() ? fresh_state(sim, probe, o, scene_name)
