@@ -76,6 +76,7 @@ StudyMatrix panel_study_matrix(bool quick) {
   add_knob(m, "rolling_force", "--rolling-force", {"torque"});
   add_knob(m, "rolling", "--rolling", {"none", "A", "B"});
   add_switch(m, "float32_positions", "--float32-positions");
+  add_knob(m, "integrator", "--integrator", {"velocity-verlet", "euler"});
   add_knob(m, "skin", "--skin", quick ? std::vector<std::string>{"1"} : std::vector<std::string>{"0.1", "1"}, true);
   add_knob(m, "threads", "--threads", {"2"}, true);
   return m;
@@ -96,6 +97,7 @@ StudyMatrix slope_study_matrix(bool quick) {
   add_knob(m, "normal_law", "--normal-law", {"linear"});
   add_knob(m, "rolling_force", "--rolling-force", {"torque"});
   add_switch(m, "float32_positions", "--float32-positions");
+  add_knob(m, "integrator", "--integrator", {"velocity-verlet", "euler"});
   add_knob(m, "skin", "--skin", {"1"}, true);
   add_knob(m, "threads", "--threads", {"2"}, true);
   return m;

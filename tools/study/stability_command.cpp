@@ -40,12 +40,13 @@ struct StabilityOptions {
 
 // One point of the map: how to build it and what to write beside its measurement.
 struct MapPoint {
-  std::string configuration;        // lattice | panel-C | slope-landslide | slope-landslide-settled
+  std::string configuration;        // lattice | panel-C | slope-landslide | slope-landslide-settled | lattice-euler | panel-C-euler
   std::string varied;               // the parameter this line of the map varies
   std::string mass_model;           // sphere | disk
   std::string dashpots;             // off | on | on-but-c_theta (scenes: DashpotVariant)
   ContactParams contact;
   SimulationFactory build;
+  Integrator integrator = Integrator::leapfrog;
 };
 
 const char* mass_name(MassModel m) { return m == MassModel::sphere ? "sphere" : "disk"; }
@@ -205,11 +206,37 @@ std::vector<MapPoint> scene_points(bool quick, const std::filesystem::path& fold
   return out;
 }
 
+// Forward Euler on the lattice (Table I's dashpots off and on) and on the panel: the method
+// that fails. Its growth factor on an undamped mode is sqrt(1 + (h omega)^2) > 1 at any h, so
+// its "limit" is where the growth over the trial's steps stays below the criterion: it falls
+// with the length of the run, and only the dashpots give it a true one.
+std::vector<MapPoint> euler_points(bool quick) {
+  std::vector<MapPoint> out;
+  ContactParams damped = lattice_base();
+  damped.c_n = damped.c_s = damped.c_r = 0.4;  // Table I's, N s/m
+  for (const ContactParams& p : {lattice_base(), damped}) {
+    MapPoint m = lattice_point("integrator", MassModel::sphere, p);
+    m.configuration = "lattice-euler";
+    m.integrator = Integrator::euler;
+    out.push_back(std::move(m));
+  }
+  if (quick) return out;
+  PanelDef panel;
+  panel.contact = panel_contact(RollingCase::C);
+  panel.contact.c_theta = 0.0;  // the "on-but-c_theta" variant of the scene points
+  out.push_back({"panel-C-euler", "integrator", "sphere", "on-but-c_theta", panel.contact, [panel] {
+                   auto sim = std::make_unique<Simulation>(0.4 * 0.005);
+                   build_panel(*sim, panel);
+                   return sim;
+                 }, Integrator::euler});
+  return out;
+}
+
 std::string csv_header() {
   return "configuration,varied,k_n,k_s_over_k_n,k_r,k_theta,c_n,c_theta,mass_model,dashpots,grains,"
          "dt_measured,dt_unstable,estimate_dt_critical,estimate_dt_uncapped,estimate_dt_springs,"
          "eq38_dt,measured_over_critical,measured_over_uncapped,eq38_over_measured,limited_by,"
-         "energy_ratio_at_limit,balance_ratio_at_limit,bracketed,trials,steps,wall_seconds\n";
+         "energy_ratio_at_limit,balance_ratio_at_limit,bracketed,trials,steps,wall_seconds,integrator\n";
 }
 
 std::string csv_row(const MapPoint& m, std::size_t grains, const StabilityEstimate& e,
@@ -218,13 +245,13 @@ std::string csv_row(const MapPoint& m, std::size_t grains, const StabilityEstima
   char b[1024];
   std::snprintf(b, sizeof b,
                 "%s,%s,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%s,%s,%zu,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,"
-                "%.5f,%.5f,%.5f,%s,%.4g,%.4g,%d,%d,%lld,%.2f\n",
+                "%.5f,%.5f,%.5f,%s,%.4g,%.4g,%d,%d,%lld,%.2f,%s\n",
                 m.configuration.c_str(), m.varied.c_str(), p.k_n, p.k_s / p.k_n, p.k_r, p.k_theta,
                 p.c_n, p.c_theta, m.mass_model.c_str(), m.dashpots.c_str(), grains, s.dt_stable,
                 s.dt_unstable, e.dt_critical, e.dt_uncapped, e.dt_springs_only, e.dt_paper_eq38,
                 s.dt_stable / e.dt_critical, s.dt_stable / e.dt_uncapped,
                 e.dt_paper_eq38 / s.dt_stable, e.limited_by.c_str(), s.at_stable.energy_ratio, s.at_stable.balance_ratio,
-                s.bracketed ? 1 : 0, s.trials, s.steps, s.wall_seconds);
+                s.bracketed ? 1 : 0, s.trials, s.steps, s.wall_seconds, integrator_name(m.integrator));
   return b;
 }
 
@@ -235,14 +262,13 @@ int run_stability(const StabilityOptions& o) {
   }
   std::vector<MapPoint> points = lattice_points(o.quick);
   for (MapPoint& m : scene_points(o.quick, o.out)) points.push_back(std::move(m));
+  for (MapPoint& m : euler_points(o.quick)) points.push_back(std::move(m));
   if (!o.only.empty())
     std::erase_if(points, [&](const MapPoint& m) { return m.configuration != o.only; });
   BlowUpCriterion criterion;
   criterion.steps = o.steps;
   criterion.energy_factor = o.energy_factor;
   criterion.balance_factor = o.balance_factor;
-  // The integrator and any other setting a column of the map adds goes here; leapfrog for now.
-  const SimulationConfigure configure;
   const std::filesystem::path csv_path = o.out / "stability.csv";
   std::string csv = csv_header();
   for (const MapPoint& m : points) {
@@ -257,6 +283,8 @@ int run_stability(const StabilityOptions& o) {
     // In the scenes the capped dashpots saturate rather than blow up (src/stability.h), so
     // where they set dt_critical the search starts from the limit without them.
     const double guess = m.configuration == "lattice" ? e.dt_critical : e.dt_uncapped;
+    const Integrator integrator = m.integrator;
+    const SimulationConfigure configure = [integrator](Simulation& sim) { sim.integrator = integrator; };
     const StableDtSearch s = measure_stable_dt(m.build, configure, criterion, guess, o.tolerance);
     csv += csv_row(m, probe->grains.size(), e, s);
     try {
@@ -302,7 +330,7 @@ int stability_main(int argc, char** argv) {
   app.add_option("--tolerance", o.tolerance, "relative width of the final bisection bracket, -")
       ->check(finite_in_range(1e-4, 0.5))->capture_default_str();
   app.add_option("--only", o.only, "run one configuration of the map (the full map's points; --quick's without the settled slope)")
-      ->check(CLI::IsMember({"lattice", "panel-C", "slope-landslide", "slope-landslide-settled"}));
+      ->check(CLI::IsMember({"lattice", "panel-C", "slope-landslide", "slope-landslide-settled", "lattice-euler", "panel-C-euler"}));
   if (const int code = parse_or_exit_code(app, argc, argv); code >= 0) return code;
   o.pictures = !no_pictures;
   return run_stability(o);
