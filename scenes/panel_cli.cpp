@@ -139,7 +139,6 @@ ParseOutcome parse_panel_command(int argc, const char* const* argv, PanelCommand
   config.resolve("--snapshots", run.snapshots);
   run.config_toml = config.effective();
   if (config.printing()) return {0, run.config_toml};
-  c.threads = flags.threads;
   run.out = flags.out.empty() ? "out/panel-" + c.grains + "-" + c.rolling : flags.out;
   run.restart = restart;
   run.pictures = !flags.no_pictures;

@@ -17,7 +17,6 @@ namespace rolldem {
 struct PanelCommand {
   PanelDef def;
   SceneRunOptions run;
-  int threads = 0;  // 0: idle_core_threads()
   SceneRunFlags flags;  // as given (threads, skin, out, quality)
   std::string grains = "small", orientation = "columns", rolling = "C";  // as given
 };

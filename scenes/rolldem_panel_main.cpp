@@ -2,7 +2,6 @@
 #include <cstdio>
 
 #include "panel_cli.h"
-#include "thread_count.h"
 
 using namespace rolldem;
 
@@ -17,7 +16,7 @@ int main(int argc, char** argv) {
   const Panel panel = build_panel(sim, command.def);
   if (const ParseOutcome setup = check_panel_setup(command, panel); !setup.go_on())
     return report(setup);
-  sim.threads = command.threads > 0 ? command.threads : idle_core_threads();
+  sim.threads = command.flags.thread_count();
   const PanelDef& def = command.def;
   const SceneProbe probe{[&] { return def.rate * sim.time(); },
                          [&] { return panel_load(sim, panel); },

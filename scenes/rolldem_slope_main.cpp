@@ -94,7 +94,7 @@ int main(int argc, char** argv) {
 
   Simulation sim(flags.skin_length(def.r, 0.1));
   Slope slope = build_slope(sim, def);
-  sim.threads = flags.threads;
+  sim.threads = flags.thread_count();
   const bool settles = settling.kinetic_ratio > 0.0 && def.body_force > 0.0 && def.body_force_ramp == 0.0;
   SettleResult settled;
   double footing_dt_limit = 0.0;

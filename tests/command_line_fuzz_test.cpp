@@ -127,7 +127,7 @@ TEST(CommandLineFuzz, PanelParsesCleanlyOrRefusesInOneLine) {
       EXPECT_TRUE(std::isfinite(r.until) && r.until > 0.0) << shown(line);
       EXPECT_TRUE(std::isfinite(r.load_interval) && r.load_interval > 0.0) << shown(line);
       EXPECT_TRUE(std::isfinite(r.checkpoint_every) && r.checkpoint_every >= 0.0) << shown(line);
-      EXPECT_TRUE(c.threads >= 0 && c.threads <= 64) << shown(line);
+      EXPECT_TRUE(c.flags.threads >= 0 && c.flags.threads <= 64) << shown(line);
       EXPECT_TRUE(r.steps >= 0 && r.steps <= (1LL << 50)) << shown(line);
       ASSERT_FALSE(r.snapshots.empty()) << shown(line);
       for (double s : r.snapshots)

@@ -4,7 +4,7 @@
 against the slow reference and against quality=reference at the scene's own loading, one point
 per run, the Pareto front of the runs that change results, the default run and the quality
 presets marked) and the load curves of every run over the reference's
-(study-SCENE-loads.png)."""
+(study-SCENE-loads.png), and the numbers as Markdown tables (scenes.md)."""
 import argparse
 import csv
 import os
@@ -88,6 +88,26 @@ def loads_chart(scene, rows, folder, path):
     save_png(fig, path)
 
 
+def percent(text):
+    value = number(text)
+    return "" if value != value else f"{100 * value:.2g}%"
+
+
+def markdown_table(scene, rows):
+    """One line per run: time, speed-up, peak, and the errors against both references."""
+    head = ("| run | exit | wall s | speed-up | peak, kN | at, mm | peak err. | L2 err. | field err. "
+            "| peak err., same rate | L2 err., same rate | field err., same rate | identical |")
+    lines = [f"### {scene}", "", head, "|" + "---|" * (head.count("|") - 1)]
+    for r in rows:
+        lines.append("| " + " | ".join([
+            label(r), r["exit_code"], f'{number(r["wall_seconds"]):.1f}', f'{number(r["speedup"]):.2f}',
+            f'{number(r["peak_load"]) / 1e3:.4g}', f'{number(r["peak_displacement"]) * 1e3:.3g}',
+            percent(r["peak_load_error"]), percent(r["load_error"]), percent(r["field_error"]),
+            percent(r["peak_load_error_same_rate"]), percent(r["load_error_same_rate"]),
+            percent(r["field_error_same_rate"]), r["identical_to_default"]]) + " |")
+    return "\n".join(lines) + "\n"
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("table", help="scenes.csv of rolldem-study scenes")
@@ -95,10 +115,16 @@ def main():
     with open(args.table, newline="") as f:
         rows = list(csv.DictReader(f))
     folder = os.path.dirname(os.path.abspath(args.table))
+    tables = []
     for scene in sorted({r["scene"] for r in rows}):
         mine = [r for r in rows if r["scene"] == scene]
         pareto_chart(scene, mine, os.path.join(folder, f"study-{scene}-pareto.png"))
         loads_chart(scene, mine, folder, os.path.join(folder, f"study-{scene}-loads.png"))
+        tables.append(markdown_table(scene, mine))
+    path = os.path.join(folder, "scenes.md")
+    with open(path + ".tmp", "w") as f:
+        f.write("\n".join(tables))
+    os.replace(path + ".tmp", path)
 
 
 if __name__ == "__main__":
