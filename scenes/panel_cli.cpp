@@ -20,28 +20,6 @@ constexpr const char* kProgram = "rolldem-panel";
 
 std::string json_text(const std::string& s) { return "\"" + s + "\""; }
 
-// "0.003m" (loading displacement) or "20000steps".
-std::string parse_checkpoint_interval(const std::string& text, SceneRunOptions& run) {
-  const std::string allowed =
-      "a number > 0 followed by m (displacement) or steps, e.g. 0.003m or 20000steps";
-  const bool steps = text.ends_with("steps");
-  const std::size_t digits = text.size() - (steps ? 5 : text.ends_with("m") ? 1 : text.size());
-  const std::string number = text.substr(0, digits);
-  std::size_t used = 0;
-  double value = 0.0;
-  try {
-    value = std::stod(number, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (number.empty() || used != number.size() || !std::isfinite(value) || !(value > 0.0) ||
-      (steps && value != std::floor(value)))
-    return "'" + text + "' is not an interval (allowed: " + allowed + ")";
-  run.checkpoint_every = value;
-  run.checkpoint_in_steps = steps;
-  return {};
-}
-
 std::vector<std::pair<std::string, std::string>> scene_parameters(const PanelCommand& c) {
   const ContactParams& p = c.def.contact;
   std::vector<std::pair<std::string, std::string>> out = {
@@ -91,18 +69,6 @@ ParseOutcome parse_panel_command(int argc, const char* const* argv, PanelCommand
   SceneRunFlags& flags = c.flags;
   add_scene_run_flags(app, run, flags, "the top plate", "out/panel-<grains>-<rolling>",
                       panel_quality_presets());
-  std::string checkpoint_every;
-  app.add_option("--checkpoint-every", checkpoint_every,
-                 "also write OUT/checkpoint.bin every so much loading displacement (0.003m) or so "
-                 "many steps (20000steps); it is always written at the end and on SIGINT/SIGTERM")
-      ->check(CLI::Validator(
-          [&run](std::string& text) { return parse_checkpoint_interval(text, run); }, "INTERVAL",
-          "INTERVAL"));
-  std::string restart;
-  app.add_option("--restart", restart,
-                 "continue the run of this checkpoint, bit for bit; give the flags it was started "
-                 "with (--until, --steps, --out, --threads, --checkpoint-every may change)")
-      ->check(CLI::ExistingFile);
   ConfigFile config(app);
   if (ParseOutcome parsed_line = parse_command_line(app, argc, argv); !parsed_line.go_on())
     return parsed_line;
@@ -140,8 +106,8 @@ ParseOutcome parse_panel_command(int argc, const char* const* argv, PanelCommand
   run.config_toml = config.effective();
   if (config.printing()) return {0, run.config_toml};
   run.out = flags.out.empty() ? "out/panel-" + c.grains + "-" + c.rolling : flags.out;
-  run.restart = restart;
   run.pictures = !flags.no_pictures;
+  run.restart = flags.restart;
   run.parameters = scene_parameters(c);
   return {};
 }

@@ -114,6 +114,7 @@ int main(int argc, char** argv) {
     }
     return {};
   };
+  run.scene_state = {&slope.footing_y0};  // set by place_footing, read by footing_displacement
   const Footing& footing = sim.footings.front();
   const SceneProbe probe{
       [&] { return footing_displacement(sim, slope); },
@@ -150,8 +151,11 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "rolldem-slope: %s: %s\n", r.exit_code == 3 ? "unstable" : "error", r.message.c_str());
     return r.exit_code;
   }
-  std::fprintf(stderr, "rolldem-slope: %lld steps of %.4g s in %.1f s (footing rotation limit %.3g s); peak reaction %.4g N at %.3g mm; wrote %s\n",
-               r.steps, r.dt, r.wall_seconds, footing_dt_limit, r.peak_load, 1e3 * r.peak_displacement,
+  // A restart skips before_loading, where the footing's limit is found.
+  char limit[80] = "";
+  if (footing_dt_limit > 0.0) std::snprintf(limit, sizeof limit, " (footing rotation limit %.3g s)", footing_dt_limit);
+  std::fprintf(stderr, "rolldem-slope: %lld steps of %.4g s in %.1f s%s; peak reaction %.4g N at %.3g mm; wrote %s\n",
+               r.steps, r.dt, r.wall_seconds, limit, r.peak_load, 1e3 * r.peak_displacement,
                run.out.c_str());
   return 0;
 }

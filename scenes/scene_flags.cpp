@@ -1,6 +1,7 @@
 #include "scene_flags.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 #include "config_file.h"
@@ -8,6 +9,32 @@
 #include "thread_count.h"
 
 namespace rolldem {
+
+namespace {
+
+// "0.003m" (loading displacement) or "20000steps".
+std::string parse_checkpoint_interval(const std::string& text, SceneRunOptions& run) {
+  const std::string allowed =
+      "a number > 0 followed by m (displacement) or steps, e.g. 0.003m or 20000steps";
+  const bool steps = text.ends_with("steps");
+  const std::size_t digits = text.size() - (steps ? 5 : text.ends_with("m") ? 1 : text.size());
+  const std::string number = text.substr(0, digits);
+  std::size_t used = 0;
+  double value = 0.0;
+  try {
+    value = std::stod(number, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (number.empty() || used != number.size() || !std::isfinite(value) || !(value > 0.0) ||
+      (steps && value != std::floor(value)))
+    return "'" + text + "' is not an interval (allowed: " + allowed + ")";
+  run.checkpoint_every = value;
+  run.checkpoint_in_steps = steps;
+  return {};
+}
+
+}  // namespace
 
 void apply_quality_preset(const CLI::App& app, const SceneRunFlags& flags, SceneRunOptions& run,
                           ConfigFile& config) {
@@ -87,6 +114,16 @@ void add_scene_run_flags(CLI::App& app, SceneRunOptions& run, SceneRunFlags& fla
       ->check(finite_in_range(0.01, 10.0));
   app.add_option("--out", flags.out, "output folder (default: " + default_out + ")");
   app.add_flag("--no-pictures", flags.no_pictures, "skip the PNG charts");
+  app.add_option("--checkpoint-every", flags.checkpoint_every,
+                 "also write OUT/checkpoint.bin every so much loading displacement (0.003m) or so "
+                 "many steps (20000steps); it is always written at the end and on SIGINT/SIGTERM")
+      ->check(CLI::Validator(
+          [&run](std::string& text) { return parse_checkpoint_interval(text, run); }, "INTERVAL",
+          "INTERVAL"));
+  app.add_option("--restart", flags.restart,
+                 "continue the run of this checkpoint, bit for bit; give the flags it was started "
+                 "with (--until, --steps, --out, --threads, --checkpoint-every may change)")
+      ->check(CLI::ExistingFile);
 }
 
 int SceneRunFlags::thread_count() const { return threads > 0 ? threads : idle_core_threads(); }
@@ -103,6 +140,7 @@ int finish_scene_run_flags(const CLI::App& app, SceneRunOptions& run, const Scen
     }
   run.out = flags.out.empty() ? default_out : flags.out;
   run.pictures = !flags.no_pictures;
+  run.restart = flags.restart;
   return -1;
 }
 

@@ -21,13 +21,16 @@ struct SceneRunFlags {
   int thread_count() const;  // threads, or idle_core_threads() for 0
   std::string out;           // output folder ("" = the scene's default)
   bool no_pictures = false;
+  std::string checkpoint_every;  // as given (parsed into SceneRunOptions::checkpoint_every)
+  std::string restart;       // checkpoint to continue ("" = start)
 };
 
 // --integrator leapfrog|velocity-verlet|euler (src/integrator.h), for the scenes and rolldem-pair.
 void add_integrator_flag(CLI::App& app, Integrator& method);
 
 // Adds --quality --dt --dt-rule --dt-safety --mass-scale --float32-positions --moment-dashpot
-// --integrator --until --steps --snapshots --load-interval --threads --skin --out --no-pictures (rolldem-panel's parse layer and rolldem-slope both use them). `loaded`: what the loading displacement is of, for the help
+// --integrator --until --steps --snapshots --load-interval --threads --skin --out --no-pictures
+// --checkpoint-every --restart (rolldem-panel's parse layer and rolldem-slope both use them). `loaded`: what the loading displacement is of, for the help
 // ("the top plate", "the footing's point A"); `default_out`: the output folder's default, for
 // the help; `presets`: the scene's --quality presets (kept by reference).
 void add_scene_run_flags(CLI::App& app, SceneRunOptions& run, SceneRunFlags& flags,

@@ -205,6 +205,7 @@ struct RunState {
   std::uint64_t rows = 0;
   std::uint64_t next_snapshot = 0;    // index into the sorted snapshots
   double peak_load = 0.0, peak_displacement = 0.0;  // N, m
+  std::vector<double> scene_state;    // SceneRunOptions::scene_state's values
 };
 
 template <typename A, Same<Timestep> T>
@@ -224,7 +225,7 @@ void io(A& a, T& s) {
   a(s.identity, s.timestep, s.reference, s.strain_ref, s.reach, s.initial_energy, s.initial_balance,
     s.load_csv,
     s.next_row, s.load_sum, s.load_count, s.rows, s.next_snapshot, s.peak_load,
-    s.peak_displacement);
+    s.peak_displacement, s.scene_state);
 }
 
 std::vector<double> sorted(std::vector<double> v) {
@@ -315,13 +316,21 @@ RunState restarted_state(Simulation& sim, const SceneRunOptions& o, const std::s
       reader.refuse("written by a run with " + there + ", this one has " + now +
                     " (allowed: the same scene flags, dt flags, --load-interval and --snapshots)");
   }
+  if (st.scene_state.size() != o.scene_state.size())
+    reader.refuse("holds " + std::to_string(st.scene_state.size()) + " scene values, this scene has " +
+                  std::to_string(o.scene_state.size()));
+  for (std::size_t k = 0; k < st.scene_state.size(); ++k) *o.scene_state[k] = st.scene_state[k];
   return st;
 }
 
-void write_checkpoint(const std::filesystem::path& path, const Simulation& sim, const RunState& st) {
+void write_checkpoint(const std::filesystem::path& path, const Simulation& sim, const RunState& st,
+                      const SceneRunOptions& o) {
+  RunState saved = st;
+  saved.scene_state.clear();
+  for (const double* value : o.scene_state) saved.scene_state.push_back(*value);
   CheckpointWriter w;
   write_simulation(w, sim);
-  w(st);
+  w(saved);
   write_file_atomically(path, w.file());
 }
 
@@ -507,7 +516,7 @@ SceneRunResult run_scene(Simulation& sim, const SceneProbe& probe, const SceneRu
            ++st.next_snapshot)
         write_snapshot(o.out, snapshots[st.next_snapshot], sim.grains, st.reference, st.strain_ref);
       if (checkpoint_measure() >= next_checkpoint - 1e-12 * o.checkpoint_every) {
-        write_checkpoint(checkpoint, sim, st);
+        write_checkpoint(checkpoint, sim, st, o);
         next_checkpoint += o.checkpoint_every;
       }
       const double fraction = o.steps > 0 ? double(sim.step_count()) / double(o.steps) : u / o.until;
@@ -519,7 +528,7 @@ SceneRunResult run_scene(Simulation& sim, const SceneProbe& probe, const SceneRu
     // full interval close load.csv as a last, partial row, kept out of the checkpoint.
     closing = st;
     if (failure.empty()) {
-      write_checkpoint(checkpoint, sim, st);
+      write_checkpoint(checkpoint, sim, st, o);
       if (st.load_count > 0) failure = add_load_row(sim, probe, o, probe.displacement(), closing);
     }
     write_file_atomically(o.out / "load.csv", closing.load_csv);

@@ -61,6 +61,10 @@ struct SceneRunOptions {
   // why the run cannot go on (exit code 3). Not run on a restart (the checkpoint holds the
   // state after it).
   std::function<std::string(Simulation&)> before_loading;
+  // The scene's own values that shape the rest of the run and live outside the Simulation (the
+  // slope's footing height at loading start, which before_loading sets): a checkpoint carries
+  // them and a restart writes them back.
+  std::vector<double*> scene_state;
   // A checkpoint (out/checkpoint.bin) is written at the end, when SIGINT or SIGTERM stops the
   // run, and every `checkpoint_every` of loading displacement (m), or of steps when
   // `checkpoint_in_steps`; 0: only the first two.

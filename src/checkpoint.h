@@ -30,7 +30,7 @@ namespace rolldem {
 
 static_assert(std::endian::native == std::endian::little, "checkpoints are little-endian");
 
-inline constexpr std::uint32_t kCheckpointVersion = 2;  // 2: plate rolling, footings
+inline constexpr std::uint32_t kCheckpointVersion = 3;  // 2: plate rolling, footings; 3: scene state
 
 // A checkpoint that cannot be used; what() names the file and the reason, on one line.
 class CheckpointError : public std::runtime_error {

@@ -47,6 +47,25 @@ else
   echo "FAIL: config.toml does not repeat the run"; failures=$((failures + 1))
 fi
 expect_code 2 "unknown config key" --config <(echo "k_x = 1")
+# Half the steps, then --restart from its checkpoint: the same load.csv as straight through (the
+# footing's height at loading start travels in the checkpoint).
+quick=(--mode cracking --threads 1 --no-pictures)
+if "$slope" "${quick[@]}" --steps 5000 --out "$out/straight" 2>/dev/null &&
+   "$slope" "${quick[@]}" --steps 3200 --out "$out/split" 2>/dev/null &&
+   "$slope" "${quick[@]}" --steps 5000 --out "$out/split" --restart "$out/split/checkpoint.bin" 2>/dev/null &&
+   [ "$(wc -l <"$out/straight/load.csv")" -gt 50 ] && cmp -s "$out/straight/load.csv" "$out/split/load.csv"; then
+  passes=$((passes + 1))
+else
+  echo "FAIL: slope restart differs from the straight run"; failures=$((failures + 1))
+fi
+# Another mode's checkpoint: exit 2, the last line naming --restart (the scene's own summary
+# line comes first).
+err=$("$slope" --mode landslide --steps 10 --no-pictures --out "$out/other" --restart "$out/split/checkpoint.bin" 2>&1 >/dev/null)
+if [ $? -eq 2 ] && [[ "$(printf '%s\n' "$err" | tail -1)" == "rolldem-slope: error: --restart: "* ]]; then
+  passes=$((passes + 1))
+else
+  echo "FAIL: restart with another mode: $err"; failures=$((failures + 1))
+fi
 rm -rf "$out"
 echo "$passes passed, $failures failed"
 [ "$failures" -eq 0 ]
