@@ -1,12 +1,9 @@
 #include "force_pass.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <cstddef>
 #include <limits>
-#include <thread>
-#include <utility>
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -37,240 +34,219 @@ double rolling_force_excess_work(const ContactFrame& f, const DiskMotion& a, con
 namespace {
 
 constexpr double kUnknown = std::numeric_limits<double>::quiet_NaN();
-constexpr std::uint8_t kClosed = 1;  // ForcePassWorkspace::state: the contact is closed
-// The work: one block of contacts per thread, cut at grain boundaries (block k holds the
-// contacts whose A is one of grains [first_grain[k], first_grain[k + 1])), of about equal contact
-// counts. A thread computes its own block from the front, in chunks, so that from step to step the
-// same contacts and grains stay in its core's cache; when done it takes chunks from the back of
-// the blocks still in progress (a core slowed by other work, or a block with more closed
-// contacts, is helped). Who computes a contact changes nothing: every sum is formed per contact
-// or per grain, in the order of the store.
 constexpr int kMaxThreads = 64;
-constexpr std::uint32_t kChunk = 64;  // contacts taken at a time
+constexpr std::size_t kRun = ForcePassWorkspace::kEnergyRun;
+// ForcePassWorkspace::owner, beside block indices 0 .. kMaxThreads - 1.
+constexpr std::uint8_t kNoBlock = 0xFF, kSharedGrain = 0xFE;
 
-struct Blocks {
-  int count = 1;
-  std::ptrdiff_t first_contact[kMaxThreads + 1] = {};
-  std::ptrdiff_t first_grain[kMaxThreads + 1] = {};
-};
-
-Blocks cut_blocks(int count, const PairKey* keys, std::ptrdiff_t n_contacts,
-                  std::ptrdiff_t n_grains) {
-  Blocks b;
-  b.count = count;
-  for (int k = 1; k < count; ++k) {
-    const std::ptrdiff_t target = n_contacts * k / count;
-    if (target >= n_contacts) {
-      b.first_contact[k] = n_contacts;
-      b.first_grain[k] = n_grains;
-      continue;
-    }
-    const std::uint32_t grain = keys[target].a;
-    b.first_contact[k] = std::lower_bound(keys, keys + n_contacts, PairKey{grain, 0}) - keys;
-    b.first_grain[k] = grain;
-  }
-  b.first_contact[count] = n_contacts;
-  b.first_grain[count] = n_grains;
-  return b;
+// First contact of block k of `blocks`: block k holds runs [R k / blocks, R (k + 1) / blocks)
+// of the R runs of kRun contacts (the last run may be short).
+std::size_t block_begin(int k, int blocks, std::size_t n_contacts) {
+  const std::size_t runs = (n_contacts + kRun - 1) / kRun;
+  return std::min(n_contacts, runs * static_cast<std::size_t>(k) / blocks * kRun);
 }
-
-// The contacts of a block not yet taken, [front, back), in one word so that its owner (from the
-// front) and helpers (from the back) never take the same chunk.
-struct alignas(64) Cursor {
-  std::atomic<std::uint64_t> range{0};
-
-  static std::uint64_t pack(std::uint32_t front, std::uint32_t back) {
-    return std::uint64_t{back} << 32 | front;
-  }
-  void reset(std::ptrdiff_t front, std::ptrdiff_t back) {
-    range.store(pack(static_cast<std::uint32_t>(front), static_cast<std::uint32_t>(back)),
-                std::memory_order_relaxed);
-  }
-  bool take(bool from_front, std::uint32_t& begin, std::uint32_t& end) {
-    std::uint64_t r = range.load(std::memory_order_relaxed);
-    for (;;) {
-      const auto front = static_cast<std::uint32_t>(r), back = static_cast<std::uint32_t>(r >> 32);
-      if (front >= back) return false;
-      const std::uint32_t n = std::min(kChunk, back - front);
-      begin = from_front ? front : back - n;
-      end = begin + n;
-      const std::uint64_t next = from_front ? pack(end, back) : pack(front, begin);
-      if (range.compare_exchange_weak(r, next, std::memory_order_relaxed)) return true;
-    }
-  }
-};
 
 DiskMotion motion_of(const Grains& g, std::size_t i, double dt) {
   return {{g.x[i], g.y[i]}, {g.vx[i] * dt, g.vy[i] * dt}, g.omega[i] * dt, g.r[i]};
 }
 
-// Grain -> (contact, side) in CSR form, each grain's entries ascending in the contact index
-// (a counting sort over the store, in its order). Allocates only when the store outgrows the
-// buffers.
-void build_adjacency(ForcePassWorkspace& ws, const ContactStore& store, std::size_t n_grains) {
-  std::vector<std::uint32_t>& offsets = ws.offsets;
-  offsets.assign(n_grains + 1, 0);
+// The wall contacts, the energy runs and, on several blocks, the shared grains with their
+// contributions (ForcePassWorkspace). Allocates only when the store outgrows the buffers.
+void build_layout(ForcePassWorkspace& ws, const ContactStore& store, std::size_t n_grains,
+                  int blocks) {
+  const std::size_t n = store.size();
   ws.wall_contacts.clear();
-  for (std::size_t c = 0; c < store.size(); ++c) {
-    const PairKey key = store.keys[c];
-    ++offsets[key.a + 1];
-    if (key.is_wall())
-      ws.wall_contacts.push_back(static_cast<std::uint32_t>(c));
-    else
-      ++offsets[key.b + 1];
+  for (std::size_t c = 0; c < n; ++c)
+    if (store.keys[c].is_wall()) ws.wall_contacts.push_back(static_cast<std::uint32_t>(c));
+  ws.wall_loads.resize(ws.wall_contacts.size());
+  ws.runs.resize((n + kRun - 1) / kRun);
+  ws.deferred.clear();
+  ws.shared_grains.clear();
+  ws.shared_offsets.assign(1, 0);
+  ws.shared_slots.clear();
+  if (blocks > 1) {
+    // Which block writes each grain: the one all its contributions come from, else none alone.
+    ws.owner.assign(n_grains, kNoBlock);
+    const auto mark = [&](std::uint32_t grain, int block) {
+      std::uint8_t& o = ws.owner[grain];
+      if (o == kNoBlock)
+        o = static_cast<std::uint8_t>(block);
+      else if (o != block)
+        o = kSharedGrain;
+    };
+    int k = 0;
+    for (std::size_t c = 0; c < n; ++c) {
+      while (c >= block_begin(k + 1, blocks, n)) ++k;
+      const PairKey key = store.keys[c];
+      mark(key.a, k);
+      if (!key.is_wall()) mark(key.b, k);
+    }
+    for (std::size_t i = 0; i < n_grains; ++i)
+      if (ws.owner[i] == kSharedGrain) ws.shared_grains.push_back(static_cast<std::uint32_t>(i));
+    for (std::size_t c = 0; c < n; ++c) {
+      const PairKey key = store.keys[c];
+      const auto entry = static_cast<std::uint32_t>(2 * c);
+      if (ws.owner[key.a] == kSharedGrain) ws.deferred.push_back(entry);
+      if (!key.is_wall() && ws.owner[key.b] == kSharedGrain) ws.deferred.push_back(entry + 1);
+    }
+    // The slots of each shared grain, ascending (a counting sort over the ascending entries).
+    const auto shared_index = [&](std::uint32_t entry) {
+      const PairKey key = store.keys[entry / 2];
+      const std::uint32_t grain = entry % 2 == 0 ? key.a : key.b;
+      return std::lower_bound(ws.shared_grains.begin(), ws.shared_grains.end(), grain) -
+             ws.shared_grains.begin();
+    };
+    ws.shared_offsets.assign(ws.shared_grains.size() + 1, 0);
+    for (const std::uint32_t entry : ws.deferred) ++ws.shared_offsets[shared_index(entry) + 1];
+    for (std::size_t s = 0; s < ws.shared_grains.size(); ++s)
+      ws.shared_offsets[s + 1] += ws.shared_offsets[s];
+    ws.shared_slots.resize(ws.deferred.size());
+    // shared_offsets[s] serves as grain s's cursor, ending at the start of s + 1; shifted back.
+    for (std::size_t slot = 0; slot < ws.deferred.size(); ++slot)
+      ws.shared_slots[ws.shared_offsets[shared_index(ws.deferred[slot])]++] =
+          static_cast<std::uint32_t>(slot);
+    for (std::size_t s = ws.shared_grains.size(); s > 0; --s)
+      ws.shared_offsets[s] = ws.shared_offsets[s - 1];
+    ws.shared_offsets[0] = 0;
   }
-  for (std::size_t i = 0; i < n_grains; ++i) offsets[i + 1] += offsets[i];
-  ws.entries.resize(offsets[n_grains]);
-  // offsets[i] serves as grain i's cursor, ending at the start of grain i + 1; shifted back after.
-  for (std::size_t c = 0; c < store.size(); ++c) {
-    const PairKey key = store.keys[c];
-    const auto entry = static_cast<std::uint32_t>(2 * c);
-    ws.entries[offsets[key.a]++] = entry;
-    if (!key.is_wall()) ws.entries[offsets[key.b]++] = entry + 1;
-  }
-  for (std::size_t i = n_grains; i > 0; --i) offsets[i] = offsets[i - 1];
-  offsets[0] = 0;
-  ws.adjacency_contacts = store.size();
-  ws.adjacency_valid = true;
+  ws.deferred_loads.resize(ws.deferred.size());
+  ws.layout_contacts = n;
+  ws.layout_grains = n_grains;
+  ws.layout_threads = blocks;
+  ws.layout_valid = true;
 }
-
-// Sums formed one contact after another in the order of the store: each block's leg continues
-// them once the leg of the block before has handed them on (a relay), so the rounding is that of
-// one serial loop whatever the number of blocks.
-struct Relay {
-  std::atomic<int> turn{0};  // the block whose leg is next
-  double dissipated = 0.0;
-  double rolling_force_work = 0.0;
-  double wall_work = 0.0;
-
-  void wait_for(int block) const {
-    for (int spins = 0; turn.load(std::memory_order_acquire) != block; ++spins)
-      if (spins >= 64) std::this_thread::yield();  // the thread before may not be running
-  }
-  void hand_on(int block) { turn.store(block + 1, std::memory_order_release); }
-};
 
 template <ContactMechanisms M>
 ForcePassStats force_pass_impl(Grains& g, Walls& walls, ContactStore& store,
-                               const ForcePassInput& in, ForcePassWorkspace& ws) {
-  using SideLoads = ForcePassWorkspace::SideLoads;
-  using Tally = ForcePassWorkspace::Tally;
+                               const ForcePassInput& in, ForcePassWorkspace& ws, int blocks) {
+  using Loads = ForcePassWorkspace::Loads;
   const double dt = in.dt;
-  const std::ptrdiff_t n_contacts = static_cast<std::ptrdiff_t>(store.size());
-  const std::ptrdiff_t n_grains = static_cast<std::ptrdiff_t>(g.size());
+  const std::size_t n_contacts = store.size();
   if (in.record) in.record->assign(store.size(), ContactLoads{});
   ContactLoads* const record = in.record ? in.record->data() : nullptr;
-  // Local copies: the stores into the buffers cannot alias them, so what the law derives from
+  // Local copies: the stores into the grains cannot alias them, so what the law derives from
   // the parameters alone (1/k, 1/dt) stays out of the loop.
   const ContactParams pg = *in.grain_contact;
   const ContactParams pw = *in.wall_contact;
   const PairKey* const keys = store.keys.data();
   ContactHistory* const history = store.history.data();
-  SideLoads* const side = ws.side.data();
-  Tally* const tally = ws.tally.data();
-  std::uint8_t* const state = ws.state.data();
-  const std::uint32_t* const offsets = ws.offsets.data();
-  const std::uint32_t* const entries = ws.entries.data();
+  const std::uint32_t* const deferred = ws.deferred.data();
+  const std::uint32_t* const deferred_end = deferred + ws.deferred.size();
+  Loads* const deferred_loads = ws.deferred_loads.data();
   const std::uint32_t* const wall_contacts = ws.wall_contacts.data();
   const std::uint32_t* const wall_contacts_end = wall_contacts + ws.wall_contacts.size();
-  const int threads = std::clamp(in.threads, 1, kMaxThreads);
-  const Blocks blocks = cut_blocks(threads, keys, n_contacts, n_grains);
-  Cursor cursors[kMaxThreads];
-  for (int k = 0; k < blocks.count; ++k)
-    cursors[k].reset(blocks.first_contact[k], blocks.first_contact[k + 1]);
-  Relay relay;
+  ForcePassWorkspace::WallContactLoads* const wall_loads = ws.wall_loads.data();
+  ForcePassWorkspace::RunSums* const runs = ws.runs.data();
+  double* const fx = g.fx.data();
+  double* const fy = g.fy.data();
+  double* const moment = g.moment.data();
   std::size_t active = 0, sliding = 0;
 
-#pragma omp parallel num_threads(threads) if (threads > 1)
+#pragma omp parallel num_threads(blocks) if (blocks > 1)
   {
 #ifdef _OPENMP
     const int thread = omp_get_thread_num(), team = omp_get_num_threads();
 #else
     const int thread = 0, team = 1;
 #endif
-    // Phase 1, per contact: kinematics, law, history; the loads on each side into the buffer.
+    // Phase 1, per contact, each block in store order: kinematics, law, history, and the loads
+    // onto the grains (or, for a shared grain, into its slot).
     std::size_t my_active = 0, my_sliding = 0;
-    const auto phase_1 = [&](std::ptrdiff_t begin, std::ptrdiff_t end) {
-      for (std::ptrdiff_t c = begin; c < end; ++c) {
-        const PairKey key = keys[c];
-        ContactHistory& h = history[c];
-        SideLoads& on_a = side[2 * c];
-        SideLoads& on_b = side[2 * c + 1];
-        const std::size_t i = key.a;
-        const DiskMotion a = motion_of(g, i, dt);
-        ContactFrame frame;
-        Vec2 relative_displacement;
-        const ContactParams* params = &pg;
-        bool wall = false;
-        DiskMotion b;
-        bool apart;
-        if (!key.is_wall()) {
-          const std::size_t j = key.b;
-          const Vec2 branch = a.centre - Vec2{g.x[j], g.y[j]};
-          const double reach = a.r + g.r[j];
-          apart = dot(branch, branch) >= reach * reach && !(h.u_n_prev > 0.0);
-          if (!apart) {
-            b = motion_of(g, j, dt);
-            frame = disk_disk_frame(a, b);
-            relative_displacement = a.displacement - b.displacement;
+    for (int k = thread; k < blocks; k += team) {
+      const std::size_t c0 = block_begin(k, blocks, n_contacts);
+      const std::size_t c1 = block_begin(k + 1, blocks, n_contacts);
+      const std::uint32_t* next_deferred =
+          std::lower_bound(deferred, deferred_end, static_cast<std::uint32_t>(2 * c0));
+      const std::uint32_t* next_wall =
+          std::lower_bound(wall_contacts, wall_contacts_end, static_cast<std::uint32_t>(c0));
+      // A closed contact's loads on one grain; an open one's zero loads matter only to a slot.
+      const auto deliver = [&](std::uint32_t entry, std::size_t grain, const Loads& l,
+                               bool closed) {
+        if (next_deferred != deferred_end && *next_deferred == entry) {
+          deferred_loads[next_deferred - deferred] = l;
+          ++next_deferred;
+        } else if (closed) {
+          fx[grain] += l.fx;
+          fy[grain] += l.fy;
+          moment[grain] += l.moment;
+        }
+      };
+      for (std::size_t run_begin = c0; run_begin < c1; run_begin += kRun) {
+        const std::size_t run_end = std::min(run_begin + kRun, c1);
+        double run_dissipated = 0.0, run_rolling_work = 0.0;
+        for (std::size_t c = run_begin; c < run_end; ++c) {
+          const PairKey key = keys[c];
+          ContactHistory& h = history[c];
+          const std::size_t i = key.a;
+          const DiskMotion a = motion_of(g, i, dt);
+          ContactFrame frame;
+          Vec2 relative_displacement;
+          const ContactParams* params = &pg;
+          const bool wall = key.is_wall();
+          DiskMotion b;
+          bool apart;
+          if (!wall) {
+            const std::size_t j = key.b;
+            const Vec2 branch = a.centre - Vec2{g.x[j], g.y[j]};
+            const double reach = a.r + g.r[j];
+            apart = dot(branch, branch) >= reach * reach && !(h.u_n_prev > 0.0);
+            if (!apart) {
+              b = motion_of(g, j, dt);
+              frame = disk_disk_frame(a, b);
+              relative_displacement = a.displacement - b.displacement;
+            }
+          } else {
+            const Wall& w = walls[key.wall_index()];
+            params = &pw;
+            const WallPoint wp = closest_point(w, a.centre);
+            apart = wp.distance >= a.r && !(h.u_n_prev > 0.0);
+            if (!apart) {
+              const WallMotion wm{wp.normal, wp.point, wall_point_displacement(w, a.centre, dt),
+                                  w.omega * dt};
+              frame = disk_wall_frame(a, wm);
+              relative_displacement = a.displacement - wm.point_displacement;
+              b.r = a.r;  // the wall's image grain
+            }
           }
-        } else {
-          const Wall& w = walls[key.wall_index()];
-          wall = true;
-          params = &pw;
-          const WallPoint wp = closest_point(w, a.centre);
-          apart = wp.distance >= a.r && !(h.u_n_prev > 0.0);
-          if (!apart) {
-            const WallMotion wm{wp.normal, wp.point, wall_point_displacement(w, a.centre, dt),
-                                w.omega * dt};
-            frame = disk_wall_frame(a, wm);
-            relative_displacement = a.displacement - wm.point_displacement;
-            b.r = a.r;  // the wall's image grain
+          Loads on_a, on_b;
+          bool closed = false;
+          if (apart) {
+            h = {0.0, 0.0, 0.0, kUnknown};  // apart, and already apart last step
+          } else {
+            // A pair met for the first time already overlapping: its previous overlap from the
+            // motion.
+            if (std::isnan(h.u_n_prev))
+              h.u_n_prev = frame.inc.u_n + dot(relative_displacement, frame.n);
+            const ContactResult result = contact_law<M>(*params, frame.inc, h, dt);
+            h = result.history;
+            if (record) record[c] = result.loads;
+            run_dissipated += result.loads.dissipated;
+            if (frame.inc.u_n <= 0.0) {
+              h.u_n_prev = kUnknown;
+            } else {
+              closed = true;
+              ++my_active;
+              my_sliding += result.loads.sliding;
+              if constexpr (M.rolling_force)
+                run_rolling_work += rolling_force_excess_work(frame, a, b, wall, result.loads.f_r,
+                                                              params->rolling_force);
+              const PairLoads loads =
+                  distribute_loads(frame, a.r, b.r, result.loads, params->rolling_force);
+              on_a = {loads.force_a.x, loads.force_a.y, loads.moment_a};
+              on_b = {loads.force_b.x, loads.force_b.y, loads.moment_b};
+            }
+          }
+          const auto entry = static_cast<std::uint32_t>(2 * c);
+          deliver(entry, i, on_a, closed);
+          if (!wall) {
+            deliver(entry + 1, key.b, on_b, closed);
+          } else {
+            wall_loads[next_wall - wall_contacts] = {on_a, closed};
+            ++next_wall;
           }
         }
-        if (apart) {
-          h = {0.0, 0.0, 0.0, kUnknown};  // apart, and already apart last step
-          on_a = on_b = SideLoads{};
-          tally[c] = Tally{};
-          state[c] = 0;
-          continue;
-        }
-        // A pair met for the first time already overlapping: its previous overlap from the motion.
-        if (std::isnan(h.u_n_prev))
-          h.u_n_prev = frame.inc.u_n + dot(relative_displacement, frame.n);
-
-        const ContactResult result = contact_law<M>(*params, frame.inc, h, dt);
-        h = result.history;
-        if (record) record[c] = result.loads;
-        if (frame.inc.u_n <= 0.0) {
-          h.u_n_prev = kUnknown;
-          on_a = on_b = SideLoads{};
-          tally[c] = {result.loads.dissipated, 0.0};
-          state[c] = 0;
-          continue;
-        }
-        ++my_active;
-        my_sliding += result.loads.sliding;
-        double rolling_work = 0.0;
-        if constexpr (M.rolling_force)
-          rolling_work = rolling_force_excess_work(frame, a, b, wall, result.loads.f_r,
-                                                   params->rolling_force);
-        tally[c] = {result.loads.dissipated, rolling_work};
-        state[c] = kClosed;
-        const PairLoads loads =
-            distribute_loads(frame, a.r, b.r, result.loads, params->rolling_force);
-        on_a = {loads.force_a.x, loads.force_a.y, loads.moment_a};
-        on_b = wall ? SideLoads{} : SideLoads{loads.force_b.x, loads.force_b.y, loads.moment_b};
+        runs[run_begin / kRun] = {run_dissipated, run_rolling_work};
       }
-    };
-    std::uint32_t begin, end;
-    // Its own block first (a team smaller than asked leaves some blocks to the helpers)...
-    if (thread < blocks.count)
-      while (cursors[thread].take(true, begin, end)) phase_1(begin, end);
-    // ...then the others', from their back ends.
-    for (int d = 1; d < blocks.count; ++d) {
-      Cursor& other = cursors[(thread + d) % blocks.count];
-      while (other.take(false, begin, end)) phase_1(begin, end);
     }
 #pragma omp atomic
     active += my_active;
@@ -278,64 +254,45 @@ ForcePassStats force_pass_impl(Grains& g, Walls& walls, ContactStore& store,
     sliding += my_sliding;
 #pragma omp barrier
 
-    // Phase 2, per grain: the loads of its contacts, added in the order of the store.
-    const auto gather = [&](int k) {
-      for (std::ptrdiff_t i = blocks.first_grain[k]; i < blocks.first_grain[k + 1]; ++i) {
-        double fx = g.fx[i], fy = g.fy[i], moment = g.moment[i];
-        for (std::uint32_t e = offsets[i]; e < offsets[i + 1]; ++e) {
-          const SideLoads& s = side[entries[e]];
-          fx += s.fx;
-          fy += s.fy;
-          moment += s.moment;
+    // Phase 2, the shared grains: their slots added in the order of the store.
+    const std::size_t n_shared = ws.shared_grains.size();
+    for (int k = thread; k < blocks; k += team) {
+      for (std::size_t s = n_shared * k / blocks; s < n_shared * (k + 1) / blocks; ++s) {
+        const std::uint32_t grain = ws.shared_grains[s];
+        double sum_fx = fx[grain], sum_fy = fy[grain], sum_moment = moment[grain];
+        for (std::uint32_t e = ws.shared_offsets[s]; e < ws.shared_offsets[s + 1]; ++e) {
+          const Loads& l = deferred_loads[ws.shared_slots[e]];
+          sum_fx += l.fx;
+          sum_fy += l.fy;
+          sum_moment += l.moment;
         }
-        g.fx[i] = fx;
-        g.fy[i] = fy;
-        g.moment[i] = moment;
+        fx[grain] = sum_fx;
+        fy[grain] = sum_fy;
+        moment[grain] = sum_moment;
       }
-    };
-    // Phase 3, the relay over the blocks in order: the energy terms and the walls' reactions
-    // (nothing phase 2 touches).
-    const auto relay_leg = [&](int k) {
-      const std::ptrdiff_t c0 = blocks.first_contact[k], c1 = blocks.first_contact[k + 1];
-      relay.wait_for(k);
-      double dissipated = relay.dissipated, rolling_force_work = relay.rolling_force_work;
-      for (std::ptrdiff_t c = c0; c < c1; ++c) {
-        dissipated += tally[c].dissipated;
-        if constexpr (M.rolling_force) rolling_force_work += tally[c].rolling_work;
-      }
-      double wall_work = relay.wall_work;
-      for (const std::uint32_t* it = std::lower_bound(wall_contacts, wall_contacts_end,
-                                                      static_cast<std::uint32_t>(c0));
-           it != wall_contacts_end && *it < c1; ++it) {
-        const std::uint32_t c = *it;
-        if (!(state[c] & kClosed)) continue;
-        const PairKey key = keys[c];
-        Wall& w = walls[key.wall_index()];
-        const Vec2 centre{g.x[key.a], g.y[key.a]};
-        const Vec2 force_a{side[2 * c].fx, side[2 * c].fy};
-        // The wall takes the opposite of what A gets, moments taken about its pivot.
-        const double moment_about_pivot = cross(centre - w.pivot, force_a) + side[2 * c].moment;
-        w.force = w.force - force_a;
-        w.moment -= moment_about_pivot;
-        // Power of the wall's prescribed motion on A, over the coming step.
-        wall_work += (dot(force_a, w.velocity) + moment_about_pivot * w.omega) * dt;
-      }
-      relay.dissipated = dissipated;
-      relay.rolling_force_work = rolling_force_work;
-      relay.wall_work = wall_work;
-      relay.hand_on(k);
-    };
-    // Block k's grains and relay leg go to thread k % team. The first block's leg runs before
-    // the gathers, the others' after, so that each leg usually finds its turn come.
-    if (thread == 0) relay_leg(0);
-    for (int k = thread; k < blocks.count; k += team) gather(k);
-    for (int k = thread; k < blocks.count; k += team)
-      if (k != 0) relay_leg(k);
+    }
   }
+
   ForcePassStats stats;
-  stats.dissipated = relay.dissipated;
-  stats.rolling_force_work = relay.rolling_force_work;
-  stats.wall_work = relay.wall_work;
+  for (const ForcePassWorkspace::RunSums& run : ws.runs) {
+    stats.dissipated += run.dissipated;
+    if constexpr (M.rolling_force) stats.rolling_force_work += run.rolling_work;
+  }
+  // The walls' reactions, in store order: each wall takes the opposite of what A gets, moments
+  // taken about its pivot.
+  for (std::size_t w_c = 0; w_c < ws.wall_contacts.size(); ++w_c) {
+    if (!wall_loads[w_c].closed) continue;
+    const PairKey key = keys[wall_contacts[w_c]];
+    Wall& w = walls[key.wall_index()];
+    const Loads& on_a = wall_loads[w_c].on_a;
+    const Vec2 centre{g.x[key.a], g.y[key.a]};
+    const Vec2 force_a{on_a.fx, on_a.fy};
+    const double moment_about_pivot = cross(centre - w.pivot, force_a) + on_a.moment;
+    w.force = w.force - force_a;
+    w.moment -= moment_about_pivot;
+    // Power of the wall's prescribed motion on A, over the coming step.
+    stats.wall_work += (dot(force_a, w.velocity) + moment_about_pivot * w.omega) * dt;
+  }
   stats.active = active;
   stats.sliding = sliding;
   return stats;
@@ -347,24 +304,22 @@ ForcePassStats force_pass(Grains& grains, Walls& walls, ContactStore& store,
                           const ForcePassInput& input) {
   ForcePassWorkspace local;
   ForcePassWorkspace& ws = input.workspace ? *input.workspace : local;
-  if (!ws.adjacency_valid || ws.adjacency_contacts != store.size() ||
-      ws.offsets.size() != grains.size() + 1)
-    build_adjacency(ws, store, grains.size());
-  ws.side.resize(2 * store.size());
-  ws.tally.resize(store.size());
-  ws.state.resize(store.size());
+  const int blocks = std::clamp(input.threads, 1, kMaxThreads);
+  if (!ws.layout_valid || ws.layout_contacts != store.size() ||
+      ws.layout_grains != grains.size() || ws.layout_threads != blocks)
+    build_layout(ws, store, grains.size(), blocks);
 
   const ContactMechanisms a = mechanisms_used(*input.grain_contact);
   const ContactMechanisms b = mechanisms_used(*input.wall_contact);
   const bool rolling_force = a.rolling_force || b.rolling_force;
   const bool rolling_moment = a.rolling_moment || b.rolling_moment;
   if (rolling_force && rolling_moment)
-    return force_pass_impl<ContactMechanisms{true, true}>(grains, walls, store, input, ws);
+    return force_pass_impl<ContactMechanisms{true, true}>(grains, walls, store, input, ws, blocks);
   if (rolling_force)
-    return force_pass_impl<ContactMechanisms{true, false}>(grains, walls, store, input, ws);
+    return force_pass_impl<ContactMechanisms{true, false}>(grains, walls, store, input, ws, blocks);
   if (rolling_moment)
-    return force_pass_impl<ContactMechanisms{false, true}>(grains, walls, store, input, ws);
-  return force_pass_impl<ContactMechanisms{false, false}>(grains, walls, store, input, ws);
+    return force_pass_impl<ContactMechanisms{false, true}>(grains, walls, store, input, ws, blocks);
+  return force_pass_impl<ContactMechanisms{false, false}>(grains, walls, store, input, ws, blocks);
 }
 
 }  // namespace rolldem

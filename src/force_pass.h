@@ -1,6 +1,7 @@
 // The force pass: for every candidate pair, geometry -> law -> loads on both bodies.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -62,42 +63,50 @@ struct ForcePassStats {
   std::size_t sliding = 0;       // of which a friction cap binds
 };
 
-// Buffers of the threaded force pass, kept from step to step so that a step allocates nothing
-// (Simulation owns one). The store is cut into one block of contacts per thread, at grain
-// boundaries (block k holds the contacts whose A is one of its grains), and the pass runs in
-// three phases whose results do not depend on where the blocks are cut:
-//  1. per contact, each thread over its block (then, done early, over the ends of the blocks
-//     still in progress): kinematics, law, history update, and the loads on each side into
-//     `side` (zero for an open contact), the energy terms into `tally`;
-//  2. per grain, each thread over the grains of its block: the grain adds the loads of its
-//     contacts in the order of the store (the adjacency below), as a serial scatter would;
-//  3. a relay over the blocks in order: each thread continues the step's energy sums and the
-//     walls' reactions over its block where the block before left them, so that they too are
-//     summed contact after contact in the order of the store.
-// Every number is therefore the same, bit for bit, for any thread count, and the same as the
-// serial pass before the threads. The adjacency depends only on the candidate pairs: it is
-// rebuilt when invalidate() was called (Simulation does so whenever its store adopts new pairs)
-// or the sizes no longer match.
+// Buffers of the force pass, kept from step to step so that a step allocates nothing (Simulation
+// owns one). The pass scatters each contact's loads straight onto its grains, in the order of the
+// store, so each grain's loads are summed in that order: the serial scatter's bits. On T threads
+// the store is cut into T blocks of whole runs of kEnergyRun contacts; a grain all of whose
+// contributions come from one block is written by that block's thread alone, straight away. A
+// grain touched by two blocks (the contacts near a cut: its A- and B-sides in different blocks)
+// is *shared*: its contributions go to `deferred_loads` instead, and after the barrier one thread
+// adds them in the order of the store. The energy terms are summed per run of kEnergyRun contacts
+// (in store order, from zero) and the run sums in run order; the walls' reactions in store order
+// after the team. Every number is therefore the same, bit for bit, for any thread count. The
+// layout depends on the candidate pairs and the thread count only: it is rebuilt when
+// invalidate() was called (Simulation does so whenever its store adopts new pairs), the store's
+// size or the thread count changed.
 struct ForcePassWorkspace {
-  void invalidate() { adjacency_valid = false; }
+  static constexpr std::size_t kEnergyRun = 256;  // contacts per energy run and block unit
+
+  void invalidate() { layout_valid = false; }
 
   // Internals of force_pass (force_pass.cpp).
-  struct SideLoads {
+  struct Loads {
     double fx = 0.0, fy = 0.0, moment = 0.0;  // on one body of a contact, N, N, N m
   };
-  struct Tally {
+  struct RunSums {
     double dissipated = 0.0;    // J
     double rolling_work = 0.0;  // rolling_force_excess_work, J
   };
-  // Grain -> its contacts: the entries of grain i are entries[offsets[i] .. offsets[i + 1]),
-  // each 2 c + side (side 0: the grain is the contact's A, 1: its B), ascending in c.
-  std::vector<std::uint32_t> offsets, entries;
+  struct WallContactLoads {
+    Loads on_a;           // A's loads, for the wall's reaction
+    bool closed = false;  // u_n > 0 this step
+  };
+  std::size_t layout_contacts = 0;  // store size the layout was built for
+  std::size_t layout_grains = 0;    // grain count it was built for
+  int layout_threads = 0;           // thread count it was built for
+  bool layout_valid = false;
   std::vector<std::uint32_t> wall_contacts;  // contacts with a wall, ascending
-  std::size_t adjacency_contacts = 0;        // store size the adjacency was built for
-  bool adjacency_valid = false;
-  std::vector<SideLoads> side;               // 2 per contact: A's loads, then B's
-  std::vector<Tally> tally;                  // per contact
-  std::vector<std::uint8_t> state;           // per contact: 1 when closed
+  std::vector<WallContactLoads> wall_loads;  // one per wall_contacts entry
+  std::vector<RunSums> runs;                 // one per run of kEnergyRun contacts
+  // Shared grains (only with threads): each contribution 2 c + side (side 0: the grain is the
+  // contact's A, 1: its B), ascending; its loads; and per shared grain (shared_grains[s]) the
+  // slots shared_slots[shared_offsets[s] .. shared_offsets[s + 1]), ascending.
+  std::vector<std::uint32_t> deferred;
+  std::vector<Loads> deferred_loads;
+  std::vector<std::uint32_t> shared_grains, shared_offsets, shared_slots;
+  std::vector<std::uint8_t> owner;  // per grain, while building: the block writing it
 };
 
 struct ForcePassInput {
@@ -108,7 +117,7 @@ struct ForcePassInput {
   // order of the store. For the pair lab and tests; the hot path passes nullptr.
   std::vector<ContactLoads>* record = nullptr;
   // OpenMP threads for the pass, 1 to 64 (values outside are clamped). Every result, bit for
-  // bit, is the same whatever the number: each sum is formed in the order of the store (above).
+  // bit, is the same whatever the number (ForcePassWorkspace says why).
   int threads = 1;
   // Buffers kept between calls; nullptr: the pass uses (and allocates) its own.
   ForcePassWorkspace* workspace = nullptr;
@@ -116,7 +125,8 @@ struct ForcePassInput {
 
 // Adds contact loads to grains.fx/fy/moment (which the caller clears) and to walls' force and
 // moment; updates the histories. Velocities are those of the half step before the positions.
-// Every load and statistic is the sum, in the order of the store, of the contacts' shares.
+// Every load and wall reaction is the sum, in the order of the store, of the contacts' shares;
+// the energy terms are summed per run of ForcePassWorkspace::kEnergyRun contacts, then the runs.
 ForcePassStats force_pass(Grains& grains, Walls& walls, ContactStore& store,
                           const ForcePassInput& input);
 

@@ -1,6 +1,7 @@
 // The threaded force pass gives the same bits whatever the number of threads: every per-grain
-// sum, wall reaction and statistic is formed in the order of the contact store, the order of
-// the plain serial scatter (checked against one written out here).
+// sum and wall reaction is formed in the order of the contact store, the order of the plain
+// serial scatter, and the energy terms per fixed run of contacts (checked against one written
+// out here).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -103,16 +104,24 @@ Simulation loose_box(int threads) {
   return sim;
 }
 
-// The serial force pass as it was before the threads: one loop over the store, each contact's
-// loads scattered onto its grains and wall at once (Table I's law, all mechanisms).
+// The serial force pass: one loop over the store, each contact's loads scattered onto its grains
+// and wall at once (Table I's law, all mechanisms). The energy terms are summed over each run of
+// ForcePassWorkspace::kEnergyRun contacts from zero, and the runs' sums in order.
 ForcePassStats serial_scatter(Grains& g, Walls& walls, ContactStore& store, const ContactParams& p,
                               double dt) {
   const double unknown = std::numeric_limits<double>::quiet_NaN();
   ForcePassStats stats;
+  ForcePassStats run;  // the energy terms of the present run
+  const auto end_run = [&] {
+    stats.dissipated += run.dissipated;
+    stats.rolling_force_work += run.rolling_force_work;
+    run = {};
+  };
   const auto motion = [&](std::size_t i) {
     return DiskMotion{{g.x[i], g.y[i]}, {g.vx[i] * dt, g.vy[i] * dt}, g.omega[i] * dt, g.r[i]};
   };
   for (std::size_t c = 0; c < store.size(); ++c) {
+    if (c > 0 && c % ForcePassWorkspace::kEnergyRun == 0) end_run();
     const PairKey key = store.keys[c];
     ContactHistory& h = store.history[c];
     const DiskMotion a = motion(key.a);
@@ -146,15 +155,15 @@ ForcePassStats serial_scatter(Grains& g, Walls& walls, ContactStore& store, cons
     if (std::isnan(h.u_n_prev)) h.u_n_prev = frame.inc.u_n + dot(relative, frame.n);
     const ContactResult result = contact_law(p, frame.inc, h, dt);
     h = result.history;
-    stats.dissipated += result.loads.dissipated;
+    run.dissipated += result.loads.dissipated;
     if (frame.inc.u_n <= 0.0) {
       h.u_n_prev = unknown;
       continue;
     }
     ++stats.active;
     stats.sliding += result.loads.sliding;
-    stats.rolling_force_work += rolling_force_excess_work(frame, a, b, wall != nullptr,
-                                                          result.loads.f_r, p.rolling_force);
+    run.rolling_force_work += rolling_force_excess_work(frame, a, b, wall != nullptr,
+                                                        result.loads.f_r, p.rolling_force);
     const PairLoads loads = distribute_loads(frame, a.r, b.r, result.loads, p.rolling_force);
     g.fx[key.a] += loads.force_a.x;
     g.fy[key.a] += loads.force_a.y;
@@ -170,6 +179,7 @@ ForcePassStats serial_scatter(Grains& g, Walls& walls, ContactStore& store, cons
       stats.wall_work += (dot(loads.force_a, wall->velocity) + about_pivot * wall->omega) * dt;
     }
   }
+  end_run();
   return stats;
 }
 
@@ -228,7 +238,8 @@ TEST(Determinism, ThreadedPassEqualsTheSerialScatterBitForBit) {
     std::memcpy(&u, &v, sizeof u);
     return u;
   };
-  // 0 counts as 1; 64 (the most) cuts the store into blocks of about 30 contacts.
+  ASSERT_GT(s_ref.size(), 4 * ForcePassWorkspace::kEnergyRun) << "several energy runs";
+  // 0 counts as 1; 64 (the most) leaves each block one run of contacts or none.
   for (int threads : {0, 1, 2, 3, 4, 64}) {
     Grains g = grains;
     Walls w = walls;
@@ -239,6 +250,9 @@ TEST(Determinism, ThreadedPassEqualsTheSerialScatterBitForBit) {
     in.threads = threads;
     in.workspace = &workspace;
     const ForcePassStats got = force_pass(g, w, s, in);
+    if (threads > 1) {
+      EXPECT_GT(workspace.shared_grains.size(), 0u) << "grains on both sides of a block cut";
+    }
     int mismatches = 0;
     for (std::size_t i = 0; i < g.size(); ++i)
       mismatches += bits(g.fx[i]) != bits(g_ref.fx[i]) || bits(g.fy[i]) != bits(g_ref.fy[i]) ||
