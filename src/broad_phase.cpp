@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 
@@ -46,11 +47,9 @@ b2AABB BroadPhase::wall_box(const Wall& w) const {
                     std::max(w.p0.y, w.p1.y), scale_);
 }
 
+// The body code rides in the proxy's user data (no table by proxy id beside the tree).
 std::int32_t BroadPhase::create_proxy(const b2AABB& box, std::uint32_t body) {
-  const std::int32_t id = tree_->CreateProxy(box, nullptr);
-  if (proxy_body_.size() <= static_cast<std::size_t>(id)) proxy_body_.resize(id + 1);
-  proxy_body_[id] = body;
-  return id;
+  return tree_->CreateProxy(box, reinterpret_cast<void*>(static_cast<std::uintptr_t>(body)));
 }
 
 void BroadPhase::add_proxies(const Grains& grains, const Walls& walls) {
@@ -67,11 +66,16 @@ void BroadPhase::add_proxies(const Grains& grains, const Walls& walls) {
 }
 
 bool BroadPhase::update(const Grains& grains, const Walls& walls, int threads) {
+  return update(grains, walls, threads, pairs_);
+}
+
+bool BroadPhase::update(const Grains& grains, const Walls& walls, int threads,
+                        std::vector<PairKey>& pairs) {
   moved_bodies_.clear();
   const bool grown = grain_proxy_.size() < grains.size() || wall_proxy_.size() < walls.size();
   if (grown) {
-    // New bodies: query every body afresh.
-    pairs_.clear();
+    // New bodies: query every body afresh (every old pair is dropped as touching a moved body,
+    // and the old list stays whole for previous_pairs()).
     add_proxies(grains, walls);
     moved_bodies_.clear();
     for (std::uint32_t i = 0; i < grains.size(); ++i) moved_bodies_.push_back(i);
@@ -122,29 +126,32 @@ bool BroadPhase::update(const Grains& grains, const Walls& walls, int threads) {
   found_.erase(std::unique(found_.begin(), found_.end()), found_.end());
 
   merged_.clear();
-  merged_.reserve(pairs_.size() + found_.size());
+  merged_.reserve(pairs.size() + found_.size());
   const std::size_t grain_count = grains.size();
   auto kept = [&](PairKey p) {
     return !moved_[slot_of(p.a, grain_count)] && !moved_[slot_of(p.b, grain_count)];
   };
-  auto old_it = pairs_.begin();
+  auto old_it = pairs.begin();
   auto new_it = found_.begin();
-  while (old_it != pairs_.end() || new_it != found_.end()) {
-    if (old_it != pairs_.end() && !kept(*old_it)) {
+  while (old_it != pairs.end() || new_it != found_.end()) {
+    if (old_it != pairs.end() && !kept(*old_it)) {
       ++old_it;
-    } else if (new_it == found_.end() || (old_it != pairs_.end() && *old_it < *new_it)) {
+    } else if (new_it == found_.end() || (old_it != pairs.end() && *old_it < *new_it)) {
       merged_.push_back(*old_it++);
     } else {
-      if (old_it != pairs_.end() && *old_it == *new_it) ++old_it;
+      if (old_it != pairs.end() && *old_it == *new_it) ++old_it;
       merged_.push_back(*new_it++);
     }
   }
-  pairs_.swap(merged_);
+  pairs.swap(merged_);
   // A full rebuild (the first one, or one where every body moved) queries every body and finds
   // each pair twice: found_ then has room for twice the pairs, 16 bytes a pair kept for nothing.
   // Give it back; other rebuilds, the usual ones, keep their buffer and allocate nothing.
-  if (found_.capacity() > pairs_.size() + pairs_.size() / 2 + 1024)
+  if (found_.capacity() > pairs.size() + pairs.size() / 2 + 1024)
     std::vector<PairKey>().swap(found_);
+  // Likewise the list of moved bodies, which then named every body (4 bytes a grain).
+  if (moved_bodies_.size() == grains.size() + walls.size() && moved_bodies_.size() > 1024)
+    std::vector<std::uint32_t>().swap(moved_bodies_);
   return true;
 }
 
@@ -169,7 +176,6 @@ void BroadPhase::restore(const BroadPhaseState& state, std::size_t grain_count,
   tree_ = std::make_unique<b2DynamicTree>();
   grain_proxy_.clear();
   wall_proxy_.clear();
-  proxy_body_.clear();
   grain_inserted_.clear();
   wall_inserted_.clear();
   for (std::uint32_t i = 0; i < grain_count; ++i)
@@ -183,7 +189,8 @@ void BroadPhase::restore(const BroadPhaseState& state, std::size_t grain_count,
 }
 
 bool BroadPhase::QueryCallback(std::int32_t proxy_id) {
-  const std::uint32_t other = proxy_body_[proxy_id];
+  const auto other =
+      static_cast<std::uint32_t>(reinterpret_cast<std::uintptr_t>(tree_->GetUserData(proxy_id)));
   if (other == query_body_) return true;
   const bool self_wall = (query_body_ & PairKey::wall_bit) != 0;
   const bool other_wall = (other & PairKey::wall_bit) != 0;

@@ -10,6 +10,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include <box2d/b2_common.h>
@@ -70,6 +71,15 @@ class BroadPhase {
   bool update(const Grains& grains, const Walls& walls, int threads = 1);
   const std::vector<PairKey>& pairs() const { return pairs_; }
 
+  // The same, on a pair list kept by the caller (the contact store's keys, so that the pairs
+  // are stored once): `pairs` holds the present candidates, and after a rebuild the new ones;
+  // previous_pairs() then holds the list they replaced, until the next update. Once used so,
+  // pairs() is not kept up to date: hand it over first with take_pairs().
+  bool update(const Grains& grains, const Walls& walls, int threads, std::vector<PairKey>& pairs);
+  const std::vector<PairKey>& previous_pairs() const { return merged_; }
+  // Moves the pair list out (after restore(), to an owner that passes it to update()).
+  std::vector<PairKey> take_pairs() { return std::move(pairs_); }
+
   BroadPhaseState state() const;
   // A fresh tree holding `state`'s boxes; throws std::invalid_argument if its sizes do not
   // match the bodies or a pair names a body that does not exist.
@@ -92,7 +102,6 @@ class BroadPhase {
   std::unique_ptr<b2DynamicTree> tree_;
   std::vector<std::int32_t> grain_proxy_, wall_proxy_;
   std::vector<b2AABB> grain_inserted_, wall_inserted_;  // box of the last (re)insertion
-  std::vector<std::uint32_t> proxy_body_;      // proxy id -> body code (grain or wall_bit|k)
   std::vector<std::uint8_t> moved_;            // per body code slot: re-inserted this update
   std::vector<std::uint8_t> outside_;          // per grain: its box left its tree box
   std::vector<std::uint32_t> moved_bodies_;

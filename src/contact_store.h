@@ -17,6 +17,9 @@ struct ContactStore {
   // Replaces the candidate set by `sorted_keys`, keeping the histories of pairs in both.
   // A new pair's previous overlap is unknown (NaN): the force pass fills it from the motion.
   void adopt(const std::vector<PairKey>& sorted_keys);
+  // The same when `keys` already holds the new candidates (sorted) and `previous_keys` the set
+  // the histories belong to (Simulation: the broad phase updates `keys` in place).
+  void follow_keys(const std::vector<PairKey>& previous_keys);
   std::size_t size() const { return keys.size(); }
 
  private:

@@ -41,8 +41,10 @@ void Simulation::step(std::vector<ContactLoads>* record) {
 }
 
 bool Simulation::update_pairs() {
-  if (!broad_phase_.update(grains, walls, threads)) return false;
-  store_.adopt(broad_phase_.pairs());
+  // The candidate pairs are kept once, as the store's keys: the broad phase updates them in
+  // place, and the histories follow from the list they replaced.
+  if (!broad_phase_.update(grains, walls, threads, store_.keys)) return false;
+  store_.follow_keys(broad_phase_.previous_pairs());
   force_workspace_.invalidate();
   return true;
 }
@@ -62,14 +64,16 @@ EnergyLedger Simulation::energy() const {
 void Simulation::restart_ledger() { ledger_ = EnergyLedger{ledger_.kinetic}; }
 
 SimulationInternals Simulation::internals() const {
-  return {broad_phase_.state(), store_.history, ledger_, last_, time_, steps_};
+  SimulationInternals state{broad_phase_.state(), store_.history, ledger_, last_, time_, steps_};
+  state.broad_phase.pairs = store_.keys;  // the broad phase updates the store's keys
+  return state;
 }
 
 void Simulation::restore(const SimulationInternals& state) {
   if (state.history.size() != state.broad_phase.pairs.size())
     throw std::invalid_argument("contact histories do not match the candidate pairs");
   broad_phase_.restore(state.broad_phase, grains.size(), walls.size());
-  store_.keys = state.broad_phase.pairs;
+  store_.keys = broad_phase_.take_pairs();
   store_.history = state.history;
   force_workspace_.invalidate();
   ledger_ = state.ledger;

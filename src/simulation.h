@@ -65,6 +65,8 @@ class Simulation {
   std::int64_t step_count() const { return steps_; }
   const StepStats& last_step() const { return last_; }
   const ContactStore& contacts() const { return store_; }
+  // The candidate pairs are contacts().keys: the broad phase updates them in place, and its own
+  // pairs() stays empty.
   const BroadPhase& broad_phase() const { return broad_phase_; }
   // Energy ledger at the current step (stored energy computed on demand).
   EnergyLedger energy() const;

@@ -136,6 +136,9 @@ void run_random_motion(std::uint64_t seed, double skin, int steps) {
   add_grains(300);
 
   BroadPhase bp(skin);
+  // One more, on a pair list kept outside it (as Simulation keeps it in its contact store).
+  BroadPhase external(skin);
+  std::vector<PairKey> external_pairs;
   // From two thirds on, a copy restored from bp's state (as a checkpoint does) must give the
   // same answers, although its tree is built in another order.
   std::unique_ptr<BroadPhase> restored;
@@ -148,6 +151,13 @@ void run_random_motion(std::uint64_t seed, double skin, int steps) {
     }
     const bool rebuilt = bp.update(g, walls);
     rebuilds += rebuilt;
+    const std::vector<PairKey> before = external_pairs;
+    ASSERT_EQ(external.update(g, walls, 1, external_pairs), rebuilt) << "step " << step;
+    ASSERT_EQ(external_pairs, bp.pairs()) << "step " << step;
+    if (rebuilt) {
+      ASSERT_EQ(external.previous_pairs(), before) << "step " << step;
+    }
+    ASSERT_TRUE(external.pairs().empty());
     if (restored) {
       ASSERT_EQ(restored->update(g, walls), rebuilt) << "step " << step;
       ASSERT_EQ(restored->pairs(), bp.pairs()) << "step " << step;

@@ -52,6 +52,8 @@ TEST(ContactStore, RandomAdoptionsAgainstAMap) {
   std::uniform_int_distribution<std::uint32_t> body(0, 40);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   ContactStore store;
+  // The same adoptions as Simulation makes them: the keys replaced in place, then follow_keys.
+  ContactStore followed;
   std::map<std::uint64_t, ContactHistory> reference;
   double tag = 1.0;
   for (int round = 0; round < 300; ++round) {
@@ -72,6 +74,16 @@ TEST(ContactStore, RandomAdoptionsAgainstAMap) {
     store.adopt(next);
     ASSERT_EQ(store.keys, next);
     ASSERT_EQ(store.history.size(), next.size());
+    const std::vector<PairKey> previous = followed.keys;
+    followed.keys = next;
+    followed.follow_keys(previous);
+    ASSERT_EQ(followed.history.size(), next.size());
+    for (std::size_t c = 0; c < next.size(); ++c) {
+      const ContactHistory &f = followed.history[c], &h = store.history[c];
+      EXPECT_TRUE(f.f_s == h.f_s && f.f_r == h.f_r && f.m_s == h.m_s &&
+                  (f.u_n_prev == h.u_n_prev || (std::isnan(f.u_n_prev) && std::isnan(h.u_n_prev))))
+          << "round " << round << ", contact " << c;
+    }
     std::map<std::uint64_t, ContactHistory> kept;
     for (std::size_t c = 0; c < store.size(); ++c) {
       const auto it = reference.find(next[c].packed());
@@ -89,6 +101,7 @@ TEST(ContactStore, RandomAdoptionsAgainstAMap) {
       kept[next[c].packed()] = store.history[c];
     }
     reference.swap(kept);
+    followed.history = store.history;
   }
 }
 
