@@ -46,6 +46,19 @@ std::size_t block_begin(int k, int blocks, std::size_t n_contacts) {
   return std::min(n_contacts, runs * static_cast<std::size_t>(k) / blocks * kRun);
 }
 
+// Contacts taken through each stage of phase 1 together (a divisor of kRun).
+constexpr std::size_t kBatch = 16;
+
+// One contact between the stages of phase 1.
+struct Staged {
+  DiskMotion a, b;     // b: B's motion; for a wall, only its image radius r_A
+  ContactFrame frame;  // set when !apart
+  ForcePassWorkspace::Loads on_a, on_b;  // set when closed
+  bool wall = false;
+  bool apart = false;   // apart now and at the previous step: no law
+  bool closed = false;  // u_n > 0 after the law
+};
+
 DiskMotion motion_of(const Grains& g, std::size_t i, double dt) {
   return {{g.x[i], g.y[i]}, {g.vx[i] * dt, g.vy[i] * dt}, g.omega[i] * dt, g.r[i]};
 }
@@ -174,75 +187,95 @@ ForcePassStats force_pass_impl(Grains& g, Walls& walls, ContactStore& store,
       for (std::size_t run_begin = c0; run_begin < c1; run_begin += kRun) {
         const std::size_t run_end = std::min(run_begin + kRun, c1);
         double run_dissipated = 0.0, run_rolling_work = 0.0;
-        for (std::size_t c = run_begin; c < run_end; ++c) {
-          const PairKey key = keys[c];
-          ContactHistory& h = history[c];
-          const std::size_t i = key.a;
-          const DiskMotion a = motion_of(g, i, dt);
-          ContactFrame frame;
-          Vec2 relative_displacement;
-          const ContactParams* params = &pg;
-          const bool wall = key.is_wall();
-          DiskMotion b;
-          bool apart;
-          if (!wall) {
-            const std::size_t j = key.b;
-            const Vec2 branch = a.centre - Vec2{g.x[j], g.y[j]};
-            const double reach = a.r + g.r[j];
-            apart = dot(branch, branch) >= reach * reach && !(h.u_n_prev > 0.0);
-            if (!apart) {
-              b = motion_of(g, j, dt);
-              frame = disk_disk_frame(a, b);
-              relative_displacement = a.displacement - b.displacement;
+        for (std::size_t batch = run_begin; batch < run_end; batch += kBatch) {
+          const std::size_t n_batch = std::min(kBatch, run_end - batch);
+          Staged staged[kBatch];
+          // Stage 1, kinematics: each contact's sqrt and divisions do not wait on the one before.
+          for (std::size_t s = 0; s < n_batch; ++s) {
+            const std::size_t c = batch + s;
+            Staged& st = staged[s];
+            const PairKey key = keys[c];
+            ContactHistory& h = history[c];
+            st.a = motion_of(g, key.a, dt);
+            st.wall = key.is_wall();
+            Vec2 relative_displacement;
+            if (!st.wall) {
+              const std::size_t j = key.b;
+              const Vec2 branch = st.a.centre - Vec2{g.x[j], g.y[j]};
+              const double reach = st.a.r + g.r[j];
+              st.apart = dot(branch, branch) >= reach * reach && !(h.u_n_prev > 0.0);
+              if (!st.apart) {
+                st.b = motion_of(g, j, dt);
+                st.frame = disk_disk_frame(st.a, st.b);
+                relative_displacement = st.a.displacement - st.b.displacement;
+              }
+            } else {
+              const Wall& w = walls[key.wall_index()];
+              const WallPoint wp = closest_point(w, st.a.centre);
+              st.apart = wp.distance >= st.a.r && !(h.u_n_prev > 0.0);
+              if (!st.apart) {
+                const WallMotion wm{wp.normal, wp.point,
+                                    wall_point_displacement(w, st.a.centre, dt), w.omega * dt};
+                st.frame = disk_wall_frame(st.a, wm);
+                relative_displacement = st.a.displacement - wm.point_displacement;
+                st.b.r = st.a.r;  // the wall's image grain
+              }
             }
-          } else {
-            const Wall& w = walls[key.wall_index()];
-            params = &pw;
-            const WallPoint wp = closest_point(w, a.centre);
-            apart = wp.distance >= a.r && !(h.u_n_prev > 0.0);
-            if (!apart) {
-              const WallMotion wm{wp.normal, wp.point, wall_point_displacement(w, a.centre, dt),
-                                  w.omega * dt};
-              frame = disk_wall_frame(a, wm);
-              relative_displacement = a.displacement - wm.point_displacement;
-              b.r = a.r;  // the wall's image grain
+            if (st.apart) {
+              h = {0.0, 0.0, 0.0, kUnknown};  // apart, and already apart last step
+            } else if (std::isnan(h.u_n_prev)) {
+              // A pair met for the first time already overlapping: its previous overlap from
+              // the motion.
+              h.u_n_prev = st.frame.inc.u_n + dot(relative_displacement, st.frame.n);
             }
           }
-          Loads on_a, on_b;
-          bool closed = false;
-          if (apart) {
-            h = {0.0, 0.0, 0.0, kUnknown};  // apart, and already apart last step
-          } else {
-            // A pair met for the first time already overlapping: its previous overlap from the
-            // motion.
-            if (std::isnan(h.u_n_prev))
-              h.u_n_prev = frame.inc.u_n + dot(relative_displacement, frame.n);
-            const ContactResult result = contact_law<M>(*params, frame.inc, h, dt);
-            h = result.history;
+          // Stage 2, the law, the history and the loads, in store order (the energy sums).
+          for (std::size_t s = 0; s < n_batch; ++s) {
+            const std::size_t c = batch + s;
+            Staged& st = staged[s];
+            st.closed = false;
+            if (st.apart) continue;
+            ContactHistory& h = history[c];
+            const ContactParams& params = st.wall ? pw : pg;
+            const ContactResult result = contact_law<M>(params, st.frame.inc, h, dt);
+            // Field by field: a struct copy here goes through the stack in 16-byte pieces
+            // whose loads wait on 8-byte stores (store forwarding fails).
+            h.f_s = result.history.f_s;
+            h.f_r = result.history.f_r;
+            h.m_s = result.history.m_s;
+            h.u_n_prev = result.history.u_n_prev;
             if (record) record[c] = result.loads;
             run_dissipated += result.loads.dissipated;
-            if (frame.inc.u_n <= 0.0) {
+            if (st.frame.inc.u_n <= 0.0) {
               h.u_n_prev = kUnknown;
-            } else {
-              closed = true;
-              ++my_active;
-              my_sliding += result.loads.sliding;
-              if constexpr (M.rolling_force)
-                run_rolling_work += rolling_force_excess_work(frame, a, b, wall, result.loads.f_r,
-                                                              params->rolling_force);
-              const PairLoads loads =
-                  distribute_loads(frame, a.r, b.r, result.loads, params->rolling_force);
-              on_a = {loads.force_a.x, loads.force_a.y, loads.moment_a};
-              on_b = {loads.force_b.x, loads.force_b.y, loads.moment_b};
+              continue;
             }
+            st.closed = true;
+            ++my_active;
+            my_sliding += result.loads.sliding;
+            if constexpr (M.rolling_force)
+              run_rolling_work += rolling_force_excess_work(st.frame, st.a, st.b, st.wall,
+                                                            result.loads.f_r, params.rolling_force);
+            const PairLoads loads =
+                distribute_loads(st.frame, st.a.r, st.b.r, result.loads, params.rolling_force);
+            st.on_a = {loads.force_a.x, loads.force_a.y, loads.moment_a};
+            st.on_b = {loads.force_b.x, loads.force_b.y, loads.moment_b};
           }
-          const auto entry = static_cast<std::uint32_t>(2 * c);
-          deliver(entry, i, on_a, closed);
-          if (!wall) {
-            deliver(entry + 1, key.b, on_b, closed);
-          } else {
-            wall_loads[next_wall - wall_contacts] = {on_a, closed};
-            ++next_wall;
+          // Stage 3, onto the grains (or slots, or the wall's list), in store order.
+          for (std::size_t s = 0; s < n_batch; ++s) {
+            const std::size_t c = batch + s;
+            const Staged& st = staged[s];
+            const PairKey key = keys[c];
+            const Loads on_a = st.closed ? st.on_a : Loads{};
+            const Loads on_b = st.closed ? st.on_b : Loads{};
+            const auto entry = static_cast<std::uint32_t>(2 * c);
+            deliver(entry, key.a, on_a, st.closed);
+            if (!st.wall) {
+              deliver(entry + 1, key.b, on_b, st.closed);
+            } else {
+              wall_loads[next_wall - wall_contacts] = {on_a, st.closed};
+              ++next_wall;
+            }
           }
         }
         runs[run_begin / kRun] = {run_dissipated, run_rolling_work};
