@@ -184,12 +184,13 @@ ForcePassStats force_pass_impl(Grains& g, Walls& walls, ContactStore& store,
           moment[grain] += l.moment;
         }
       };
+      // Each stage reads only what the stage before wrote for the same contact in this batch.
+      Staged staged[kBatch];
       for (std::size_t run_begin = c0; run_begin < c1; run_begin += kRun) {
         const std::size_t run_end = std::min(run_begin + kRun, c1);
         double run_dissipated = 0.0, run_rolling_work = 0.0;
         for (std::size_t batch = run_begin; batch < run_end; batch += kBatch) {
           const std::size_t n_batch = std::min(kBatch, run_end - batch);
-          Staged staged[kBatch];
           // Stage 1, kinematics: each contact's sqrt and divisions do not wait on the one before.
           for (std::size_t s = 0; s < n_batch; ++s) {
             const std::size_t c = batch + s;

@@ -105,8 +105,9 @@ Simulation loose_box(int threads) {
 }
 
 // The serial force pass: one loop over the store, each contact's loads scattered onto its grains
-// and wall at once (Table I's law, all mechanisms). The energy terms are summed over each run of
+// and wall at once (the law with mechanisms M). The energy terms are summed over each run of
 // ForcePassWorkspace::kEnergyRun contacts from zero, and the runs' sums in order.
+template <ContactMechanisms M>
 ForcePassStats serial_scatter(Grains& g, Walls& walls, ContactStore& store, const ContactParams& p,
                               double dt) {
   const double unknown = std::numeric_limits<double>::quiet_NaN();
@@ -153,7 +154,7 @@ ForcePassStats serial_scatter(Grains& g, Walls& walls, ContactStore& store, cons
       b.r = a.r;
     }
     if (std::isnan(h.u_n_prev)) h.u_n_prev = frame.inc.u_n + dot(relative, frame.n);
-    const ContactResult result = contact_law(p, frame.inc, h, dt);
+    const ContactResult result = contact_law<M>(p, frame.inc, h, dt);
     h = result.history;
     run.dissipated += result.loads.dissipated;
     if (frame.inc.u_n <= 0.0) {
@@ -162,8 +163,9 @@ ForcePassStats serial_scatter(Grains& g, Walls& walls, ContactStore& store, cons
     }
     ++stats.active;
     stats.sliding += result.loads.sliding;
-    run.rolling_force_work += rolling_force_excess_work(frame, a, b, wall != nullptr,
-                                                        result.loads.f_r, p.rolling_force);
+    if constexpr (M.rolling_force)
+      run.rolling_force_work += rolling_force_excess_work(frame, a, b, wall != nullptr,
+                                                          result.loads.f_r, p.rolling_force);
     const PairLoads loads = distribute_loads(frame, a.r, b.r, result.loads, p.rolling_force);
     g.fx[key.a] += loads.force_a.x;
     g.fy[key.a] += loads.force_a.y;
@@ -220,57 +222,73 @@ TEST(Determinism, ThreadedPassEqualsTheSerialScatterBitForBit) {
   // others new (previous overlap unknown).
   for (std::size_t c = 0; c < initial.size(); c += 2)
     initial.history[c] = {2000.0 * unit(rng), 50.0 * unit(rng), 0.2 * unit(rng), 1e-5 * unit(rng)};
-  const ContactParams p;  // Table I
-  const double dt = 2e-7;
+  // Table I (paper mode); the torque mode with the linear law; and without the rolling
+  // mechanisms, compiled out (in the pass as in the serial scatter).
+  ContactParams torque_linear;
+  torque_linear.rolling_force = RollingForceMode::torque;
+  torque_linear.normal_law = NormalLaw::linear;
+  ContactParams no_rolling;
+  no_rolling.mu_r = 0.0;
+  no_rolling.rolling_eccentricity = 0.0;
+  for (const ContactParams& p : {ContactParams{}, torque_linear, no_rolling}) {
+    SCOPED_TRACE(p.rolling_eccentricity == 0.0                   ? "no rolling"
+                 : p.rolling_force == RollingForceMode::torque ? "torque, linear"
+                                                               : "Table I");
+    const double dt = 2e-7;
 
-  Grains g_ref = grains;
-  Walls w_ref = walls;
-  ContactStore s_ref = initial;
-  g_ref.clear_loads();
-  const ForcePassStats want = serial_scatter(g_ref, w_ref, s_ref, p, dt);
-  ASSERT_GT(want.active, 1000u);
-  ASSERT_LT(want.active, s_ref.size()) << "some candidate pairs should be open";
-  ASSERT_GT(want.sliding, 0u);
-  ASSERT_NE(w_ref[0].force.y, 0.0);
+    Grains g_ref = grains;
+    Walls w_ref = walls;
+    ContactStore s_ref = initial;
+    g_ref.clear_loads();
+    const ForcePassStats want =
+        p.rolling_eccentricity == 0.0
+            ? serial_scatter<ContactMechanisms{false, false}>(g_ref, w_ref, s_ref, p, dt)
+            : serial_scatter<ContactMechanisms{true, true}>(g_ref, w_ref, s_ref, p, dt);
+    ASSERT_GT(want.active, 1000u);
+    ASSERT_LT(want.active, s_ref.size()) << "some candidate pairs should be open";
+    ASSERT_GT(want.sliding, 0u);
+    ASSERT_NE(w_ref[0].force.y, 0.0);
 
-  const auto bits = [](double v) {
-    std::uint64_t u;
-    std::memcpy(&u, &v, sizeof u);
-    return u;
-  };
-  ASSERT_GT(s_ref.size(), 4 * ForcePassWorkspace::kEnergyRun) << "several energy runs";
-  // 0 counts as 1; 64 (the most) leaves each block one run of contacts or none.
-  for (int threads : {0, 1, 2, 3, 4, 64}) {
-    Grains g = grains;
-    Walls w = walls;
-    ContactStore s = initial;
-    g.clear_loads();
-    ForcePassWorkspace workspace;
-    ForcePassInput in{&p, &p, dt};
-    in.threads = threads;
-    in.workspace = &workspace;
-    const ForcePassStats got = force_pass(g, w, s, in);
-    if (threads > 1) {
-      EXPECT_GT(workspace.shared_grains.size(), 0u) << "grains on both sides of a block cut";
+    const auto bits = [](double v) {
+      std::uint64_t u;
+      std::memcpy(&u, &v, sizeof u);
+      return u;
+    };
+    ASSERT_GT(s_ref.size(), 4 * ForcePassWorkspace::kEnergyRun) << "several energy runs";
+    // 0 counts as 1; 64 (the most) leaves each block one run of contacts or none.
+    for (int threads : {0, 1, 2, 3, 4, 64}) {
+      Grains g = grains;
+      Walls w = walls;
+      ContactStore s = initial;
+      g.clear_loads();
+      ForcePassWorkspace workspace;
+      ForcePassInput in{&p, &p, dt};
+      in.threads = threads;
+      in.workspace = &workspace;
+      const ForcePassStats got = force_pass(g, w, s, in);
+      if (threads > 1) {
+        EXPECT_GT(workspace.shared_grains.size(), 0u) << "grains on both sides of a block cut";
+      }
+      int mismatches = 0;
+      for (std::size_t i = 0; i < g.size(); ++i)
+        mismatches += bits(g.fx[i]) != bits(g_ref.fx[i]) || bits(g.fy[i]) != bits(g_ref.fy[i]) ||
+                      bits(g.moment[i]) != bits(g_ref.moment[i]);
+      for (std::size_t c = 0; c < s.size(); ++c) {
+        const ContactHistory &h = s.history[c], &r = s_ref.history[c];
+        mismatches += bits(h.f_s) != bits(r.f_s) || bits(h.f_r) != bits(r.f_r) ||
+                      bits(h.m_s) != bits(r.m_s) || bits(h.u_n_prev) != bits(r.u_n_prev);
+      }
+      EXPECT_EQ(mismatches, 0) << "grains or histories differ on " << threads << " threads";
+      EXPECT_EQ(bits(w[0].force.x), bits(w_ref[0].force.x)) << threads << " threads";
+      EXPECT_EQ(bits(w[0].force.y), bits(w_ref[0].force.y)) << threads << " threads";
+      EXPECT_EQ(bits(w[0].moment), bits(w_ref[0].moment)) << threads << " threads";
+      EXPECT_EQ(bits(got.dissipated), bits(want.dissipated)) << threads << " threads";
+      EXPECT_EQ(bits(got.rolling_force_work), bits(want.rolling_force_work))
+          << threads << " threads";
+      EXPECT_EQ(bits(got.wall_work), bits(want.wall_work)) << threads << " threads";
+      EXPECT_EQ(got.active, want.active);
+      EXPECT_EQ(got.sliding, want.sliding);
     }
-    int mismatches = 0;
-    for (std::size_t i = 0; i < g.size(); ++i)
-      mismatches += bits(g.fx[i]) != bits(g_ref.fx[i]) || bits(g.fy[i]) != bits(g_ref.fy[i]) ||
-                    bits(g.moment[i]) != bits(g_ref.moment[i]);
-    for (std::size_t c = 0; c < s.size(); ++c) {
-      const ContactHistory &h = s.history[c], &r = s_ref.history[c];
-      mismatches += bits(h.f_s) != bits(r.f_s) || bits(h.f_r) != bits(r.f_r) ||
-                    bits(h.m_s) != bits(r.m_s) || bits(h.u_n_prev) != bits(r.u_n_prev);
-    }
-    EXPECT_EQ(mismatches, 0) << "grains or histories differ on " << threads << " threads";
-    EXPECT_EQ(bits(w[0].force.x), bits(w_ref[0].force.x)) << threads << " threads";
-    EXPECT_EQ(bits(w[0].force.y), bits(w_ref[0].force.y)) << threads << " threads";
-    EXPECT_EQ(bits(w[0].moment), bits(w_ref[0].moment)) << threads << " threads";
-    EXPECT_EQ(bits(got.dissipated), bits(want.dissipated)) << threads << " threads";
-    EXPECT_EQ(bits(got.rolling_force_work), bits(want.rolling_force_work)) << threads << " threads";
-    EXPECT_EQ(bits(got.wall_work), bits(want.wall_work)) << threads << " threads";
-    EXPECT_EQ(got.active, want.active);
-    EXPECT_EQ(got.sliding, want.sliding);
   }
 }
 
