@@ -20,8 +20,13 @@ parse_options() {
   done
 }
 
-# Builds build/bin/rolldem-bench (Release) if it is missing; sets $bench to it.
+# Sets $bench to build/bin/rolldem-bench, building it (Release) if it is missing, unless the
+# script's --bench PATH named another (e.g. a build of another commit, to compare side by side).
 ensure_bench() {
+  if [[ -n "${bench:-}" ]]; then
+    [[ -x "$bench" ]] || { echo "$(basename "$0"): --bench $bench is not an executable" >&2; exit 2; }
+    return
+  fi
   bench=build/bin/rolldem-bench
   if [[ ! -x "$bench" ]]; then
     cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null

@@ -3,7 +3,7 @@
 # to 1e6 grains (rolling case C, 1 thread), side by side: every round runs each size once, the
 # order reversed every other round; prints each run and the medians per size.
 #
-#   tools/bench_scale.sh [--rounds R] [--threads N]
+#   tools/bench_scale.sh [--rounds R] [--threads N] [--bench PATH]
 #
 # Each run times 3 repeats of max(100, 2e7 / grains) steps (200-20,000: some seconds each) after
 # the benchmark's 100 warm-up steps, at the dt of the 4950-grain panel (--dt: the lattice's spring
@@ -15,7 +15,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 rounds=2 threads=1
 source tools/bench_lib.sh
-parse_options "rounds threads" "$@"
+parse_options "rounds threads bench" "$@"
 ensure_bench
 dt=5.8774956710469827e-07  # 0.5 x the spring limit of the 4950-grain panel (rolldem-bench's default)
 sizes=("44 23" "141 71" "447 224" "1414 708")  # columns rows: 990, 9941, 99905, 1000405 grains

@@ -4,12 +4,12 @@
 # the median particle-steps per second of each count and their ratio, and checks that the state
 # digests agree (the results must not depend on the thread count).
 #
-#   tools/bench_threads.sh [--rounds R] [--steps N] [--repeats K]
+#   tools/bench_threads.sh [--rounds R] [--steps N] [--repeats K] [--bench PATH]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 rounds=6 steps=2000 repeats=3
 source tools/bench_lib.sh
-parse_options "rounds steps repeats" "$@"
+parse_options "rounds steps repeats bench" "$@"
 ensure_bench
 declare -A rates digests
 one() {

@@ -2,7 +2,7 @@
 # Cost of one step, rolldem against LAMMPS, on the same packing, side by side.
 #
 #   tools/lammps_compare.sh [--steps N] [--repeats R] [--warmup W] [--columns C] [--rows R]
-#                           [--keep DIR]
+#                           [--keep DIR] [--bench PATH] [--baseline PATH]
 #
 # rolldem-bench writes its dense S.G. packing (4950 grains by default, spacing shrunk by 1e-4,
 # perimeter held) as a LAMMPS data file with the time step it uses (--write-lammps-data); this
@@ -12,18 +12,23 @@
 # per second, the medians and their ratio. Both time only their stepping loop, after W warm-up
 # steps (rolldem: its 100 warm-up steps; LAMMPS: `run W`, then `run N`, whose "Loop time"
 # excludes the setup). This compares COST, not results: the laws differ (docs/benchmarks.md).
+# --baseline PATH runs a second rolldem-bench (a build of another commit) in every round too.
 # Installs the Debian package `lammps` if `lmp` is missing (apt-get; needs root).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-steps=2000 repeats=3 warmup=100 columns=100 rows=50 keep=""
+steps=2000 repeats=3 warmup=100 columns=100 rows=50 keep="" baseline=""
 source tools/bench_lib.sh
-parse_options "steps repeats warmup columns rows keep" "$@"
+parse_options "steps repeats warmup columns rows keep bench baseline" "$@"
 if [[ "$warmup" != 100 ]]; then
   echo "lammps_compare.sh: rolldem-bench's warm-up is fixed at 100 steps; --warmup only changes LAMMPS's" >&2
 fi
 
 ensure_bench
+if [[ -n "$baseline" && ! -x "$baseline" ]]; then
+  echo "lammps_compare.sh: --baseline $baseline is not an executable" >&2
+  exit 2
+fi
 if ! command -v lmp >/dev/null; then
   echo "lammps_compare.sh: installing the Debian package lammps" >&2
   if [[ $(id -u) -ne 0 ]]; then
@@ -88,17 +93,27 @@ EOF
 
 rate() { python3 -c "print('%.4g' % ($1))"; }
 rolldem_rates=() lammps_rates=() rolldem_cpu_rates=() lammps_cpu_rates=()
+baseline_rates=() baseline_cpu_rates=()
+# run_rolldem BINARY LABEL RATES CPU_RATES: one run, its rates appended to the two named arrays.
 run_rolldem() {
+  local binary=$1 label=$2
+  local -n rates_out=$3 cpu_rates_out=$4
   local out
-  out=$(OMP_NUM_THREADS=1 "$bench" --rolling C --threads 1 --columns "$columns" --rows "$rows" \
+  out=$(OMP_NUM_THREADS=1 "$binary" --rolling C --threads 1 --columns "$columns" --rows "$rows" \
           --steps "$steps" --repeats 1)
   grep -q "grains $grains," <<<"$out" || { echo "rolldem-bench: unexpected output: $out" >&2; exit 1; }
   local r c
   r=$(sed -nE 's/.* ([0-9.e+]+) particle-steps\/s.*/\1/p' <<<"$out")
   c=$(sed -nE 's/.* ([0-9.e+]+) particle-steps per CPU-second.*/\1/p' <<<"$out")
-  rolldem_rates+=("$r")
-  rolldem_cpu_rates+=("$c")
-  echo "  rolldem: $(sed -n 1p <<<"$out" | cut -d, -f2) -> $(rate "$r") particle-steps/s, $(rate "$c") per CPU-second"
+  rates_out+=("$r")
+  cpu_rates_out+=("$c")
+  echo "  $label: $(sed -n 1p <<<"$out" | cut -d, -f2) -> $(rate "$r") particle-steps/s, $(rate "$c") per CPU-second"
+}
+run_rolldems() {
+  run_rolldem "$bench" rolldem rolldem_rates rolldem_cpu_rates
+  if [[ -n "$baseline" ]]; then
+    run_rolldem "$baseline" baseline baseline_rates baseline_cpu_rates
+  fi
 }
 run_lammps() {
   local log="$work/lammps.log"
@@ -125,19 +140,24 @@ echo "rolldem vs LAMMPS (LAMMPS $(lmp -h | sed -n 's/^Large-scale[^-]*- //p' | h
 echo "load before: $(uptime)"
 for ((k = 0; k < repeats; ++k)); do
   echo "round $((k + 1))"
-  if ((k % 2 == 0)); then run_rolldem; run_lammps; else run_lammps; run_rolldem; fi
+  if ((k % 2 == 0)); then run_rolldems; run_lammps; else run_lammps; run_rolldems; fi
 done
 echo "load after: $(uptime)"
 # Wall clock: what a user waits for. Per CPU-second: the same work counted only while each
 # process ran, which the other processes of a shared machine distort far less.
-python3 - "${rolldem_rates[*]}" "${lammps_rates[*]}" "${rolldem_cpu_rates[*]}" "${lammps_cpu_rates[*]}" <<'EOF'
+python3 - "${rolldem_rates[*]}" "${lammps_rates[*]}" "${rolldem_cpu_rates[*]}" "${lammps_cpu_rates[*]}" \
+  "${baseline_rates[*]}" "${baseline_cpu_rates[*]}" <<'EOF'
 import statistics, sys
-for label, a, b in (("particle-steps per wall second", sys.argv[1], sys.argv[2]),
-                    ("particle-steps per CPU-second", sys.argv[3], sys.argv[4])):
+for label, a, b, c in (("particle-steps per wall second", sys.argv[1], sys.argv[2], sys.argv[5]),
+                       ("particle-steps per CPU-second", sys.argv[3], sys.argv[4], sys.argv[6])):
     rolldem = [float(v) for v in a.split()]
     lammps = [float(v) for v in b.split()]
     mr, ml = statistics.median(rolldem), statistics.median(lammps)
-    print(f"median {label}: rolldem {mr:.4g}, LAMMPS {ml:.4g}; ratio rolldem/LAMMPS {mr / ml:.2f}")
+    line = f"median {label}: rolldem {mr:.4g}, LAMMPS {ml:.4g}; ratio rolldem/LAMMPS {mr / ml:.2f}"
+    if c.split():
+        mb = statistics.median(float(v) for v in c.split())
+        line += f"; baseline {mb:.4g} (rolldem/baseline {mr / mb:.2f}, baseline/LAMMPS {mb / ml:.2f})"
+    print(line)
 EOF
 # LAMMPS's own split of its last timed run (Pair: the force loop; Neigh: list rebuilds; Modify:
 # the fixes, i.e. the integration).
