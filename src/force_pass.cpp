@@ -5,10 +5,6 @@
 #include <cstddef>
 #include <limits>
 
-#ifdef _OPENMP
-#include <omp.h>
-#endif
-
 namespace rolldem {
 
 ContactMechanisms mechanisms_used(const ContactParams& p) {
@@ -35,6 +31,10 @@ namespace {
 
 constexpr double kUnknown = std::numeric_limits<double>::quiet_NaN();
 constexpr int kMaxThreads = 64;
+// Blocks per thread when there are several: enough that a thread slowed by other work leaves its
+// share to the others, few enough that the shared grains (about one lattice column per cut)
+// stay a small part of the contributions.
+constexpr int kBlocksPerThread = 4;
 constexpr std::size_t kRun = ForcePassWorkspace::kEnergyRun;
 // ForcePassWorkspace::owner, beside block indices 0 .. kMaxThreads - 1.
 constexpr std::uint8_t kNoBlock = 0xFF, kSharedGrain = 0xFE;
@@ -125,13 +125,14 @@ void build_layout(ForcePassWorkspace& ws, const ContactStore& store, std::size_t
   ws.deferred_loads.resize(ws.deferred.size());
   ws.layout_contacts = n;
   ws.layout_grains = n_grains;
-  ws.layout_threads = blocks;
+  ws.layout_blocks = blocks;
   ws.layout_valid = true;
 }
 
 template <ContactMechanisms M>
 ForcePassStats force_pass_impl(Grains& g, Walls& walls, ContactStore& store,
-                               const ForcePassInput& in, ForcePassWorkspace& ws, int blocks) {
+                               const ForcePassInput& in, ForcePassWorkspace& ws, int threads,
+                               int blocks) {
   using Loads = ForcePassWorkspace::Loads;
   const double dt = in.dt;
   const std::size_t n_contacts = store.size();
@@ -155,17 +156,15 @@ ForcePassStats force_pass_impl(Grains& g, Walls& walls, ContactStore& store,
   double* const moment = g.moment.data();
   std::size_t active = 0, sliding = 0;
 
-#pragma omp parallel num_threads(blocks) if (blocks > 1)
+#pragma omp parallel num_threads(threads) if (threads > 1)
   {
-#ifdef _OPENMP
-    const int thread = omp_get_thread_num(), team = omp_get_num_threads();
-#else
-    const int thread = 0, team = 1;
-#endif
     // Phase 1, per contact, each block in store order: kinematics, law, history, and the loads
     // onto the grains (or, for a shared grain, into its slot).
     std::size_t my_active = 0, my_sliding = 0;
-    for (int k = thread; k < blocks; k += team) {
+    // Blocks go to whichever thread is free (a thread descheduled by other work holds up one
+    // block, not a share of them); who computes a block changes no bit.
+#pragma omp for schedule(dynamic, 1) nowait
+    for (int k = 0; k < blocks; ++k) {
       const std::size_t c0 = block_begin(k, blocks, n_contacts);
       const std::size_t c1 = block_begin(k + 1, blocks, n_contacts);
       const std::uint32_t* next_deferred =
@@ -290,7 +289,8 @@ ForcePassStats force_pass_impl(Grains& g, Walls& walls, ContactStore& store,
 
     // Phase 2, the shared grains: their slots added in the order of the store.
     const std::size_t n_shared = ws.shared_grains.size();
-    for (int k = thread; k < blocks; k += team) {
+#pragma omp for schedule(static)
+    for (int k = 0; k < blocks; ++k) {
       for (std::size_t s = n_shared * k / blocks; s < n_shared * (k + 1) / blocks; ++s) {
         const std::uint32_t grain = ws.shared_grains[s];
         double sum_fx = fx[grain], sum_fy = fy[grain], sum_moment = moment[grain];
@@ -338,9 +338,10 @@ ForcePassStats force_pass(Grains& grains, Walls& walls, ContactStore& store,
                           const ForcePassInput& input) {
   ForcePassWorkspace local;
   ForcePassWorkspace& ws = input.workspace ? *input.workspace : local;
-  const int blocks = std::clamp(input.threads, 1, kMaxThreads);
+  const int threads = std::clamp(input.threads, 1, kMaxThreads);
+  const int blocks = threads == 1 ? 1 : std::min(kMaxThreads, kBlocksPerThread * threads);
   if (!ws.layout_valid || ws.layout_contacts != store.size() ||
-      ws.layout_grains != grains.size() || ws.layout_threads != blocks)
+      ws.layout_grains != grains.size() || ws.layout_blocks != blocks)
     build_layout(ws, store, grains.size(), blocks);
 
   const ContactMechanisms a = mechanisms_used(*input.grain_contact);
@@ -348,12 +349,16 @@ ForcePassStats force_pass(Grains& grains, Walls& walls, ContactStore& store,
   const bool rolling_force = a.rolling_force || b.rolling_force;
   const bool rolling_moment = a.rolling_moment || b.rolling_moment;
   if (rolling_force && rolling_moment)
-    return force_pass_impl<ContactMechanisms{true, true}>(grains, walls, store, input, ws, blocks);
+    return force_pass_impl<ContactMechanisms{true, true}>(grains, walls, store, input, ws, threads,
+                                                          blocks);
   if (rolling_force)
-    return force_pass_impl<ContactMechanisms{true, false}>(grains, walls, store, input, ws, blocks);
+    return force_pass_impl<ContactMechanisms{true, false}>(grains, walls, store, input, ws, threads,
+                                                          blocks);
   if (rolling_moment)
-    return force_pass_impl<ContactMechanisms{false, true}>(grains, walls, store, input, ws, blocks);
-  return force_pass_impl<ContactMechanisms{false, false}>(grains, walls, store, input, ws, blocks);
+    return force_pass_impl<ContactMechanisms{false, true}>(grains, walls, store, input, ws, threads,
+                                                          blocks);
+  return force_pass_impl<ContactMechanisms{false, false}>(grains, walls, store, input, ws, threads,
+                                                          blocks);
 }
 
 }  // namespace rolldem

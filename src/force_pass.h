@@ -65,17 +65,18 @@ struct ForcePassStats {
 
 // Buffers of the force pass, kept from step to step so that a step allocates nothing (Simulation
 // owns one). The pass scatters each contact's loads straight onto its grains, in the order of the
-// store, so each grain's loads are summed in that order: the serial scatter's bits. On T threads
-// the store is cut into T blocks of whole runs of kEnergyRun contacts; a grain all of whose
-// contributions come from one block is written by that block's thread alone, straight away. A
-// grain touched by two blocks (the contacts near a cut: its A- and B-sides in different blocks)
-// is *shared*: its contributions go to `deferred_loads` instead, and after the barrier one thread
-// adds them in the order of the store. The energy terms are summed per run of kEnergyRun contacts
-// (in store order, from zero) and the run sums in run order; the walls' reactions in store order
-// after the team. Every number is therefore the same, bit for bit, for any thread count. The
-// layout depends on the candidate pairs and the thread count only: it is rebuilt when
-// invalidate() was called (Simulation does so whenever its store adopts new pairs), the store's
-// size or the thread count changed.
+// store, so each grain's loads are summed in that order: the serial scatter's bits. On T > 1
+// threads the store is cut into 4 T blocks (at most 64) of whole runs of kEnergyRun contacts,
+// each taken by whichever thread is free. A grain all of whose contributions come from one block
+// is written by the thread computing that block, straight away; a grain touched by two blocks
+// (near a cut: its A- and B-sides in different blocks) is *shared*: its contributions go to
+// `deferred_loads`, and after the barrier one thread adds them in the order of the store. The
+// energy terms are summed per run of kEnergyRun contacts (in store order, from zero), then the
+// run sums in run order; the walls' reactions in store order after the team. Every number is
+// therefore the same, bit for bit, for any thread count. The layout depends on the candidate
+// pairs and the block count only: it is rebuilt when invalidate() was called (Simulation does so
+// whenever its store adopts new pairs), or the store's size, the grain count or the block count
+// changed.
 struct ForcePassWorkspace {
   static constexpr std::size_t kEnergyRun = 256;  // contacts per energy run and block unit
 
@@ -95,7 +96,7 @@ struct ForcePassWorkspace {
   };
   std::size_t layout_contacts = 0;  // store size the layout was built for
   std::size_t layout_grains = 0;    // grain count it was built for
-  int layout_threads = 0;           // thread count it was built for
+  int layout_blocks = 0;            // block count it was built for (from the thread count)
   bool layout_valid = false;
   std::vector<std::uint32_t> wall_contacts;  // contacts with a wall, ascending
   std::vector<WallContactLoads> wall_loads;  // one per wall_contacts entry
