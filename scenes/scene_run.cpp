@@ -58,7 +58,9 @@ double stable_c_theta(const Simulation& sim, double dt, const StabilityEstimate&
   constexpr double eta = 0.9;
   const double budget = (4.0 * eta - dt * dt * e.lambda_stiffness) / (2.0 * dt) - e.lambda_damping_uncapped;
   const double other = e.lambda_damping - e.lambda_damping_uncapped;
-  if (budget <= 0.0 || other <= budget) return sim.grain_contact.c_theta;
+  if (other <= budget) return sim.grain_contact.c_theta;
+  // Near the springs' own limit (dt above ~0.9 of it) there is no room left for it at all.
+  if (budget <= 0.0) return 0.0;
   return sim.grain_contact.c_theta * budget / other;
 }
 

@@ -311,6 +311,12 @@ TEST(SceneRunMomentClamp, ASmallerStepKeepsTheClampedDashpotOfTheDefaultStep) {
   EXPECT_LT(c_standard, 0.4);
   EXPECT_EQ(c_fine, c_standard);
   EXPECT_LT(c_coarse, c_standard);
+  // Near the springs' own limit there is no room for the moment dashpot: it is switched off, not
+  // left at Table I's 0.4 (which chatters at its cap and creates energy).
+  ScaledPair at_limit;
+  run_scaled_pair(at_limit, out / "limit", 1.0, 0.97);
+  EXPECT_EQ(at_limit.result.exit_code, 0) << at_limit.result.message;
+  EXPECT_EQ(run_json_number(out / "limit", "c_theta_used"), 0.0);
   fs::remove_all(out);
 }
 
