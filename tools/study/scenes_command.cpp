@@ -35,7 +35,7 @@ int scenes_study(int argc, char** argv) {
   std::string out = "out/study";
   int jobs = 1;
   std::vector<std::string> only;
-  app.add_flag("--quick", quick, "the panel to 6 mm instead of 3.6 cm, fewer points (about 10 minutes)");
+  app.add_flag("--quick", quick, "the panel to 6 mm instead of 3.6 cm, fewer points (about 8 minutes)");
   app.add_option("--scene", scene, "which scenes")->check(CLI::IsMember({"panel", "slope", "all"}))->capture_default_str();
   app.add_option("--out", out, "output folder (runs in OUT/SCENE/KNOB=VALUE)")->capture_default_str();
   app.add_option("--jobs", jobs,
