@@ -2,12 +2,13 @@
 
 namespace rolldem {
 
-// The panel's load is set by its loading rate, not by the step: mass scaling (which loads it
-// like a faster plate) moves the load at 6 mm by 0.3% up to x25 and 0.2% at x100, so preview
-// scales the mass by 25 (5x fewer steps).
+// The panel's elastic branch does not depend on the plate's speed above 0.18 m/s, and mass
+// scaling (which loads it like a faster plate) moves its peak at 6 mm by 0.34% (x25), 0.05%
+// (x64) and 0.01% (x100), its load curve by 0.85%, 1.8% and 2.5%: preview scales the mass by
+// 64, 8x fewer steps (a scaled step costs more: grains move further a step).
 const std::vector<QualityPreset>& panel_quality_presets() {
   static const std::vector<QualityPreset> presets = {
-      {"preview", kDefaultDtSafety, 25.0, "mass x25: 5x fewer steps"},
+      {"preview", kDefaultDtSafety, 64.0, "mass x64: 8x fewer steps; the elastic branch only"},
       {"standard", kDefaultDtSafety, 1.0, "the defaults"},
       {"reference", 0.4, 1.0, "half the default step"},
   };

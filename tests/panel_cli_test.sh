@@ -57,7 +57,7 @@ fi
 expect_refusal "restart with other flags" "${quick[@]}" --rolling A --steps 2 --out "$work/c" --restart "$work/run/checkpoint.bin"
 # --quality sets --dt-safety and --mass-scale where they are not given; given flags win.
 config=$("$panel" --quality preview --print-config)
-if grep -qx 'mass_scale = 25' <<<"$config" && grep -qx 'dt_safety = 0.8' <<<"$config"; then pass
+if grep -qx 'mass_scale = 64' <<<"$config" && grep -qx 'dt_safety = 0.8' <<<"$config"; then pass
 else fail "--quality preview: $(grep -E 'mass_scale|dt_safety' <<<"$config" | tr '\n' ' ')"; fi
 config=$("$panel" --quality reference --mass-scale 4 --print-config)
 if grep -qx 'mass_scale = 4' <<<"$config" && grep -qx 'dt_safety = 0.4' <<<"$config"; then pass
