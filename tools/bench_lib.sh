@@ -33,3 +33,15 @@ ensure_bench() {
     cmake --build build -j "$(nproc)" --target rolldem-bench
   fi
 }
+
+# alternate_rounds R A B: R rounds of the caller's `one A` and `one B`, the order flipped every
+# round so that neither always runs first, between two lines of the load average.
+alternate_rounds() {
+  local rounds=$1 a=$2 b=$3 k
+  echo "load before: $(uptime)"
+  for ((k = 0; k < rounds; ++k)); do
+    echo "round $((k + 1))"
+    if ((k % 2 == 0)); then one "$a"; one "$b"; else one "$b"; one "$a"; fi
+  done
+  echo "load after: $(uptime)"
+}

@@ -27,12 +27,7 @@ one() {
   walls[$q]+="$wall "
   printf "  %-8s %7s s, %s steps\n" "$q" "$wall" "${steps[$q]}"
 }
-echo "load before: $(uptime)"
-for ((k = 0; k < rounds; ++k)); do
-  echo "round $((k + 1))"
-  if ((k % 2 == 0)); then one standard; one preview; else one preview; one standard; fi
-done
-echo "load after: $(uptime)"
+alternate_rounds "$rounds" standard preview
 python3 - "${walls[standard]}" "${walls[preview]}" "${steps[standard]}" "${steps[preview]}" <<'PY'
 import statistics, sys
 s = [float(v) for v in sys.argv[1].split()]

@@ -23,12 +23,7 @@ one() {
   digests[$t]+="$d "
   printf "  threads %d: %s particle-steps/s, CPU/wall %s%% (digest %s)\n" "$t" "$r" "$share" "$d"
 }
-echo "load before: $(uptime)"
-for ((k = 0; k < rounds; ++k)); do
-  echo "round $((k + 1))"
-  if ((k % 2 == 0)); then one 1; one 2; else one 2; one 1; fi
-done
-echo "load after: $(uptime)"
+alternate_rounds "$rounds" 1 2
 python3 - "${rates[1]}" "${rates[2]}" "${digests[1]}" "${digests[2]}" <<'EOF'
 import statistics, sys
 r1 = [float(v) for v in sys.argv[1].split()]
