@@ -100,7 +100,8 @@ Timestep choose_dt(Simulation& sim, const SceneRunOptions& o) {
     char b[400];
     std::snprintf(b, sizeof b,
                   "dt %.4g s exceeds the linear stability limit %.4g s (limited by %s): "
-                  "dashpots inside a Coulomb cap saturate at it and alternate sign (bounded); "
+                  "dashpots inside a Coulomb cap saturate at it and alternate sign (their "
+                  "amplitude is bounded, the energy they create grows with the run); "
                   "springs and normal dashpot are stable below %.4g s",
                   t.dt, t.estimate.dt_critical, t.estimate.limited_by.c_str(),
                   t.estimate.dt_uncapped);
