@@ -74,8 +74,8 @@ TEST(TwoBodyStudy, LeapfrogImpactApproachesTheClosedFormAndEulerGainsEnergy) {
   EXPECT_LT(t->rel_error, 0.01);
   EXPECT_NEAR(e->dt_over_critical, 0.05, 1e-12);
   // Forward Euler's spring gains energy at every step: it rebounds faster than it came in.
-  const TwoBodyRow* euler = find(run_two_body(TwoBodyFamily::impact, Integrator::euler, 0.4),
-                                 "restitution", "euler");
+  const std::vector<TwoBodyRow> coarse = run_two_body(TwoBodyFamily::impact, Integrator::euler, 0.4);
+  const TwoBodyRow* euler = find(coarse, "restitution", "euler");
   ASSERT_TRUE(euler);
   EXPECT_GT(euler->measured, 1.0);
 }
