@@ -326,14 +326,14 @@ RunState restarted_state(Simulation& sim, const SceneRunOptions& o, const std::s
   return st;
 }
 
-void write_checkpoint(const std::filesystem::path& path, const Simulation& sim, const RunState& st,
+// Refreshes st.scene_state from the scene's values first.
+void write_checkpoint(const std::filesystem::path& path, const Simulation& sim, RunState& st,
                       const SceneRunOptions& o) {
-  RunState saved = st;
-  saved.scene_state.clear();
-  for (const double* value : o.scene_state) saved.scene_state.push_back(*value);
+  st.scene_state.clear();
+  for (const double* value : o.scene_state) st.scene_state.push_back(*value);
   CheckpointWriter w;
   write_simulation(w, sim);
-  w(saved);
+  w(st);
   write_file_atomically(path, w.file());
 }
 

@@ -20,6 +20,7 @@ struct LinearContact {
   Vec2 centre_a, centre_b, normal;
   double r_a = 0.0, r_b = 0.0;
   const ContactParams* params = nullptr;
+  ContactMechanisms used;  // mechanisms_used(*params), found once
   double k_n_tangent = 0.0;
 };
 
@@ -41,7 +42,7 @@ PairLoads linear_loads(const LinearContact& c, const std::array<double, 6>& q, O
   }
   const ContactParams& p = *c.params;
   const bool stiff = op == Operator::stiffness;
-  const ContactMechanisms used = mechanisms_used(p);
+  const ContactMechanisms& used = c.used;
   ContactLoads l;
   l.f_n = (stiff ? c.k_n_tangent : p.c_n) * -dot(relative, f.n);
   if (op == Operator::damping_uncapped) return distribute_loads(f, c.r_a, c.wall ? c.r_a : c.r_b, l, p.rolling_force);
@@ -77,6 +78,7 @@ class NetworkOperator {
         c.params = in.grain_contact;
         overlap = c.r_a + c.r_b - norm(c.centre_a - c.centre_b);
       }
+      c.used = mechanisms_used(*c.params);
       const NormalResult nr = normal_force(c.params->normal_law, c.params->k_n, 0.0,
                                            std::max(overlap, 1e-300), std::max(overlap, 1e-300),
                                            c.r_a + c.r_b, 1.0);

@@ -14,6 +14,7 @@
 
 #include "panel.h"
 #include "scene_run.h"
+#include "scene_study.h"
 #include "state_digest.h"
 #include "test_files.h"
 
@@ -271,9 +272,7 @@ void run_scaled_pair(ScaledPair& p, const fs::path& out, double mass_scale, doub
 }
 
 double run_json_number(const fs::path& out, const std::string& key) {
-  const std::string json = file_contents(out / "run.json");
-  const std::size_t at = json.find("\"" + key + "\": ");
-  return at == std::string::npos ? NAN : std::strtod(json.c_str() + at + key.size() + 4, nullptr);
+  return json_number_field(file_contents(out / "run.json"), key);
 }
 
 }  // namespace

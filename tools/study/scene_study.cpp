@@ -7,6 +7,7 @@
 #include <limits>
 #include <sstream>
 
+#include "relative_error.h"
 #include "run_files.h"
 #include "run_status.h"
 
@@ -31,10 +32,6 @@ std::string read_text(const std::filesystem::path& path) {
   std::ostringstream s;
   s << in.rdbuf();
   return s.str();
-}
-
-double relative(double value, double reference) {
-  return reference != 0.0 ? std::abs(value - reference) / std::abs(reference) : kNaN;
 }
 
 // Linear interpolation of the curve at u (inside its range).
@@ -187,8 +184,8 @@ Comparison compare_runs(const std::filesystem::path& run, const std::filesystem:
   const LoadCurve theirs = read_load_curve(reference / "load.csv");
   const Peak peak = peak_of(mine), reference_peak = peak_of(theirs);
   c.load_error = load_curve_error(mine, theirs);
-  c.peak_load_error = mine.load.empty() ? kNaN : relative(peak.load, reference_peak.load);
-  c.peak_displacement_error = mine.load.empty() ? kNaN : relative(peak.displacement, reference_peak.displacement);
+  c.peak_load_error = mine.load.empty() ? kNaN : relative_error(peak.load, reference_peak.load);
+  c.peak_displacement_error = mine.load.empty() ? kNaN : relative_error(peak.displacement, reference_peak.displacement);
   // The effective strain at the largest displacement both runs have a snapshot of.
   c.field_at = c.field_error = kNaN;
   const auto snapshots = snapshot_files(run), reference_snapshots = snapshot_files(reference);

@@ -73,8 +73,8 @@ int scenes_study(int argc, char** argv) {
     std::vector<std::string> configs;
     try {
       for (const StudyRun& r : m.runs) {
-        SweepRun run{{{"knob", r.knob}, {"value", r.value}}, std::filesystem::path(out) / m.scene / r.label(),
-                     {exe.string(), "--out", (std::filesystem::path(out) / m.scene / r.label()).string()}};
+        const std::filesystem::path folder = std::filesystem::path(out) / m.scene / r.label();
+        SweepRun run{{{"knob", r.knob}, {"value", r.value}}, folder, {exe.string(), "--out", folder.string()}};
         for (const std::string& f : study_run_flags(m, r)) run.command.push_back(f);
         configs.push_back(planned_config(run));
         runs.push_back(std::move(run));

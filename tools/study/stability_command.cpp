@@ -163,6 +163,15 @@ SimulationFactory settled_slope(const SlopeDef& def, const std::filesystem::path
   };
 }
 
+// The S.G. panel as built (skin 0.4 r).
+SimulationFactory panel_factory(const PanelDef& panel) {
+  return [panel] {
+    auto sim = std::make_unique<Simulation>(0.4 * 0.005);
+    build_panel(*sim, panel);
+    return sim;
+  };
+}
+
 // The scenes as built (the state a run's dt is chosen in), and the slope settled, with Table I
 // / II's dashpots (c_theta as the table gives it, unclamped: --moment-dashpot paper), with all
 // of them but c_theta, and with none.
@@ -178,11 +187,7 @@ std::vector<MapPoint> scene_points(bool quick, const std::filesystem::path& fold
   for (const DashpotVariant& v : variants) {
     PanelDef panel;
     panel.contact = with(panel_contact(RollingCase::C), v);
-    out.push_back({"panel-C", "dashpots", "sphere", v.dashpots, panel.contact, [panel] {
-                     auto sim = std::make_unique<Simulation>(0.4 * 0.005);
-                     build_panel(*sim, panel);
-                     return sim;
-                   }});
+    out.push_back({"panel-C", "dashpots", "sphere", v.dashpots, panel.contact, panel_factory(panel)});
   }
   for (const DashpotVariant& v : variants) {
     SlopeDef slope = slope_paper_def(SlopeMode::landslide);
@@ -224,11 +229,8 @@ std::vector<MapPoint> euler_points(bool quick) {
   PanelDef panel;
   panel.contact = panel_contact(RollingCase::C);
   panel.contact.c_theta = 0.0;  // the "on-but-c_theta" variant of the scene points
-  out.push_back({"panel-C-euler", "integrator", "sphere", "on-but-c_theta", panel.contact, [panel] {
-                   auto sim = std::make_unique<Simulation>(0.4 * 0.005);
-                   build_panel(*sim, panel);
-                   return sim;
-                 }, Integrator::euler});
+  out.push_back({"panel-C-euler", "integrator", "sphere", "on-but-c_theta", panel.contact,
+                 panel_factory(panel), Integrator::euler});
   return out;
 }
 

@@ -115,10 +115,6 @@ bool finite_row(const PairLabRow& r) {
 
 }  // namespace
 
-double relative_error(double measured, double want) {
-  return std::abs(measured - want) / std::abs(want);
-}
-
 TwoBodyScales two_body_scales(TwoBodyFamily family) {
   const PairLab lab(case_config(family));
   return {lab.stability().dt_critical, std::numbers::pi * std::sqrt(grain_mass().m / k_n)};

@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "integrator.h"
+#include "relative_error.h"
 
 namespace rolldem {
 
@@ -64,8 +65,6 @@ struct TwoBodyRow {
   std::string note;               // empty, or what went wrong / what the engine lacks
 };
 
-// |measured - want| / |want| (NaN when measured is).
-double relative_error(double measured, double want);
 
 extern const char* const kTwoBodyCsvHeader;
 std::string two_body_csv_line(const TwoBodyRow& row);
