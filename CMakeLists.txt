@@ -18,6 +18,9 @@ find_package(benchmark QUIET)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+# a * b + c rounded twice, as written, on every instruction set: the SIMD builds of the force
+# pass's fast path and ROLLDEM_NATIVE then give the baseline build's bits (src/contact_batch.h).
+add_compile_options(-ffp-contract=off)
 # Tune for this machine's CPU (FMA, AVX2): about 13% faster force pass here, but the binaries
 # then run only on CPUs like it, so it is off by default.
 option(ROLLDEM_NATIVE "Compile with -march=native" OFF)
@@ -35,6 +38,7 @@ add_library(rolldem_core
   src/broad_phase.cpp
   src/contact_store.cpp
   src/force_pass.cpp
+  src/contact_batch.cpp
   src/integrator.cpp
   src/stability.cpp
   src/energy.cpp
@@ -49,6 +53,11 @@ add_library(rolldem_core
   src/plot_script.cpp
 )
 target_include_directories(rolldem_core PUBLIC src)
+# The lanes vectorize only when the compiler may evaluate both sides of a select: sqrt without
+# errno and floating-point operations that do not trap (no result changes; rounding is still
+# IEEE round-to-nearest, and -ffp-contract=off above keeps every rounding).
+set_source_files_properties(src/contact_batch.cpp PROPERTIES
+  COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")
 target_compile_definitions(rolldem_core PRIVATE ROLLDEM_TOOLS_DIR="${CMAKE_SOURCE_DIR}/tools")
 target_link_libraries(rolldem_core PUBLIC box2d::box2d Eigen3::Eigen OpenMP::OpenMP_CXX)
 

@@ -7,14 +7,33 @@
 namespace rolldem {
 
 // Energy stored in a linear spring holding force f: f^2 / (2k), J. Zero for k = 0.
-inline double spring_energy(double f, double k) { return k > 0.0 ? 0.5 * f * f / k : 0.0; }
+// f^2 (1/2k): the reciprocal depends on the parameters alone, so a loop over contacts takes it
+// once (the force pass's SIMD lanes multiply instead of dividing).
+inline double spring_energy(double f, double k) { return k > 0.0 ? f * f * (0.5 / k) : 0.0; }
 
 namespace detail {
 
-// exp(x), by its Taylor series where the overlaps live (x = u_N/(r_A+r_B) < 1e-3: the omitted
-// x^5/120 is below 1e-17) and std::exp beyond.
+// exp(x) for the overlaps of the exponential law (x = u_N/(r_A+r_B)), by its Taylor series:
+// to x^4 below 1e-3 (the omitted x^5/120 is below 1e-17), to x^8 below 0.05 (the omitted
+// x^9/9! below 6e-18, 1/20 of an ulp), std::exp beyond. The series are what the SIMD lanes of
+// the force pass evaluate (contact_batch.cpp); std::exp is left to the scalar path.
+inline constexpr double kExpShortSeriesEnd = 1e-3;
+inline constexpr double kExpLongSeriesEnd = 0.05;
+inline double exp_short_series(double x) {
+  return 1.0 + x * (1.0 + x * (0.5 + x * (1.0 / 6.0 + x * (1.0 / 24.0))));
+}
+inline double exp_long_series(double x) {
+  return 1.0 +
+         x * (1.0 +
+              x * (0.5 +
+                   x * (1.0 / 6.0 +
+                        x * (1.0 / 24.0 +
+                             x * (1.0 / 120.0 +
+                                  x * (1.0 / 720.0 + x * (1.0 / 5040.0 + x * (1.0 / 40320.0))))))));
+}
 inline double exp_small(double x) {
-  if (x < 1e-3) return 1.0 + x * (1.0 + x * (0.5 + x * (1.0 / 6.0 + x * (1.0 / 24.0))));
+  if (x < kExpShortSeriesEnd) return exp_short_series(x);
+  if (x < kExpLongSeriesEnd) return exp_long_series(x);
   return std::exp(x);
 }
 

@@ -38,6 +38,7 @@ constexpr int kBlocksPerThread = 4;
 constexpr std::size_t kRun = ForcePassWorkspace::kEnergyRun;
 // ForcePassWorkspace::owner, beside block indices 0 .. kMaxThreads - 1.
 constexpr std::uint8_t kNoBlock = 0xFF, kSharedGrain = 0xFE;
+constexpr std::size_t kNoGrain = static_cast<std::size_t>(-1);
 
 // First contact of block k of `blocks`: block k holds runs [R k / blocks, R (k + 1) / blocks)
 // of the R runs of kRun contacts (the last run may be short).
@@ -47,15 +48,19 @@ std::size_t block_begin(int k, int blocks, std::size_t n_contacts) {
 }
 
 // Contacts taken through each stage of phase 1 together (a divisor of kRun).
-constexpr std::size_t kBatch = 16;
+constexpr std::size_t kBatch = ContactBatch::kLanes;
+static_assert(kRun % kBatch == 0);
 
-// One contact between the stages of phase 1.
+// What the scalar path of one contact adds to the energy terms and counts.
+struct ScalarOutcome {
+  double dissipated = 0.0, rolling_work = 0.0;  // J
+  bool sliding = false;
+};
+
+// One contact between stages 2 and 3.
 struct Staged {
-  DiskMotion a, b;     // b: B's motion; for a wall, only its image radius r_A
-  ContactFrame frame;  // set when !apart
   ForcePassWorkspace::Loads on_a, on_b;  // set when closed
   bool wall = false;
-  bool apart = false;   // apart now and at the previous step: no law
   bool closed = false;  // u_n > 0 after the law
 };
 
@@ -155,12 +160,18 @@ ForcePassStats force_pass_impl(Grains& g, Walls& walls, ContactStore& store,
   double* const fy = g.fy.data();
   double* const moment = g.moment.data();
   std::size_t active = 0, sliding = 0;
+  // The fast path gives what the pass needs, not the record's every field (the tangent
+  // stiffness): a recorded pass takes the scalar path throughout.
+  const SimdLevel level = resolve_simd_level(in.simd);
+  const bool fast_path = level != SimdLevel::scalar && record == nullptr;
 
 #pragma omp parallel num_threads(threads) if (threads > 1)
   {
     // Phase 1, per contact, each block in store order: kinematics, law, history, and the loads
     // onto the grains (or, for a shared grain, into its slot).
     std::size_t my_active = 0, my_sliding = 0;
+    BatchInput lane_input;  // this thread's lanes
+    ContactBatch lanes;
     // Blocks go to whichever thread is free (a thread descheduled by other work holds up one
     // block, not a share of them); who computes a block changes no bit.
 #pragma omp for schedule(dynamic, 1) nowait
@@ -171,97 +182,150 @@ ForcePassStats force_pass_impl(Grains& g, Walls& walls, ContactStore& store,
           std::lower_bound(deferred, deferred_end, static_cast<std::uint32_t>(2 * c0));
       const std::uint32_t* next_wall =
           std::lower_bound(wall_contacts, wall_contacts_end, static_cast<std::uint32_t>(c0));
-      // A closed contact's loads on one grain; an open one's zero loads matter only to a slot.
-      const auto deliver = [&](std::uint32_t entry, std::size_t grain, const Loads& l,
-                               bool closed) {
-        if (next_deferred != deferred_end && *next_deferred == entry) {
-          deferred_loads[next_deferred - deferred] = l;
-          ++next_deferred;
-        } else if (closed) {
-          fx[grain] += l.fx;
-          fy[grain] += l.fy;
-          moment[grain] += l.moment;
-        }
+      // A grain's A-side loads from consecutive contacts (the store is sorted by A; a pair is
+      // never (a, a)) are summed in registers and stored when A changes: the additions of one
+      // += per contact, in the same order, without each waiting on the store before it.
+      std::size_t held = kNoGrain;
+      double held_fx = 0.0, held_fy = 0.0, held_moment = 0.0;
+      const auto store_held = [&] {
+        if (held == kNoGrain) return;
+        fx[held] = held_fx;
+        fy[held] = held_fy;
+        moment[held] = held_moment;
+        held = kNoGrain;
       };
-      // Each stage reads only what the stage before wrote for the same contact in this batch.
+      // The scalar path of one contact (the reference the fast path reproduces bit for bit):
+      // kinematics, law, history and loads; returns the energy terms and counts, which the
+      // caller sums in store order (in registers: nothing the loop carries lives in memory).
+      const auto scalar_contact = [&](std::size_t c, Staged& st) {
+        ScalarOutcome out;
+        const PairKey key = keys[c];
+        ContactHistory& h = history[c];
+        const DiskMotion a = motion_of(g, key.a, dt);
+        DiskMotion b;
+        ContactFrame frame;
+        Vec2 relative_displacement;
+        bool apart;
+        if (!st.wall) {
+          const std::size_t j = key.b;
+          const Vec2 branch = a.centre - Vec2{g.x[j], g.y[j]};
+          const double reach = a.r + g.r[j];
+          apart = dot(branch, branch) >= reach * reach && !(h.u_n_prev > 0.0);
+          if (!apart) {
+            b = motion_of(g, j, dt);
+            frame = disk_disk_frame(a, b);
+            relative_displacement = a.displacement - b.displacement;
+          }
+        } else {
+          const Wall& w = walls[key.wall_index()];
+          const WallPoint wp = closest_point(w, a.centre);
+          apart = wp.distance >= a.r && !(h.u_n_prev > 0.0);
+          if (!apart) {
+            const WallMotion wm{wp.normal, wp.point, wall_point_displacement(w, a.centre, dt),
+                                w.omega * dt};
+            frame = disk_wall_frame(a, wm);
+            relative_displacement = a.displacement - wm.point_displacement;
+            b.r = a.r;  // the wall's image grain
+          }
+        }
+        if (apart) {
+          h = {0.0, 0.0, 0.0, kUnknown};  // apart, and already apart last step
+          return out;
+        }
+        // A pair met for the first time already overlapping: its previous overlap from the
+        // motion.
+        if (std::isnan(h.u_n_prev)) h.u_n_prev = frame.inc.u_n + dot(relative_displacement, frame.n);
+        const ContactParams& params = st.wall ? pw : pg;
+        const ContactResult result = contact_law<M>(params, frame.inc, h, dt);
+        // Field by field: a struct copy here goes through the stack in 16-byte pieces whose
+        // loads wait on 8-byte stores (store forwarding fails).
+        h.f_s = result.history.f_s;
+        h.f_r = result.history.f_r;
+        h.m_s = result.history.m_s;
+        h.u_n_prev = result.history.u_n_prev;
+        if (record) record[c] = result.loads;
+        out.dissipated = result.loads.dissipated;
+        if (frame.inc.u_n <= 0.0) {
+          h.u_n_prev = kUnknown;
+          return out;
+        }
+        st.closed = true;
+        out.sliding = result.loads.sliding;
+        if constexpr (M.rolling_force)
+          out.rolling_work = rolling_force_excess_work(frame, a, b, st.wall, result.loads.f_r,
+                                                       params.rolling_force);
+        const PairLoads loads = distribute_loads(frame, a.r, b.r, result.loads, params.rolling_force);
+        st.on_a = {loads.force_a.x, loads.force_a.y, loads.moment_a};
+        st.on_b = {loads.force_b.x, loads.force_b.y, loads.moment_b};
+        return out;
+      };
       Staged staged[kBatch];
       for (std::size_t run_begin = c0; run_begin < c1; run_begin += kRun) {
         const std::size_t run_end = std::min(run_begin + kRun, c1);
         double run_dissipated = 0.0, run_rolling_work = 0.0;
         for (std::size_t batch = run_begin; batch < run_end; batch += kBatch) {
           const std::size_t n_batch = std::min(kBatch, run_end - batch);
-          // Stage 1, kinematics: each contact's sqrt and divisions do not wait on the one before.
-          for (std::size_t s = 0; s < n_batch; ++s) {
-            const std::size_t c = batch + s;
-            Staged& st = staged[s];
-            const PairKey key = keys[c];
-            ContactHistory& h = history[c];
-            st.a = motion_of(g, key.a, dt);
-            st.wall = key.is_wall();
-            Vec2 relative_displacement;
-            if (!st.wall) {
-              const std::size_t j = key.b;
-              const Vec2 branch = st.a.centre - Vec2{g.x[j], g.y[j]};
-              const double reach = st.a.r + g.r[j];
-              st.apart = dot(branch, branch) >= reach * reach && !(h.u_n_prev > 0.0);
-              if (!st.apart) {
-                st.b = motion_of(g, j, dt);
-                st.frame = disk_disk_frame(st.a, st.b);
-                relative_displacement = st.a.displacement - st.b.displacement;
-              }
-            } else {
-              const Wall& w = walls[key.wall_index()];
-              const WallPoint wp = closest_point(w, st.a.centre);
-              st.apart = wp.distance >= st.a.r && !(h.u_n_prev > 0.0);
-              if (!st.apart) {
-                const WallMotion wm{wp.normal, wp.point,
-                                    wall_point_displacement(w, st.a.centre, dt), w.omega * dt};
-                st.frame = disk_wall_frame(st.a, wm);
-                relative_displacement = st.a.displacement - wm.point_displacement;
-                st.b.r = st.a.r;  // the wall's image grain
-              }
+          // Stage 1, the fast path: the grains and histories into the lanes, then the kernel.
+          for (std::size_t s = 0; s < n_batch; ++s) staged[s].wall = keys[batch + s].is_wall();
+          if (fast_path) {
+            for (std::size_t s = 0; s < n_batch; ++s) {
+              const PairKey key = keys[batch + s];
+              const std::size_t i = key.a;
+              const std::size_t j = key.is_wall() ? i : key.b;  // a wall's lane: the scalar law
+              lane_input.ax[s] = g.x[i];
+              lane_input.ay[s] = g.y[i];
+              lane_input.avx[s] = g.vx[i];
+              lane_input.avy[s] = g.vy[i];
+              lane_input.aomega[s] = g.omega[i];
+              lane_input.ar[s] = g.r[i];
+              lane_input.bx[s] = g.x[j];
+              lane_input.by[s] = g.y[j];
+              lane_input.bvx[s] = g.vx[j];
+              lane_input.bvy[s] = g.vy[j];
+              lane_input.bomega[s] = g.omega[j];
+              lane_input.br[s] = g.r[j];
+              lane_input.wall[s] = key.is_wall();
+              const ContactHistory& h = history[batch + s];
+              lane_input.h_f_s[s] = h.f_s;
+              lane_input.h_f_r[s] = h.f_r;
+              lane_input.h_m_s[s] = h.m_s;
+              lane_input.h_u_n_prev[s] = h.u_n_prev;
             }
-            if (st.apart) {
-              h = {0.0, 0.0, 0.0, kUnknown};  // apart, and already apart last step
-            } else if (std::isnan(h.u_n_prev)) {
-              // A pair met for the first time already overlapping: its previous overlap from
-              // the motion.
-              h.u_n_prev = st.frame.inc.u_n + dot(relative_displacement, st.frame.n);
-            }
+            contact_batch(lane_input, n_batch, lanes, pg, M, dt, level);
           }
-          // Stage 2, the law, the history and the loads, in store order (the energy sums).
+          std::size_t batch_active = 0, batch_sliding = 0;
+          // Stage 2, in store order (the energy sums): each contact's results, from the lanes or
+          // the scalar path.
           for (std::size_t s = 0; s < n_batch; ++s) {
             const std::size_t c = batch + s;
             Staged& st = staged[s];
             st.closed = false;
-            if (st.apart) continue;
-            ContactHistory& h = history[c];
-            const ContactParams& params = st.wall ? pw : pg;
-            const ContactResult result = contact_law<M>(params, st.frame.inc, h, dt);
-            // Field by field: a struct copy here goes through the stack in 16-byte pieces
-            // whose loads wait on 8-byte stores (store forwarding fails).
-            h.f_s = result.history.f_s;
-            h.f_r = result.history.f_r;
-            h.m_s = result.history.m_s;
-            h.u_n_prev = result.history.u_n_prev;
-            if (record) record[c] = result.loads;
-            run_dissipated += result.loads.dissipated;
-            if (st.frame.inc.u_n <= 0.0) {
-              h.u_n_prev = kUnknown;
-              continue;
+            const std::int64_t status = fast_path ? lanes.status[s] : ContactBatch::scalar;
+            if (status == ContactBatch::fast) {
+              ContactHistory& h = history[c];
+              h.f_s = lanes.f_s[s];
+              h.f_r = lanes.f_r[s];
+              h.m_s = lanes.m_s[s];
+              h.u_n_prev = lanes.u_n[s];
+              run_dissipated += lanes.dissipated[s];
+              if constexpr (M.rolling_force) run_rolling_work += lanes.rolling_work[s];
+              ++batch_active;
+              batch_sliding += lanes.sliding[s];
+              st.closed = true;
+              st.on_a = {lanes.fa_x[s], lanes.fa_y[s], lanes.moment_a[s]};
+              st.on_b = {lanes.fb_x[s], lanes.fb_y[s], lanes.moment_b[s]};
+            } else if (status == ContactBatch::apart) {
+              history[c] = {0.0, 0.0, 0.0, kUnknown};
+            } else {
+              const ScalarOutcome o = scalar_contact(c, st);
+              run_dissipated += o.dissipated;
+              run_rolling_work += o.rolling_work;
+              batch_active += st.closed;
+              batch_sliding += o.sliding;
             }
-            st.closed = true;
-            ++my_active;
-            my_sliding += result.loads.sliding;
-            if constexpr (M.rolling_force)
-              run_rolling_work += rolling_force_excess_work(st.frame, st.a, st.b, st.wall,
-                                                            result.loads.f_r, params.rolling_force);
-            const PairLoads loads =
-                distribute_loads(st.frame, st.a.r, st.b.r, result.loads, params.rolling_force);
-            st.on_a = {loads.force_a.x, loads.force_a.y, loads.moment_a};
-            st.on_b = {loads.force_b.x, loads.force_b.y, loads.moment_b};
           }
-          // Stage 3, onto the grains (or slots, or the wall's list), in store order.
+          // Stage 3, onto the grains (or slots, or the wall's list), in store order. A closed
+          // contact's loads go onto each grain; a shared grain's slot takes them, zero when open.
           for (std::size_t s = 0; s < n_batch; ++s) {
             const std::size_t c = batch + s;
             const Staged& st = staged[s];
@@ -269,17 +333,36 @@ ForcePassStats force_pass_impl(Grains& g, Walls& walls, ContactStore& store,
             const Loads on_a = st.closed ? st.on_a : Loads{};
             const Loads on_b = st.closed ? st.on_b : Loads{};
             const auto entry = static_cast<std::uint32_t>(2 * c);
-            deliver(entry, key.a, on_a, st.closed);
-            if (!st.wall) {
-              deliver(entry + 1, key.b, on_b, st.closed);
-            } else {
-              wall_loads[next_wall - wall_contacts] = {on_a, st.closed};
-              ++next_wall;
+            if (key.a != held) store_held();
+            if (next_deferred != deferred_end && *next_deferred == entry) {
+              deferred_loads[next_deferred++ - deferred] = on_a;
+            } else if (st.closed) {
+              if (held == kNoGrain) {
+                held = key.a;
+                held_fx = fx[held];
+                held_fy = fy[held];
+                held_moment = moment[held];
+              }
+              held_fx += on_a.fx;
+              held_fy += on_a.fy;
+              held_moment += on_a.moment;
+            }
+            if (st.wall) {
+              wall_loads[next_wall++ - wall_contacts] = {on_a, st.closed};
+            } else if (next_deferred != deferred_end && *next_deferred == entry + 1) {
+              deferred_loads[next_deferred++ - deferred] = on_b;
+            } else if (st.closed) {
+              fx[key.b] += on_b.fx;
+              fy[key.b] += on_b.fy;
+              moment[key.b] += on_b.moment;
             }
           }
+          my_active += batch_active;
+          my_sliding += batch_sliding;
         }
         runs[run_begin / kRun] = {run_dissipated, run_rolling_work};
       }
+      store_held();
     }
 #pragma omp atomic
     active += my_active;

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "contact_batch.h"
 #include "contact_kinematics.h"
 #include "contact_law.h"
 #include "contact_store.h"
@@ -122,6 +123,9 @@ struct ForcePassInput {
   int threads = 1;
   // Buffers kept between calls; nullptr: the pass uses (and allocates) its own.
   ForcePassWorkspace* workspace = nullptr;
+  // Which build of the SIMD fast path runs the grain-grain contacts (contact_batch.h); scalar:
+  // none. Every choice gives the same bits.
+  SimdLevel simd = SimdLevel::best;
 };
 
 // Adds contact loads to grains.fx/fy/moment (which the caller clears) and to walls' force and

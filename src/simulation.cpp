@@ -24,7 +24,7 @@ void Simulation::step(std::vector<ContactLoads>* record) {
   }
   const ForcePassStats pass =
       force_pass(grains, walls, store_,
-                 {&grain_contact, &wall_contact, dt, record, threads, &force_workspace_});
+                 {&grain_contact, &wall_contact, dt, record, threads, &force_workspace_, simd});
   const Vec2 body_acceleration = body_force.at(time_);
   PlateFrictionStats plate_stats;
   if (!plates.contacts.empty())

@@ -255,7 +255,12 @@ TEST(Determinism, ThreadedPassEqualsTheSerialScatterBitForBit) {
       return u;
     };
     ASSERT_GT(s_ref.size(), 4 * ForcePassWorkspace::kEnergyRun) << "several energy runs";
-    // 0 counts as 1; 64 (the most) leaves each block one run of contacts or none.
+    // 0 counts as 1; 64 (the most) leaves each block one run of contacts or none. Every build
+    // of the SIMD fast path this CPU runs, and none (scalar).
+    for (SimdLevel level :
+         {SimdLevel::scalar, SimdLevel::baseline, SimdLevel::avx2, SimdLevel::avx512}) {
+    if (!simd_level_supported(level)) continue;
+    SCOPED_TRACE(simd_level_name(level));
     for (int threads : {0, 1, 2, 3, 4, 64}) {
       Grains g = grains;
       Walls w = walls;
@@ -265,6 +270,7 @@ TEST(Determinism, ThreadedPassEqualsTheSerialScatterBitForBit) {
       ForcePassInput in{&p, &p, dt};
       in.threads = threads;
       in.workspace = &workspace;
+      in.simd = level;
       const ForcePassStats got = force_pass(g, w, s, in);
       if (threads > 1) {
         EXPECT_GT(workspace.shared_grains.size(), 0u) << "grains on both sides of a block cut";
@@ -288,6 +294,7 @@ TEST(Determinism, ThreadedPassEqualsTheSerialScatterBitForBit) {
       EXPECT_EQ(bits(got.wall_work), bits(want.wall_work)) << threads << " threads";
       EXPECT_EQ(got.active, want.active);
       EXPECT_EQ(got.sliding, want.sliding);
+    }
     }
   }
 }

@@ -108,8 +108,26 @@ int main(int argc, char** argv) {
   app.add_option("--threads", threads, "OpenMP threads of the force pass")->check(CLI::Range(1, 1024))->capture_default_str();
   app.add_option("--dt", dt_given, "time step, s (default: half the estimated spring limit)")->check(finite_positive());
   app.add_option("--write-lammps-data", lammps_data, "write the packing as a LAMMPS data file and exit");
+  std::vector<std::string> simd_names{"best"};
+  const std::vector<std::pair<std::string, SimdLevel>> simd_choices{
+      {"best", SimdLevel::best},         {"scalar", SimdLevel::scalar},
+      {"baseline", SimdLevel::baseline}, {"avx2", SimdLevel::avx2},
+      {"avx512", SimdLevel::avx512}};
+  app.add_option("--simd", simd_names,
+                 "builds of the force pass's fast path; several (comma-separated) take turns, "
+                 "repeat by repeat, on the same run, each with its own median")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"best", "scalar", "baseline", "avx2", "avx512"}))
+      ->capture_default_str();
   if (const ParseOutcome parsed = parse_command_line(app, argc, argv); !parsed.go_on())
     return report(parsed);
+  std::vector<SimdLevel> simd_levels;
+  for (const std::string& name : simd_names) {
+    for (const auto& [choice, level] : simd_choices)
+      if (choice == name) simd_levels.push_back(level);
+    if (!simd_level_supported(simd_levels.back()))
+      return report(input_error("rolldem-bench", "--simd " + name + ": this CPU lacks it"));
+  }
 
   Simulation sim(5e-4);
   const RollingCase rc = rolling == "none" ? RollingCase::none
@@ -145,31 +163,41 @@ int main(int argc, char** argv) {
     return 0;
   }
   sim.run(100);  // warm-up
-  std::vector<double> ns_particle, ns_contact, cpu_particle;
-  for (int r = 0; r < repeats; ++r) {
+  // Repeat r runs simd_levels[r % L]: the builds take turns on the same state (they give the
+  // same bits, so the digest is that of any one of them).
+  const std::size_t n_levels = simd_levels.size();
+  std::vector<std::vector<double>> ns_particle(n_levels), ns_contact(n_levels), cpu_particle(n_levels);
+  for (int r = 0; r < repeats * static_cast<int>(n_levels); ++r) {
+    const std::size_t k = static_cast<std::size_t>(r) % n_levels;
+    sim.simd = simd_levels[k];
     const double cpu0 = process_cpu_ns();
     const auto t0 = std::chrono::steady_clock::now();
     sim.run(steps);
     const double ns = std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count();
-    cpu_particle.push_back((process_cpu_ns() - cpu0) / (double(steps) * double(n)));
-    ns_particle.push_back(ns / (double(steps) * double(n)));
-    ns_contact.push_back(ns / (double(steps) * double(sim.last_step().active_contacts)));
+    cpu_particle[k].push_back((process_cpu_ns() - cpu0) / (double(steps) * double(n)));
+    ns_particle[k].push_back(ns / (double(steps) * double(n)));
+    ns_contact[k].push_back(ns / (double(steps) * double(sim.last_step().active_contacts)));
   }
   auto median = [](std::vector<double> v) {
     std::sort(v.begin(), v.end());
     return v[v.size() / 2];
   };
-  const double np = median(ns_particle), nc = median(ns_contact);
   std::printf("grains %zu, closed contacts %zu, candidate pairs %zu, rolling %s, dt %.4g s, threads %d\n",
               n, sim.last_step().active_contacts, sim.contacts().size(), rolling.c_str(), sim.dt,
               threads);
   std::printf("state digest after %lld steps: %016llx\n", static_cast<long long>(sim.step_count()),
               static_cast<unsigned long long>(state_digest(sim)));
-  std::printf("median of %d x %d steps: %.2f ns/particle-step, %.2f ns/contact-step, %.3g particle-steps/s\n",
-              repeats, steps, np, nc, 1e9 / np);
-  const double cpu = median(cpu_particle);
-  std::printf("process CPU time: median %.2f ns/particle-step (all threads), %.3g particle-steps per CPU-second; CPU/wall %.0f%%\n",
-              cpu, 1e9 / cpu, 100.0 * cpu / np);
+  for (std::size_t k = 0; k < n_levels; ++k) {
+    const double np = median(ns_particle[k]), nc = median(ns_contact[k]);
+    const std::string simd = n_levels > 1 || simd_levels[k] != SimdLevel::best
+                                 ? std::string("simd ") + simd_level_name(simd_levels[k]) + ": "
+                                 : std::string();
+    std::printf("%smedian of %d x %d steps: %.2f ns/particle-step, %.2f ns/contact-step, %.3g particle-steps/s\n",
+                simd.c_str(), repeats, steps, np, nc, 1e9 / np);
+    const double cpu = median(cpu_particle[k]);
+    std::printf("%sprocess CPU time: median %.2f ns/particle-step (all threads), %.3g particle-steps per CPU-second; CPU/wall %.0f%%\n",
+                simd.c_str(), cpu, 1e9 / cpu, 100.0 * cpu / np);
+  }
   // Peak resident memory of the whole process (the stability estimate's temporaries included,
   // unless --dt skipped it) and the resident memory once the first step had built everything.
   const std::size_t hwm = proc_status_bytes("VmHWM"), rss = proc_status_bytes("VmRSS");

@@ -1,0 +1,301 @@
+#include "contact_batch.h"
+
+#include <cmath>
+
+namespace rolldem {
+
+namespace {
+
+
+// The law's parameters as the lanes read them, with 1/dt taken once (as the scalar law does).
+struct LaneParams {
+  double dt, inv_dt;
+  std::int64_t exponential;  // 0 or 1 (not bool: a flag as wide as the doubles vectorizes)
+  bool paper;                // the rolling force's mode: a template argument of the lanes
+  double k_n, c_n, k_s, c_s, mu_s, k_r, c_r, mu_r, k_theta, c_theta, eccentricity;
+};
+
+// spring_energy (contact_law_impl.h): f^2 (1/2k), zero for k = 0 (1/2k is loop invariant).
+[[gnu::always_inline]] inline double lane_spring_energy(double f, double k) {
+  return k > 0.0 ? f * f * (0.5 / k) : 0.0;
+}
+
+struct LaneCapped {
+  double value, spring, dissipated;
+  std::int64_t capped;  // 0 or 1: lanes' flags as wide as their doubles, so that they vectorize
+};
+
+// detail::capped_spring_dashpot_inv with both branches evaluated and selected.
+[[gnu::always_inline]] inline LaneCapped lane_capped(double k, double c, double spring,
+                                                     double increment, double cap,
+                                                     double inv_dt) {
+  const double trial_spring = spring - k * increment;
+  const double damping = c * increment * inv_dt;
+  const double trial = trial_spring - damping;
+  const bool within = std::abs(trial) <= cap;
+  const double capped_value = std::copysign(cap, trial);
+  // std::clamp(trial_spring, -cap, cap), comparison for comparison.
+  const double clamped =
+      trial_spring < -cap ? -cap : (cap < trial_spring ? cap : trial_spring);
+  const double spring_energy_change =
+      clamped == trial_spring
+          ? -0.5 * increment * (spring + trial_spring)
+          : lane_spring_energy(clamped, k) - lane_spring_energy(spring, k);
+  const double capped_loss = -capped_value * increment - spring_energy_change;
+  return {within ? trial : capped_value, within ? trial_spring : clamped,
+          within ? damping * increment : capped_loss, within ? 0 : 1};
+}
+
+// detail::capped_loss.
+[[gnu::always_inline]] inline double lane_capped_loss(double acting, double increment,
+                                                      double spring_old, double spring_new,
+                                                      double k) {
+  return -acting * increment -
+         (lane_spring_energy(spring_new, k) - lane_spring_energy(spring_old, k));
+}
+
+// One lane: disk_disk_frame, the first-met overlap, contact_law<M>, rolling_force_excess_work
+// and distribute_loads, each step as in the scalar functions (MODEL.md sections 2-4).
+template <ContactMechanisms M, bool kPaper>
+[[gnu::always_inline]] inline void lane(const BatchInput& __restrict in, ContactBatch& __restrict b, std::size_t l,
+                                        const LaneParams& p) {
+  const bool wall = in.wall[l] != 0;
+  const double h_f_s = in.h_f_s[l], h_f_r = in.h_f_r[l], h_m_s = in.h_m_s[l];
+  const double h_u_n_prev = in.h_u_n_prev[l];
+  // motion_of: displacements over the step.
+  const double a_dx = in.avx[l] * p.dt, a_dy = in.avy[l] * p.dt, a_dtheta = in.aomega[l] * p.dt;
+  const double b_dx = in.bvx[l] * p.dt, b_dy = in.bvy[l] * p.dt, b_dtheta = in.bomega[l] * p.dt;
+  const double r_a = in.ar[l], r_b = in.br[l];
+  // The pass's apart test, then disk_disk_frame.
+  const double branch_x = in.ax[l] - in.bx[l], branch_y = in.ay[l] - in.by[l];
+  const double distance_sq = branch_x * branch_x + branch_y * branch_y;
+  const double reach = r_a + r_b;
+  const bool apart = (distance_sq >= reach * reach) & !(h_u_n_prev > 0.0) & !wall;
+  const double d = std::sqrt(distance_sq);
+  const double inv_d = 1.0 / d;
+  const double n_x = inv_d * branch_x, n_y = inv_d * branch_y;
+  const double x_x = n_y, x_y = -n_x;  // contact_tangent
+  const double rel_x = a_dx - b_dx, rel_y = a_dy - b_dy;
+  const double dtheta_o = (n_x * rel_y - n_y * rel_x) * inv_d;
+  const double da = r_a * (a_dtheta - dtheta_o);
+  const double db = r_b * (b_dtheta - dtheta_o);
+  const double u_n = r_a + r_b - d;
+  const double du_s = da + db;
+  const double du_r = da - db;
+  const double dtheta_r = a_dtheta - b_dtheta;
+  const double radius_sum = r_a + r_b;
+  const bool first_met = h_u_n_prev != h_u_n_prev;  // NaN: overlap unknown
+
+  // normal_force, eqs. 34-35; exp_small's series only (the scalar law takes the rest).
+  const double ratio = u_n / radius_sum;
+  const double series =
+      ratio < detail::kExpShortSeriesEnd ? detail::exp_short_series(ratio)
+                                         : detail::exp_long_series(ratio);
+  const double k_secant = p.exponential != 0 ? p.k_n * series : p.k_n;
+  const double du = u_n - h_u_n_prev;
+  const double spring = k_secant * u_n;
+  const double damping = p.c_n * du * p.inv_dt;
+  const double trial = spring + damping;
+  // Bitwise, not short-circuit: no branches in a lane.
+  const bool fast = (u_n > 0.0) & (trial >= 0.0) &
+                    ((p.exponential == 0) | (ratio < detail::kExpLongSeriesEnd)) & !first_met &
+                    !wall;
+  const double f_n = trial;
+  const double normal_dissipated = damping * du;
+
+  // Sliding force, eqs. 20-22, then the rolling force and the total cap, eqs. 26-27.
+  const LaneCapped slide = lane_capped(p.k_s, p.c_s, h_f_s, du_s, p.mu_s * f_n, p.inv_dt);
+  double f_s = slide.value, f_r = 0.0, spring_s = slide.spring, spring_r = 0.0;
+  double tangential_dissipated = slide.dissipated;
+  std::int64_t sliding = slide.capped;
+  if constexpr (M.rolling_force) {
+    const LaneCapped roll = lane_capped(p.k_r, p.c_r, h_f_r, du_r, p.mu_r * f_n, p.inv_dt);
+    f_r = roll.value;
+    spring_r = roll.spring;
+    tangential_dissipated += roll.dissipated;
+    const double cap = p.mu_s * f_n;
+    const double total = std::abs(f_s) + std::abs(f_r);
+    const bool binds = total > cap;
+    const double factor = total > 0.0 ? cap / total : 0.0;
+    const double capped_f_s = f_s * factor, capped_f_r = f_r * factor;
+    const double capped_spring_s = spring_s * factor, capped_spring_r = spring_r * factor;
+    const double capped_dissipated =
+        lane_capped_loss(capped_f_s, du_s, h_f_s, capped_spring_s, p.k_s) +
+        lane_capped_loss(capped_f_r, du_r, h_f_r, capped_spring_r, p.k_r);
+    f_s = binds ? capped_f_s : f_s;
+    f_r = binds ? capped_f_r : f_r;
+    spring_s = binds ? capped_spring_s : spring_s;
+    spring_r = binds ? capped_spring_r : spring_r;
+    tangential_dissipated = binds ? capped_dissipated : tangential_dissipated;
+    sliding = binds ? 1 : sliding;
+  }
+  double dissipated = normal_dissipated + tangential_dissipated;
+  double m_r = 0.0, m_s = 0.0;
+  if constexpr (M.rolling_moment) {
+    // Rolling resistance moment, eqs. 23-25.
+    const LaneCapped moment = lane_capped(p.k_theta, p.c_theta, h_m_s, dtheta_r,
+                                          p.eccentricity * f_n, p.inv_dt);
+    m_r = moment.value;
+    m_s = moment.spring;
+    dissipated += moment.dissipated;
+  }
+
+  // rolling_force_excess_work (two grains).
+  double rolling_work = 0.0;
+  if constexpr (M.rolling_force) {
+    const double spring_share = f_r * du_r;
+    if constexpr (kPaper) {
+      rolling_work =
+          f_r * ((a_dx + b_dx) * x_x + (a_dy + b_dy) * x_y + r_a * a_dtheta - r_b * b_dtheta) -
+          spring_share;
+    } else {
+      const double r_eff = 2.0 * r_a * r_b / (r_a + r_b);
+      rolling_work = f_r * r_eff * dtheta_r - spring_share;
+    }
+  }
+
+  // distribute_loads, eq. 36.
+  const double normal_x = f_n * n_x, normal_y = f_n * n_y;
+  if constexpr (kPaper) {
+    b.fa_x[l] = normal_x + (f_s + f_r) * x_x;
+    b.fa_y[l] = normal_y + (f_s + f_r) * x_y;
+    b.fb_x[l] = -normal_x + (f_r - f_s) * x_x;
+    b.fb_y[l] = -normal_y + (f_r - f_s) * x_y;
+    b.moment_a[l] = r_a * (f_s + f_r) + m_r;
+    b.moment_b[l] = r_b * (f_s - f_r) - m_r;
+  } else {
+    const double r_eff = 2.0 * r_a * r_b / (r_a + r_b);
+    const double force_ax = normal_x + f_s * x_x, force_ay = normal_y + f_s * x_y;
+    b.fa_x[l] = force_ax;
+    b.fa_y[l] = force_ay;
+    b.fb_x[l] = -force_ax;
+    b.fb_y[l] = -force_ay;
+    b.moment_a[l] = r_a * f_s + r_eff * f_r + m_r;
+    b.moment_b[l] = r_b * f_s - r_eff * f_r - m_r;
+  }
+
+  b.status[l] = apart ? ContactBatch::apart : fast ? ContactBatch::fast : ContactBatch::scalar;
+  b.sliding[l] = sliding;
+  b.dissipated[l] = dissipated;
+  b.f_s[l] = spring_s;
+  b.f_r[l] = spring_r;
+  b.m_s[l] = m_s;
+  b.u_n[l] = u_n;
+  b.rolling_work[l] = rolling_work;
+}
+
+template <ContactMechanisms M>
+[[gnu::always_inline]] inline void lanes(const BatchInput& __restrict in, std::size_t n, ContactBatch& __restrict b,
+                                         const LaneParams& p) {
+  if (p.paper) {
+#pragma omp simd
+    for (std::size_t l = 0; l < n; ++l) lane<M, true>(in, b, l, p);
+  } else {
+#pragma omp simd
+    for (std::size_t l = 0; l < n; ++l) lane<M, false>(in, b, l, p);
+  }
+}
+
+// One build of the kernel per instruction set; the bodies are the same source.
+using Kernel = void (*)(const BatchInput&, std::size_t, ContactBatch&, const LaneParams&,
+                        ContactMechanisms);
+
+[[gnu::always_inline]] inline void dispatch_mechanisms(const BatchInput& in, std::size_t n,
+                                                       ContactBatch& b, const LaneParams& p,
+                                                       ContactMechanisms m) {
+  if (m.rolling_force && m.rolling_moment)
+    return lanes<ContactMechanisms{true, true}>(in, n, b, p);
+  if (m.rolling_force) return lanes<ContactMechanisms{true, false}>(in, n, b, p);
+  if (m.rolling_moment) return lanes<ContactMechanisms{false, true}>(in, n, b, p);
+  lanes<ContactMechanisms{false, false}>(in, n, b, p);
+}
+
+void kernel_baseline(const BatchInput& in, std::size_t n, ContactBatch& b, const LaneParams& p,
+                     ContactMechanisms m) {
+  dispatch_mechanisms(in, n, b, p, m);
+}
+
+#if defined(__x86_64__) && defined(__GNUC__)
+#define ROLLDEM_X86_KERNELS 1
+[[gnu::target("arch=x86-64-v3")]] void kernel_avx2(const BatchInput& in, std::size_t n,
+                                                   ContactBatch& b, const LaneParams& p,
+                                                   ContactMechanisms m) {
+  dispatch_mechanisms(in, n, b, p, m);
+}
+[[gnu::target("arch=x86-64-v4")]] void kernel_avx512(const BatchInput& in, std::size_t n,
+                                                     ContactBatch& b, const LaneParams& p,
+                                                     ContactMechanisms m) {
+  dispatch_mechanisms(in, n, b, p, m);
+}
+#endif
+
+Kernel kernel_for(SimdLevel level) {
+#ifdef ROLLDEM_X86_KERNELS
+  if (level == SimdLevel::avx512) return kernel_avx512;
+  if (level == SimdLevel::avx2) return kernel_avx2;
+#endif
+  (void)level;
+  return kernel_baseline;
+}
+
+}  // namespace
+
+bool simd_level_supported(SimdLevel level) {
+  switch (level) {
+    case SimdLevel::best:
+    case SimdLevel::scalar:
+    case SimdLevel::baseline:
+      return true;
+#ifdef ROLLDEM_X86_KERNELS
+    case SimdLevel::avx2:
+      return __builtin_cpu_supports("x86-64-v3");
+    case SimdLevel::avx512:
+      return __builtin_cpu_supports("x86-64-v4");
+#else
+    case SimdLevel::avx2:
+    case SimdLevel::avx512:
+      return false;
+#endif
+  }
+  return false;
+}
+
+SimdLevel resolve_simd_level(SimdLevel level) {
+  if (level != SimdLevel::best) return level;
+  if (simd_level_supported(SimdLevel::avx512)) return SimdLevel::avx512;
+  if (simd_level_supported(SimdLevel::avx2)) return SimdLevel::avx2;
+  return SimdLevel::baseline;
+}
+
+const char* simd_level_name(SimdLevel level) {
+  switch (level) {
+    case SimdLevel::best: return "best";
+    case SimdLevel::scalar: return "scalar";
+    case SimdLevel::baseline: return "baseline";
+    case SimdLevel::avx2: return "avx2";
+    case SimdLevel::avx512: return "avx512";
+  }
+  return "?";
+}
+
+void contact_batch(const BatchInput& in, std::size_t n, ContactBatch& out, const ContactParams& p,
+                   ContactMechanisms m, double dt, SimdLevel level) {
+  const LaneParams lane_params{dt,
+                               1.0 / dt,
+                               p.normal_law == NormalLaw::exponential ? 1 : 0,
+                               p.rolling_force == RollingForceMode::paper,
+                               p.k_n,
+                               p.c_n,
+                               p.k_s,
+                               p.c_s,
+                               p.mu_s,
+                               p.k_r,
+                               p.c_r,
+                               p.mu_r,
+                               p.k_theta,
+                               p.c_theta,
+                               p.rolling_eccentricity};
+  kernel_for(resolve_simd_level(level))(in, n, out, lane_params, m);
+}
+
+}  // namespace rolldem

@@ -1,0 +1,71 @@
+// The force pass's fast path: the grain-grain kinematics, law and load split of a batch of
+// contacts, lane by lane in structure-of-arrays form so that the compiler runs the lanes in SIMD
+// registers (8 doubles in an AVX-512 register). Every lane does the operations of the scalar
+// functions it replaces (disk_disk_frame, contact_law, distribute_loads,
+// rolling_force_excess_work), in the same order, with branches turned into selects, and the
+// file is compiled without contracting a * b + c into one rounding (-ffp-contract=off): the
+// results are the scalar path's bits on every instruction set. Lanes the fast path does not
+// cover (a wall, an opening or clipped contact, an overlap beyond exp_small's series) are
+// flagged for the scalar law.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "broad_phase.h"
+#include "contact_law.h"
+
+namespace rolldem {
+
+// Which build of the fast path the force pass runs. Every choice gives the same bits.
+enum class SimdLevel : std::uint8_t {
+  best,      // the widest this CPU supports (avx512, else avx2, else baseline)
+  scalar,    // no fast path: every contact through the scalar law (the reference path)
+  baseline,  // the fast path compiled for the x86-64 baseline (SSE2: 2 doubles a register)
+  avx2,      // x86-64-v3 (AVX2, 4 doubles)
+  avx512,    // x86-64-v4 (AVX-512, 8 doubles)
+};
+
+// Whether this CPU (and build) can run `level`; best and scalar always can.
+bool simd_level_supported(SimdLevel level);
+// `best` resolved for this CPU; other levels unchanged.
+SimdLevel resolve_simd_level(SimdLevel level);
+const char* simd_level_name(SimdLevel level);
+
+// What the kernel reads: the two grains and the history of each contact of a batch, a lane per
+// contact (the pass copies them in: gather instructions and the kernel reading or writing the
+// store's interleaved histories measured slower). SI units.
+struct BatchInput {
+  static constexpr std::size_t kLanes = 16;
+  alignas(64) double ax[kLanes], ay[kLanes], avx[kLanes], avy[kLanes], aomega[kLanes], ar[kLanes];
+  alignas(64) double bx[kLanes], by[kLanes], bvx[kLanes], bvy[kLanes], bomega[kLanes], br[kLanes];
+  alignas(64) double h_f_s[kLanes], h_f_r[kLanes], h_m_s[kLanes], h_u_n_prev[kLanes];
+  alignas(64) std::int64_t wall[kLanes];  // non-zero: B is a wall (the lane goes to the scalar law)
+};
+
+// The kernel's results for a batch, a lane per contact.
+struct ContactBatch {
+  static constexpr std::size_t kLanes = 16;
+
+  enum Status : std::int64_t {
+    fast = 0,    // closed; the outputs below are the contact's results
+    apart = 1,   // apart now and at the previous step: no law, the history is cleared
+    scalar = 2,  // run the scalar law (a wall, opening, clipped, or first met)
+  };
+
+  alignas(64) std::int64_t status[kLanes];
+  // Fast lanes only: whether a friction cap binds, the energy terms (J), the loads on A and
+  // on B (N, N m; eq. 36 as distribute_loads splits them).
+  alignas(64) std::int64_t sliding[kLanes];
+  alignas(64) double f_s[kLanes], f_r[kLanes], m_s[kLanes], u_n[kLanes];  // the new history
+  alignas(64) double dissipated[kLanes], rolling_work[kLanes];
+  alignas(64) double fa_x[kLanes], fa_y[kLanes], moment_a[kLanes];
+  alignas(64) double fb_x[kLanes], fb_y[kLanes], moment_b[kLanes];
+};
+
+// Runs the n <= kLanes contacts of `in` with the grain-grain law `p` and mechanisms `m` on the
+// build `level` (not scalar; best is resolved here). dt in s.
+void contact_batch(const BatchInput& in, std::size_t n, ContactBatch& out, const ContactParams& p,
+                   ContactMechanisms m, double dt, SimdLevel level);
+
+}  // namespace rolldem
