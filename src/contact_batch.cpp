@@ -59,15 +59,17 @@ struct LaneCapped {
 template <ContactMechanisms M, bool kPaper>
 [[gnu::always_inline]] inline void lane(const BatchInput& __restrict in, ContactBatch& __restrict b, std::size_t l,
                                         const LaneParams& p) {
-  const bool wall = in.wall[l] != 0;
-  const double h_f_s = in.h_f_s[l], h_f_r = in.h_f_r[l], h_m_s = in.h_m_s[l];
-  const double h_u_n_prev = in.h_u_n_prev[l];
+  const PairKey key = in.keys[l];
+  const bool wall = (key.b & PairKey::wall_bit) != 0;
+  const std::uint32_t i = key.a, j = wall ? key.a : key.b;
+  const ContactHistory& h = in.history[l];
+  const double h_f_s = h.f_s, h_f_r = h.f_r, h_m_s = h.m_s, h_u_n_prev = h.u_n_prev;
   // motion_of: displacements over the step.
-  const double a_dx = in.avx[l] * p.dt, a_dy = in.avy[l] * p.dt, a_dtheta = in.aomega[l] * p.dt;
-  const double b_dx = in.bvx[l] * p.dt, b_dy = in.bvy[l] * p.dt, b_dtheta = in.bomega[l] * p.dt;
-  const double r_a = in.ar[l], r_b = in.br[l];
+  const double a_dx = in.vx[i] * p.dt, a_dy = in.vy[i] * p.dt, a_dtheta = in.omega[i] * p.dt;
+  const double b_dx = in.vx[j] * p.dt, b_dy = in.vy[j] * p.dt, b_dtheta = in.omega[j] * p.dt;
+  const double r_a = in.r[i], r_b = in.r[j];
   // The pass's apart test, then disk_disk_frame.
-  const double branch_x = in.ax[l] - in.bx[l], branch_y = in.ay[l] - in.by[l];
+  const double branch_x = in.x[i] - in.x[j], branch_y = in.y[i] - in.y[j];
   const double distance_sq = branch_x * branch_x + branch_y * branch_y;
   const double reach = r_a + r_b;
   const bool apart = (distance_sq >= reach * reach) & !(h_u_n_prev > 0.0) & !wall;

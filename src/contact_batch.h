@@ -32,15 +32,16 @@ bool simd_level_supported(SimdLevel level);
 SimdLevel resolve_simd_level(SimdLevel level);
 const char* simd_level_name(SimdLevel level);
 
-// What the kernel reads: the two grains and the history of each contact of a batch, a lane per
-// contact (the pass copies them in: gather instructions and the kernel reading or writing the
-// store's interleaved histories measured slower). SI units.
+// What the kernel reads, in place: a batch of consecutive contacts of the store (their keys and
+// histories) and the grains (structure of arrays, grains.h; SI units). The lanes gather their
+// grains by index; the new histories come back in ContactBatch (the kernel writing the store's
+// interleaved histories measured slower).
 struct BatchInput {
-  static constexpr std::size_t kLanes = 16;
-  alignas(64) double ax[kLanes], ay[kLanes], avx[kLanes], avy[kLanes], aomega[kLanes], ar[kLanes];
-  alignas(64) double bx[kLanes], by[kLanes], bvx[kLanes], bvy[kLanes], bomega[kLanes], br[kLanes];
-  alignas(64) double h_f_s[kLanes], h_f_r[kLanes], h_m_s[kLanes], h_u_n_prev[kLanes];
-  alignas(64) std::int64_t wall[kLanes];  // non-zero: B is a wall (the lane goes to the scalar law)
+  const PairKey* keys = nullptr;            // the batch's first contact's
+  const ContactHistory* history = nullptr;  // the same contact's
+  const double *x = nullptr, *y = nullptr;                      // m
+  const double *vx = nullptr, *vy = nullptr, *omega = nullptr;  // m/s, rad/s (half step)
+  const double* r = nullptr;                                    // m
 };
 
 // The kernel's results for a batch, a lane per contact.

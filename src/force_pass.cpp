@@ -170,8 +170,7 @@ ForcePassStats force_pass_impl(Grains& g, Walls& walls, ContactStore& store,
     // Phase 1, per contact, each block in store order: kinematics, law, history, and the loads
     // onto the grains (or, for a shared grain, into its slot).
     std::size_t my_active = 0, my_sliding = 0;
-    BatchInput lane_input;  // this thread's lanes
-    ContactBatch lanes;
+    ContactBatch lanes;  // this thread's
     // Blocks go to whichever thread is free (a thread descheduled by other work holds up one
     // block, not a share of them); who computes a block changes no bit.
 #pragma omp for schedule(dynamic, 1) nowait
@@ -265,32 +264,11 @@ ForcePassStats force_pass_impl(Grains& g, Walls& walls, ContactStore& store,
         double run_dissipated = 0.0, run_rolling_work = 0.0;
         for (std::size_t batch = run_begin; batch < run_end; batch += kBatch) {
           const std::size_t n_batch = std::min(kBatch, run_end - batch);
-          // Stage 1, the fast path: the grains and histories into the lanes, then the kernel.
+          // Stage 1, the fast path over the batch.
           for (std::size_t s = 0; s < n_batch; ++s) staged[s].wall = keys[batch + s].is_wall();
           if (fast_path) {
-            for (std::size_t s = 0; s < n_batch; ++s) {
-              const PairKey key = keys[batch + s];
-              const std::size_t i = key.a;
-              const std::size_t j = key.is_wall() ? i : key.b;  // a wall's lane: the scalar law
-              lane_input.ax[s] = g.x[i];
-              lane_input.ay[s] = g.y[i];
-              lane_input.avx[s] = g.vx[i];
-              lane_input.avy[s] = g.vy[i];
-              lane_input.aomega[s] = g.omega[i];
-              lane_input.ar[s] = g.r[i];
-              lane_input.bx[s] = g.x[j];
-              lane_input.by[s] = g.y[j];
-              lane_input.bvx[s] = g.vx[j];
-              lane_input.bvy[s] = g.vy[j];
-              lane_input.bomega[s] = g.omega[j];
-              lane_input.br[s] = g.r[j];
-              lane_input.wall[s] = key.is_wall();
-              const ContactHistory& h = history[batch + s];
-              lane_input.h_f_s[s] = h.f_s;
-              lane_input.h_f_r[s] = h.f_r;
-              lane_input.h_m_s[s] = h.m_s;
-              lane_input.h_u_n_prev[s] = h.u_n_prev;
-            }
+            const BatchInput lane_input{keys + batch, history + batch, g.x.data(), g.y.data(),
+                                        g.vx.data(),  g.vy.data(),     g.omega.data(), g.r.data()};
             contact_batch(lane_input, n_batch, lanes, pg, M, dt, level);
           }
           std::size_t batch_active = 0, batch_sliding = 0;

@@ -9,6 +9,7 @@
 #include <limits>
 #include <random>
 #include <string>
+#include <vector>
 
 #include "contact_batch.h"
 #include "force_pass.h"
@@ -23,36 +24,46 @@ std::uint64_t bits(double v) {
   return u;
 }
 
+// A batch's contacts and grains: contact l joins grains 2 l (A) and 2 l + 1 (B, unless a wall).
+struct Lanes {
+  std::vector<double> x, y, vx, vy, omega, r;
+  std::vector<PairKey> keys;
+  std::vector<ContactHistory> history;
+  BatchInput input() const {
+    return {keys.data(), history.data(), x.data(), y.data(), vx.data(), vy.data(), omega.data(),
+            r.data()};
+  }
+};
+
 // A random contact of two grains about 5 mm in radius: overlap ratios u_n / (r_A + r_B) from
 // -0.01 (apart) to 0.06 (beyond exp_small's series), spins and velocities of a shaken panel,
 // histories up to twice their caps, some first met (NaN), some just opened, some walls.
-void random_lane(std::mt19937_64& rng, BatchInput& in, std::size_t l, double k_n) {
+void add_random_contact(std::mt19937_64& rng, Lanes& lanes, double k_n) {
   std::uniform_real_distribution<double> unit(-1.0, 1.0), fraction(0.0, 1.0);
   const double r_a = 0.005 * (1.0 + 0.02 * unit(rng)), r_b = 0.005 * (1.0 + 0.02 * unit(rng));
   const double ratio = -0.01 + 0.07 * fraction(rng);
   const double d = (r_a + r_b) * (1.0 - ratio);
   const double angle = 3.14159 * unit(rng);
-  in.ax[l] = 0.1 * unit(rng);
-  in.ay[l] = 0.1 * unit(rng);
-  in.bx[l] = in.ax[l] - d * std::cos(angle);
-  in.by[l] = in.ay[l] - d * std::sin(angle);
-  in.ar[l] = r_a;
-  in.br[l] = r_b;
-  in.avx[l] = unit(rng);
-  in.avy[l] = unit(rng);
-  in.aomega[l] = 300.0 * unit(rng);
-  in.bvx[l] = unit(rng);
-  in.bvy[l] = unit(rng);
-  in.bomega[l] = 300.0 * unit(rng);
+  const double ax = 0.1 * unit(rng), ay = 0.1 * unit(rng);
+  const auto grain = [&](double x, double y, double r) {
+    lanes.x.push_back(x);
+    lanes.y.push_back(y);
+    lanes.r.push_back(r);
+    lanes.vx.push_back(unit(rng));
+    lanes.vy.push_back(unit(rng));
+    lanes.omega.push_back(300.0 * unit(rng));
+    return static_cast<std::uint32_t>(lanes.x.size() - 1);
+  };
+  const std::uint32_t a = grain(ax, ay, r_a);
+  const std::uint32_t b = grain(ax - d * std::cos(angle), ay - d * std::sin(angle), r_b);
+  lanes.keys.push_back({a, fraction(rng) < 0.05 ? PairKey::wall_bit : b});
   const double cap = 0.5 * k_n * std::abs(ratio) * (r_a + r_b);
-  in.h_f_s[l] = 2.0 * cap * unit(rng);
-  in.h_f_r[l] = 0.2 * cap * unit(rng);
-  in.h_m_s[l] = 2e-4 * cap * unit(rng);
   const double pick = fraction(rng);
-  in.h_u_n_prev[l] = pick < 0.05   ? std::numeric_limits<double>::quiet_NaN()
-                     : pick < 0.1  ? 1e-6 * fraction(rng)  // closed last step
-                                   : (ratio + 1e-4 * unit(rng)) * (r_a + r_b);
-  in.wall[l] = fraction(rng) < 0.05;
+  const double u_n_prev = pick < 0.05  ? std::numeric_limits<double>::quiet_NaN()
+                          : pick < 0.1 ? 1e-6 * fraction(rng)  // closed last step
+                                       : (ratio + 1e-4 * unit(rng)) * (r_a + r_b);
+  lanes.history.push_back(
+      {2.0 * cap * unit(rng), 0.2 * cap * unit(rng), 2e-4 * cap * unit(rng), u_n_prev});
 }
 
 struct Tally {
@@ -62,22 +73,23 @@ struct Tally {
 // Compares lane l of the kernel's output with the scalar path's (force_pass.cpp's scalar_contact
 // for a grain pair), and counts what kind of lane it was.
 template <ContactMechanisms M>
-void check_lane(const BatchInput& in, const ContactBatch& out, std::size_t l,
-                const ContactParams& p, double dt, Tally& tally) {
+void check_lane(const Lanes& in, const ContactBatch& out, std::size_t l, const ContactParams& p,
+                double dt, Tally& tally) {
   SCOPED_TRACE("lane " + std::to_string(l));
-  const DiskMotion a{{in.ax[l], in.ay[l]}, {in.avx[l] * dt, in.avy[l] * dt}, in.aomega[l] * dt,
-                     in.ar[l]};
-  const DiskMotion b{{in.bx[l], in.by[l]}, {in.bvx[l] * dt, in.bvy[l] * dt}, in.bomega[l] * dt,
-                     in.br[l]};
+  const auto motion = [&](std::size_t i) {
+    return DiskMotion{{in.x[i], in.y[i]}, {in.vx[i] * dt, in.vy[i] * dt}, in.omega[i] * dt,
+                      in.r[i]};
+  };
+  const DiskMotion a = motion(2 * l), b = motion(2 * l + 1);
   const std::int64_t status = out.status[l];
-  if (in.wall[l]) {
+  if (in.keys[l].is_wall()) {
     EXPECT_EQ(status, ContactBatch::scalar) << "a wall goes to the scalar law";
     ++tally.scalar;
     return;
   }
   const Vec2 branch = a.centre - b.centre;
   const double reach = a.r + b.r;
-  ContactHistory h{in.h_f_s[l], in.h_f_r[l], in.h_m_s[l], in.h_u_n_prev[l]};
+  const ContactHistory h = in.history[l];
   if (dot(branch, branch) >= reach * reach && !(h.u_n_prev > 0.0)) {
     EXPECT_EQ(status, ContactBatch::apart);
     ++tally.apart;
@@ -125,12 +137,12 @@ void check_level(SimdLevel level, const ContactParams& p) {
   std::mt19937_64 rng(17);
   Tally tally;
   for (int batch = 0; batch < 200; ++batch) {
-    BatchInput in;
+    Lanes in;
     ContactBatch out;
     // Full batches and short ones (a block's last batch).
     const std::size_t n = batch % 5 == 4 ? 1 + batch % ContactBatch::kLanes : ContactBatch::kLanes;
-    for (std::size_t l = 0; l < n; ++l) random_lane(rng, in, l, p.k_n);
-    contact_batch(in, n, out, p, M, dt, level);
+    for (std::size_t l = 0; l < n; ++l) add_random_contact(rng, in, p.k_n);
+    contact_batch(in.input(), n, out, p, M, dt, level);
     for (std::size_t l = 0; l < n; ++l) check_lane<M>(in, out, l, p, dt, tally);
     if (::testing::Test::HasFailure()) return;
   }
