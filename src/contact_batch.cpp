@@ -266,7 +266,9 @@ SimdLevel resolve_simd_level(SimdLevel level) {
   if (level != SimdLevel::best) return level;
   if (simd_level_supported(SimdLevel::avx512)) return SimdLevel::avx512;
   if (simd_level_supported(SimdLevel::avx2)) return SimdLevel::avx2;
-  return SimdLevel::baseline;
+  // Two lanes a register do not pay for evaluating both sides of every select: the baseline
+  // build ran 1.22x slower than the scalar path on the dense panel (docs/benchmarks.md).
+  return SimdLevel::scalar;
 }
 
 const char* simd_level_name(SimdLevel level) {

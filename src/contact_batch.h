@@ -19,7 +19,7 @@ namespace rolldem {
 
 // Which build of the fast path the force pass runs. Every choice gives the same bits.
 enum class SimdLevel : std::uint8_t {
-  best,      // the widest this CPU supports (avx512, else avx2, else baseline)
+  best,      // the widest this CPU supports: avx512, else avx2, else scalar (faster than baseline)
   scalar,    // no fast path: every contact through the scalar law (the reference path)
   baseline,  // the fast path compiled for the x86-64 baseline (SSE2: 2 doubles a register)
   avx2,      // x86-64-v3 (AVX2, 4 doubles)

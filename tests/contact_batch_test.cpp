@@ -187,7 +187,7 @@ TEST(ContactBatch, LanesEqualTheScalarPathBitForBit) {
 TEST(ContactBatch, LevelsResolveToWhatTheCpuRuns) {
   const SimdLevel best = resolve_simd_level(SimdLevel::best);
   EXPECT_NE(best, SimdLevel::best);
-  EXPECT_NE(best, SimdLevel::scalar);
+  EXPECT_NE(best, SimdLevel::baseline) << "slower than the scalar path";
   EXPECT_TRUE(simd_level_supported(best));
   EXPECT_EQ(resolve_simd_level(SimdLevel::scalar), SimdLevel::scalar);
   EXPECT_TRUE(simd_level_supported(SimdLevel::baseline));
