@@ -21,8 +21,8 @@ add_compile_options(-Wall -Wextra -Wpedantic)
 # a * b + c rounded twice, as written, on every instruction set: the SIMD builds of the force
 # pass's fast path and ROLLDEM_NATIVE then give the baseline build's bits (src/contact_batch.h).
 add_compile_options(-ffp-contract=off)
-# Tune for this machine's CPU (FMA, AVX2): about 13% faster force pass here, but the binaries
-# then run only on CPUs like it, so it is off by default.
+# Tune the scalar code for this machine's CPU (the force pass's SIMD builds are chosen at run
+# time either way); the binaries then run only on CPUs like it, so it is off by default.
 option(ROLLDEM_NATIVE "Compile with -march=native" OFF)
 if(ROLLDEM_NATIVE)
   add_compile_options(-march=native)
