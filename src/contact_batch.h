@@ -51,7 +51,7 @@ struct ContactBatch {
   enum Status : std::int64_t {
     fast = 0,    // closed; the outputs below are the contact's results
     apart = 1,   // apart now and at the previous step: no law, the history is cleared
-    scalar = 2,  // run the scalar law (a wall, opening, clipped, or first met)
+    scalar = 2,  // run the scalar law (a wall; opening, clipped, first met; u_N/(r_A+r_B) >= 0.05)
   };
 
   alignas(64) std::int64_t status[kLanes];
