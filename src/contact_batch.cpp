@@ -15,11 +15,6 @@ struct LaneParams {
   double k_n, c_n, k_s, c_s, mu_s, k_r, c_r, mu_r, k_theta, c_theta, eccentricity;
 };
 
-// spring_energy (contact_law_impl.h): f^2 (1/2k), zero for k = 0 (1/2k is loop invariant).
-[[gnu::always_inline]] inline double lane_spring_energy(double f, double k) {
-  return k > 0.0 ? f * f * (0.5 / k) : 0.0;
-}
-
 struct LaneCapped {
   double value, spring, dissipated;
   std::int64_t capped;  // 0 or 1: lanes' flags as wide as their doubles, so that they vectorize
@@ -40,18 +35,10 @@ struct LaneCapped {
   const double spring_energy_change =
       clamped == trial_spring
           ? -0.5 * increment * (spring + trial_spring)
-          : lane_spring_energy(clamped, k) - lane_spring_energy(spring, k);
+          : spring_energy(clamped, k) - spring_energy(spring, k);
   const double capped_loss = -capped_value * increment - spring_energy_change;
   return {within ? trial : capped_value, within ? trial_spring : clamped,
           within ? damping * increment : capped_loss, within ? 0 : 1};
-}
-
-// detail::capped_loss.
-[[gnu::always_inline]] inline double lane_capped_loss(double acting, double increment,
-                                                      double spring_old, double spring_new,
-                                                      double k) {
-  return -acting * increment -
-         (lane_spring_energy(spring_new, k) - lane_spring_energy(spring_old, k));
 }
 
 // One lane: disk_disk_frame, the first-met overlap, contact_law<M>, rolling_force_excess_work
@@ -86,6 +73,8 @@ template <ContactMechanisms M, bool kPaper>
   const double du_r = da - db;
   const double dtheta_r = a_dtheta - b_dtheta;
   const double radius_sum = r_a + r_b;
+  // r_eff of the torque mode (distribute_loads, rolling_force_excess_work).
+  const double r_eff = kPaper ? 0.0 : 2.0 * r_a * r_b / (r_a + r_b);
   const bool first_met = h_u_n_prev != h_u_n_prev;  // NaN: overlap unknown
 
   // normal_force, eqs. 34-35; exp_small's series only (the scalar law takes the rest).
@@ -122,8 +111,8 @@ template <ContactMechanisms M, bool kPaper>
     const double capped_f_s = f_s * factor, capped_f_r = f_r * factor;
     const double capped_spring_s = spring_s * factor, capped_spring_r = spring_r * factor;
     const double capped_dissipated =
-        lane_capped_loss(capped_f_s, du_s, h_f_s, capped_spring_s, p.k_s) +
-        lane_capped_loss(capped_f_r, du_r, h_f_r, capped_spring_r, p.k_r);
+        detail::capped_loss(capped_f_s, du_s, h_f_s, capped_spring_s, p.k_s) +
+        detail::capped_loss(capped_f_r, du_r, h_f_r, capped_spring_r, p.k_r);
     f_s = binds ? capped_f_s : f_s;
     f_r = binds ? capped_f_r : f_r;
     spring_s = binds ? capped_spring_s : spring_s;
@@ -151,7 +140,6 @@ template <ContactMechanisms M, bool kPaper>
           f_r * ((a_dx + b_dx) * x_x + (a_dy + b_dy) * x_y + r_a * a_dtheta - r_b * b_dtheta) -
           spring_share;
     } else {
-      const double r_eff = 2.0 * r_a * r_b / (r_a + r_b);
       rolling_work = f_r * r_eff * dtheta_r - spring_share;
     }
   }
@@ -166,7 +154,6 @@ template <ContactMechanisms M, bool kPaper>
     b.moment_a[l] = r_a * (f_s + f_r) + m_r;
     b.moment_b[l] = r_b * (f_s - f_r) - m_r;
   } else {
-    const double r_eff = 2.0 * r_a * r_b / (r_a + r_b);
     const double force_ax = normal_x + f_s * x_x, force_ay = normal_y + f_s * x_y;
     b.fa_x[l] = force_ax;
     b.fa_y[l] = force_ay;

@@ -108,23 +108,26 @@ int main(int argc, char** argv) {
   app.add_option("--threads", threads, "OpenMP threads of the force pass")->check(CLI::Range(1, 1024))->capture_default_str();
   app.add_option("--dt", dt_given, "time step, s (default: half the estimated spring limit)")->check(finite_positive());
   app.add_option("--write-lammps-data", lammps_data, "write the packing as a LAMMPS data file and exit");
-  std::vector<std::string> simd_names{"best"};
-  const std::vector<std::pair<std::string, SimdLevel>> simd_choices{
-      {"best", SimdLevel::best},         {"scalar", SimdLevel::scalar},
-      {"baseline", SimdLevel::baseline}, {"avx2", SimdLevel::avx2},
-      {"avx512", SimdLevel::avx512}};
+  std::vector<std::string> simd_names{simd_level_name(SimdLevel::best)};
+  std::vector<SimdLevel> simd_choices;
+  std::vector<std::string> simd_choice_names;
+  for (SimdLevel level : {SimdLevel::best, SimdLevel::scalar, SimdLevel::baseline,
+                          SimdLevel::avx2, SimdLevel::avx512}) {
+    simd_choices.push_back(level);
+    simd_choice_names.push_back(simd_level_name(level));
+  }
   app.add_option("--simd", simd_names,
                  "builds of the force pass's fast path; several (comma-separated) take turns, "
                  "repeat by repeat, on the same run, each with its own median")
       ->delimiter(',')
-      ->check(CLI::IsMember({"best", "scalar", "baseline", "avx2", "avx512"}))
+      ->check(CLI::IsMember(simd_choice_names))
       ->capture_default_str();
   if (const ParseOutcome parsed = parse_command_line(app, argc, argv); !parsed.go_on())
     return report(parsed);
   std::vector<SimdLevel> simd_levels;
   for (const std::string& name : simd_names) {
-    for (const auto& [choice, level] : simd_choices)
-      if (choice == name) simd_levels.push_back(level);
+    for (SimdLevel level : simd_choices)
+      if (name == simd_level_name(level)) simd_levels.push_back(level);
     if (!simd_level_supported(simd_levels.back()))
       return report(input_error("rolldem-bench", "--simd " + name + ": this CPU lacks it"));
   }
