@@ -31,10 +31,6 @@ namespace {
 
 constexpr double kUnknown = std::numeric_limits<double>::quiet_NaN();
 constexpr int kMaxThreads = 64;
-// Blocks per thread when there are several: enough that a thread slowed by other work leaves its
-// share to the others, few enough that the shared grains (about one lattice column per cut)
-// stay a small part of the contributions.
-constexpr int kBlocksPerThread = 4;
 constexpr std::size_t kRun = ForcePassWorkspace::kEnergyRun;
 // ForcePassWorkspace::owner, beside block indices 0 .. kMaxThreads - 1.
 constexpr std::uint8_t kNoBlock = 0xFF, kSharedGrain = 0xFE;
@@ -171,9 +167,11 @@ ForcePassStats force_pass_impl(Grains& g, Walls& walls, ContactStore& store,
     // onto the grains (or, for a shared grain, into its slot).
     std::size_t my_active = 0, my_sliding = 0;
     ContactBatch lanes;  // this thread's
-    // Blocks go to whichever thread is free (a thread descheduled by other work holds up one
-    // block, not a share of them); who computes a block changes no bit.
-#pragma omp for schedule(dynamic, 1) nowait
+    // Block k to thread k: its grains are, roughly, the ones the same thread integrates and
+    // boxes (grain ranges cut evenly, contacts sorted by A), so they stay in its core's cache.
+    // Handing blocks to whichever thread is free, 4 a thread, was 12% slower on 2 threads (the
+    // grains' loads and positions changing core every step). Who computes a block changes no bit.
+#pragma omp for schedule(static) nowait
     for (int k = 0; k < blocks; ++k) {
       const std::size_t c0 = block_begin(k, blocks, n_contacts);
       const std::size_t c1 = block_begin(k + 1, blocks, n_contacts);
@@ -400,7 +398,7 @@ ForcePassStats force_pass(Grains& grains, Walls& walls, ContactStore& store,
   ForcePassWorkspace local;
   ForcePassWorkspace& ws = input.workspace ? *input.workspace : local;
   const int threads = std::clamp(input.threads, 1, kMaxThreads);
-  const int blocks = threads == 1 ? 1 : std::min(kMaxThreads, kBlocksPerThread * threads);
+  const int blocks = threads;
   if (!ws.layout_valid || ws.layout_contacts != store.size() ||
       ws.layout_grains != grains.size() || ws.layout_blocks != blocks)
     build_layout(ws, store, grains.size(), blocks);

@@ -67,8 +67,8 @@ struct ForcePassStats {
 // Buffers of the force pass, kept from step to step so that a step allocates nothing (Simulation
 // owns one). The pass scatters each contact's loads straight onto its grains, in the order of the
 // store, so each grain's loads are summed in that order: the serial scatter's bits. On T > 1
-// threads the store is cut into 4 T blocks (at most 64) of whole runs of kEnergyRun contacts,
-// each taken by whichever thread is free. A grain all of whose contributions come from one block
+// threads the store is cut into T blocks of whole runs of kEnergyRun contacts, block k computed
+// by thread k. A grain all of whose contributions come from one block
 // is written by the thread computing that block, straight away; a grain touched by two blocks
 // (near a cut: its A- and B-sides in different blocks) is *shared*: its contributions go to
 // `deferred_loads`, and after the barrier one thread adds them in the order of the store. The
