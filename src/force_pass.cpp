@@ -45,7 +45,7 @@ std::size_t block_begin(int k, int blocks, std::size_t n_contacts) {
 
 // Contacts taken through each stage of phase 1 together (a divisor of kRun).
 constexpr std::size_t kBatch = ContactBatch::kLanes;
-static_assert(kRun % kBatch == 0);
+static_assert(kRun % kBatch == 0 && kBatch == ForcePassWorkspace::kEnergyBatch);
 
 // What the scalar path of one contact adds to the energy terms and counts.
 struct ScalarOutcome {
@@ -192,8 +192,7 @@ ForcePassStats force_pass_impl(Grains& g, Walls& walls, ContactStore& store,
         held = kNoGrain;
       };
       // The scalar path of one contact (the reference the fast path reproduces bit for bit):
-      // kinematics, law, history and loads; returns the energy terms and counts, which the
-      // caller sums in store order (in registers: nothing the loop carries lives in memory).
+      // kinematics, law, history and loads; returns the energy terms and counts.
       const auto scalar_contact = [&](std::size_t c, Staged& st) {
         ScalarOutcome out;
         const PairKey key = keys[c];
@@ -270,8 +269,14 @@ ForcePassStats force_pass_impl(Grains& g, Walls& walls, ContactStore& store,
             contact_batch(lane_input, n_batch, lanes, pg, M, dt, level);
           }
           std::size_t batch_active = 0, batch_sliding = 0;
-          // Stage 2, in store order (the energy sums): each contact's results, from the lanes or
-          // the scalar path.
+          // Each slot's energy terms, for energy_batch_sum: the fast lanes' where the kernel left
+          // them (added as the vectors it stored), the others' written below, zero where open
+          // or past the batch.
+          double(&dissipated)[kBatch] = lanes.dissipated;
+          double(&rolling_work)[kBatch] = lanes.rolling_work;
+          for (std::size_t s = fast_path ? n_batch : 0; s < kBatch; ++s)
+            dissipated[s] = rolling_work[s] = 0.0;
+          // Stage 2: each contact's results, from the lanes or the scalar path.
           for (std::size_t s = 0; s < n_batch; ++s) {
             const std::size_t c = batch + s;
             Staged& st = staged[s];
@@ -283,8 +288,6 @@ ForcePassStats force_pass_impl(Grains& g, Walls& walls, ContactStore& store,
               h.f_r = lanes.f_r[s];
               h.m_s = lanes.m_s[s];
               h.u_n_prev = lanes.u_n[s];
-              run_dissipated += lanes.dissipated[s];
-              if constexpr (M.rolling_force) run_rolling_work += lanes.rolling_work[s];
               ++batch_active;
               batch_sliding += lanes.sliding[s];
               st.closed = true;
@@ -292,14 +295,17 @@ ForcePassStats force_pass_impl(Grains& g, Walls& walls, ContactStore& store,
               st.on_b = {lanes.fb_x[s], lanes.fb_y[s], lanes.moment_b[s]};
             } else if (status == ContactBatch::apart) {
               history[c] = {0.0, 0.0, 0.0, kUnknown};
+              dissipated[s] = rolling_work[s] = 0.0;
             } else {
               const ScalarOutcome o = scalar_contact(c, st);
-              run_dissipated += o.dissipated;
-              run_rolling_work += o.rolling_work;
+              dissipated[s] = o.dissipated;
+              rolling_work[s] = o.rolling_work;
               batch_active += st.closed;
               batch_sliding += o.sliding;
             }
           }
+          run_dissipated += energy_batch_sum(dissipated);
+          if constexpr (M.rolling_force) run_rolling_work += energy_batch_sum(rolling_work);
           // Stage 3, onto the grains (or slots, or the wall's list), in store order. A closed
           // contact's loads go onto each grain; a shared grain's slot takes them, zero when open.
           for (std::size_t s = 0; s < n_batch; ++s) {

@@ -56,6 +56,17 @@ inline PairLoads distribute_loads(const ContactFrame& f, double r_a, double r_b,
 double rolling_force_excess_work(const ContactFrame& f, const DiskMotion& a, const DiskMotion& b,
                                  bool wall, double f_r, RollingForceMode mode);
 
+// The sum of one batch's energy terms (contact c of the store in slot c % kEnergyBatch, zero in
+// the slots of open contacts and past the store's end), in a fixed pairwise tree: slot k with
+// k + 8, those sums k with k + 4, then k + 2, then k + 1. The order is the one a vector of the
+// 16 adds in, so the terms do not wait on each other one contact after another.
+inline double energy_batch_sum(const double (&terms)[16]) {
+  double half[8], quarter[4];
+  for (int k = 0; k < 8; ++k) half[k] = terms[k] + terms[k + 8];
+  for (int k = 0; k < 4; ++k) quarter[k] = half[k] + half[k + 4];
+  return (quarter[0] + quarter[2]) + (quarter[1] + quarter[3]);
+}
+
 struct ForcePassStats {
   double dissipated = 0.0;       // J this step
   double rolling_force_work = 0.0;  // rolling_force_excess_work summed over contacts, J
@@ -68,18 +79,19 @@ struct ForcePassStats {
 // owns one). The pass scatters each contact's loads straight onto its grains, in the order of the
 // store, so each grain's loads are summed in that order: the serial scatter's bits. On T > 1
 // threads the store is cut into T blocks of whole runs of kEnergyRun contacts, block k computed
-// by thread k. A grain all of whose contributions come from one block
-// is written by the thread computing that block, straight away; a grain touched by two blocks
+// by thread k. A grain all of whose contributions come from one block is written by the thread
+// computing that block, straight away; a grain touched by two blocks
 // (near a cut: its A- and B-sides in different blocks) is *shared*: its contributions go to
 // `deferred_loads`, and after the barrier one thread adds them in the order of the store. The
-// energy terms are summed per run of kEnergyRun contacts (in store order, from zero), then the
-// run sums in run order; the walls' reactions in store order after the team. Every number is
+// energy terms are summed per batch of kEnergyBatch contacts (energy_batch_sum), the batch sums
+// per run of kEnergyRun contacts (in store order, from zero), then the run sums in run order; the walls' reactions in store order after the team. Every number is
 // therefore the same, bit for bit, for any thread count. The layout depends on the candidate
 // pairs and the block count only: it is rebuilt when invalidate() was called (Simulation does so
 // whenever its store adopts new pairs), or the store's size, the grain count or the block count
 // changed.
 struct ForcePassWorkspace {
   static constexpr std::size_t kEnergyRun = 256;  // contacts per energy run and block unit
+  static constexpr std::size_t kEnergyBatch = 16;  // contacts per energy tree (energy_batch_sum)
 
   void invalidate() { layout_valid = false; }
 
@@ -131,7 +143,7 @@ struct ForcePassInput {
 // Adds contact loads to grains.fx/fy/moment (which the caller clears) and to walls' force and
 // moment; updates the histories. Velocities are those of the half step before the positions.
 // Every load and wall reaction is the sum, in the order of the store, of the contacts' shares;
-// the energy terms are summed per run of ForcePassWorkspace::kEnergyRun contacts, then the runs.
+// the energy terms per batch, the batches per run, then the runs (ForcePassWorkspace).
 ForcePassStats force_pass(Grains& grains, Walls& walls, ContactStore& store,
                           const ForcePassInput& input);
 

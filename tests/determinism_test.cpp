@@ -105,15 +105,25 @@ Simulation loose_box(int threads) {
 }
 
 // The serial force pass: one loop over the store, each contact's loads scattered onto its grains
-// and wall at once (the law with mechanisms M). The energy terms are summed over each run of
-// ForcePassWorkspace::kEnergyRun contacts from zero, and the runs' sums in order.
+// and wall at once (the law with mechanisms M). The energy terms of each batch of
+// ForcePassWorkspace::kEnergyBatch contacts are added by energy_batch_sum, the batch sums over
+// each run of ForcePassWorkspace::kEnergyRun contacts from zero, and the runs' sums in order.
 template <ContactMechanisms M>
 ForcePassStats serial_scatter(Grains& g, Walls& walls, ContactStore& store, const ContactParams& p,
                               double dt) {
   const double unknown = std::numeric_limits<double>::quiet_NaN();
   ForcePassStats stats;
   ForcePassStats run;  // the energy terms of the present run
+  constexpr std::size_t kEnergyBatch = ForcePassWorkspace::kEnergyBatch;
+  double batch_dissipated[kEnergyBatch] = {}, batch_rolling_work[kEnergyBatch] = {};
+  const auto end_batch = [&] {
+    run.dissipated += energy_batch_sum(batch_dissipated);
+    run.rolling_force_work += energy_batch_sum(batch_rolling_work);
+    std::fill(std::begin(batch_dissipated), std::end(batch_dissipated), 0.0);
+    std::fill(std::begin(batch_rolling_work), std::end(batch_rolling_work), 0.0);
+  };
   const auto end_run = [&] {
+    end_batch();
     stats.dissipated += run.dissipated;
     stats.rolling_force_work += run.rolling_force_work;
     run = {};
@@ -122,7 +132,10 @@ ForcePassStats serial_scatter(Grains& g, Walls& walls, ContactStore& store, cons
     return DiskMotion{{g.x[i], g.y[i]}, {g.vx[i] * dt, g.vy[i] * dt}, g.omega[i] * dt, g.r[i]};
   };
   for (std::size_t c = 0; c < store.size(); ++c) {
-    if (c > 0 && c % ForcePassWorkspace::kEnergyRun == 0) end_run();
+    if (c > 0 && c % ForcePassWorkspace::kEnergyRun == 0)
+      end_run();
+    else if (c > 0 && c % kEnergyBatch == 0)
+      end_batch();
     const PairKey key = store.keys[c];
     ContactHistory& h = store.history[c];
     const DiskMotion a = motion(key.a);
@@ -156,7 +169,7 @@ ForcePassStats serial_scatter(Grains& g, Walls& walls, ContactStore& store, cons
     if (std::isnan(h.u_n_prev)) h.u_n_prev = frame.inc.u_n + dot(relative, frame.n);
     const ContactResult result = contact_law<M>(p, frame.inc, h, dt);
     h = result.history;
-    run.dissipated += result.loads.dissipated;
+    batch_dissipated[c % kEnergyBatch] = result.loads.dissipated;
     if (frame.inc.u_n <= 0.0) {
       h.u_n_prev = unknown;
       continue;
@@ -164,8 +177,8 @@ ForcePassStats serial_scatter(Grains& g, Walls& walls, ContactStore& store, cons
     ++stats.active;
     stats.sliding += result.loads.sliding;
     if constexpr (M.rolling_force)
-      run.rolling_force_work += rolling_force_excess_work(frame, a, b, wall != nullptr,
-                                                          result.loads.f_r, p.rolling_force);
+      batch_rolling_work[c % kEnergyBatch] = rolling_force_excess_work(
+          frame, a, b, wall != nullptr, result.loads.f_r, p.rolling_force);
     const PairLoads loads = distribute_loads(frame, a.r, b.r, result.loads, p.rolling_force);
     g.fx[key.a] += loads.force_a.x;
     g.fy[key.a] += loads.force_a.y;
