@@ -80,12 +80,13 @@ struct ForcePassStats {
 // store, so each grain's loads are summed in that order: the serial scatter's bits. On T > 1
 // threads the store is cut into T blocks of whole runs of kEnergyRun contacts, block k computed
 // by thread k. A grain all of whose contributions come from one block is written by the thread
-// computing that block, straight away; a grain touched by two blocks
-// (near a cut: its A- and B-sides in different blocks) is *shared*: its contributions go to
-// `deferred_loads`, and after the barrier one thread adds them in the order of the store. The
-// energy terms are summed per batch of kEnergyBatch contacts (energy_batch_sum), the batch sums
-// per run of kEnergyRun contacts (in store order, from zero), then the run sums in run order; the walls' reactions in store order after the team. Every number is
-// therefore the same, bit for bit, for any thread count. The layout depends on the candidate
+// computing that block, straight away; a grain touched by two blocks (near a cut: its A- and
+// B-sides in different blocks) is *shared*: its contributions go to `deferred_loads`, and after
+// the barrier one thread adds them in the order of the store. The energy terms are summed per
+// batch of kEnergyBatch contacts (energy_batch_sum), the batch sums per run of kEnergyRun
+// contacts (in store order, from zero), then the run sums in run order; the walls' reactions in
+// store order after the team. Every number is therefore the same, bit for bit, for any thread
+// count. The layout depends on the candidate
 // pairs and the block count only: it is rebuilt when invalidate() was called (Simulation does so
 // whenever its store adopts new pairs), or the store's size, the grain count or the block count
 // changed.
