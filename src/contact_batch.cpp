@@ -1,6 +1,7 @@
 #include "contact_batch.h"
 
 #include <cmath>
+#include <limits>
 
 namespace rolldem {
 
@@ -49,8 +50,8 @@ template <ContactMechanisms M, bool kPaper>
   const PairKey key = in.keys[l];
   const bool wall = (key.b & PairKey::wall_bit) != 0;
   const std::uint32_t i = key.a, j = wall ? key.a : key.b;
-  const ContactHistory& h = in.history[l];
-  const double h_f_s = h.f_s, h_f_r = h.f_r, h_m_s = h.m_s, h_u_n_prev = h.u_n_prev;
+  const double h_f_s = in.f_s[l], h_f_r = in.f_r[l], h_m_s = in.m_s[l];
+  const double h_u_n_prev = in.u_n_prev[l];
   // motion_of: displacements over the step.
   const double a_dx = in.vx[i] * p.dt, a_dy = in.vy[i] * p.dt, a_dtheta = in.omega[i] * p.dt;
   const double b_dx = in.vx[j] * p.dt, b_dy = in.vy[j] * p.dt, b_dtheta = in.omega[j] * p.dt;
@@ -165,12 +166,14 @@ template <ContactMechanisms M, bool kPaper>
 
   b.status[l] = apart ? ContactBatch::apart : fast ? ContactBatch::fast : ContactBatch::scalar;
   b.sliding[l] = sliding;
-  b.dissipated[l] = dissipated;
-  b.f_s[l] = spring_s;
-  b.f_r[l] = spring_r;
-  b.m_s[l] = m_s;
-  b.u_n[l] = u_n;
-  b.rolling_work[l] = rolling_work;
+  b.dissipated[l] = apart ? 0.0 : dissipated;
+  b.rolling_work[l] = apart ? 0.0 : rolling_work;
+  // The history: cleared when apart (the previous overlap unknown), the law's when fast, else
+  // as it was.
+  in.f_s[l] = apart ? 0.0 : fast ? spring_s : h_f_s;
+  in.f_r[l] = apart ? 0.0 : fast ? spring_r : h_f_r;
+  in.m_s[l] = apart ? 0.0 : fast ? m_s : h_m_s;
+  in.u_n_prev[l] = apart ? std::numeric_limits<double>::quiet_NaN() : fast ? u_n : h_u_n_prev;
 }
 
 template <ContactMechanisms M>

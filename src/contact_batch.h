@@ -32,13 +32,15 @@ bool simd_level_supported(SimdLevel level);
 SimdLevel resolve_simd_level(SimdLevel level);
 const char* simd_level_name(SimdLevel level);
 
-// What the kernel reads, in place: a batch of consecutive contacts of the store (their keys and
-// histories) and the grains (structure of arrays, grains.h; SI units). The lanes gather their
-// grains by index; the new histories come back in ContactBatch (the kernel writing the store's
-// interleaved histories measured slower).
+// What the kernel works on, in place: a batch of consecutive contacts of the store (their keys
+// and histories, ContactHistories' arrays from the batch's first contact) and the grains
+// (structure of arrays, grains.h; SI units). The lanes gather their grains by index and load and
+// store the histories as vectors: a fast lane's new history and an apart lane's cleared one are
+// written back; every other lane's is left as it was, for the scalar law to read.
 struct BatchInput {
-  const PairKey* keys = nullptr;            // the batch's first contact's
-  const ContactHistory* history = nullptr;  // the same contact's
+  const PairKey* keys = nullptr;  // the batch's first contact's
+  double *f_s = nullptr, *f_r = nullptr, *m_s = nullptr;  // N, N, N m
+  double* u_n_prev = nullptr;                              // m
   const double *x = nullptr, *y = nullptr;                      // m
   const double *vx = nullptr, *vy = nullptr, *omega = nullptr;  // m/s, rad/s (half step)
   const double* r = nullptr;                                    // m
@@ -49,16 +51,15 @@ struct ContactBatch {
   static constexpr std::size_t kLanes = 16;
 
   enum Status : std::int64_t {
-    fast = 0,    // closed; the outputs below are the contact's results
-    apart = 1,   // apart now and at the previous step: no law, the history is cleared
+    fast = 0,    // closed; the outputs below are the contact's results, its history written
+    apart = 1,   // apart now and at the previous step: no law, the history cleared, no energy
     scalar = 2,  // run the scalar law (a wall; opening, clipped, first met; u_N/(r_A+r_B) >= 0.05)
   };
 
   alignas(64) std::int64_t status[kLanes];
-  // Fast lanes only: whether a friction cap binds, the energy terms (J), the loads on A and
-  // on B (N, N m; eq. 36 as distribute_loads splits them).
+  // Fast lanes only: whether a friction cap binds, the energy terms (J; zero in apart lanes
+  // too), the loads on A and on B (N, N m; eq. 36 as distribute_loads splits them).
   alignas(64) std::int64_t sliding[kLanes];
-  alignas(64) double f_s[kLanes], f_r[kLanes], m_s[kLanes], u_n[kLanes];  // the new history
   alignas(64) double dissipated[kLanes], rolling_work[kLanes];
   alignas(64) double fa_x[kLanes], fa_y[kLanes], moment_a[kLanes];
   alignas(64) double fb_x[kLanes], fb_y[kLanes], moment_b[kLanes];

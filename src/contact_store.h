@@ -3,6 +3,7 @@
 // the contact opens.
 #pragma once
 
+#include <cstddef>
 #include <vector>
 
 #include "broad_phase.h"
@@ -10,9 +11,36 @@
 
 namespace rolldem {
 
+// The histories of a store's contacts as one array per field (ContactHistory's), so that the
+// force pass's lanes read and write consecutive contacts' values with one vector load or store
+// each (contact_batch.h) instead of picking them out of interleaved records.
+struct ContactHistories {
+  std::vector<double> f_s;       // sliding spring force, N
+  std::vector<double> f_r;       // rolling-force spring, N
+  std::vector<double> m_s;       // rolling-moment spring, N m
+  std::vector<double> u_n_prev;  // overlap at the previous step, m (NaN: unknown)
+
+  std::size_t size() const { return f_s.size(); }
+  bool empty() const { return f_s.empty(); }
+  ContactHistory get(std::size_t c) const { return {f_s[c], f_r[c], m_s[c], u_n_prev[c]}; }
+  void set(std::size_t c, const ContactHistory& h) {
+    f_s[c] = h.f_s;
+    f_r[c] = h.f_r;
+    m_s[c] = h.m_s;
+    u_n_prev[c] = h.u_n_prev;
+  }
+  void push_back(const ContactHistory& h);
+  void clear();
+  void reserve(std::size_t n);
+  void swap(ContactHistories& other) noexcept;
+  // As records, in the store's order (checkpoints keep this form), and back.
+  std::vector<ContactHistory> records() const;
+  void assign(const std::vector<ContactHistory>& records);
+};
+
 struct ContactStore {
   std::vector<PairKey> keys;
-  std::vector<ContactHistory> history;
+  ContactHistories history;
 
   // Replaces the candidate set by `sorted_keys`, keeping the histories of pairs in both.
   // A new pair's previous overlap is unknown (NaN): the force pass fills it from the motion.
@@ -23,7 +51,7 @@ struct ContactStore {
   std::size_t size() const { return keys.size(); }
 
  private:
-  std::vector<ContactHistory> scratch_;
+  ContactHistories scratch_;
 };
 
 }  // namespace rolldem

@@ -6,7 +6,7 @@ double stored_energy(const ContactStore& store, const Grains& g, const ContactPa
                      const ContactParams& pw) {
   double sum = 0.0;
   for (std::size_t c = 0; c < store.size(); ++c) {
-    const ContactHistory& h = store.history[c];
+    const ContactHistory h = store.history.get(c);
     if (!(h.u_n_prev > 0.0)) continue;
     const PairKey key = store.keys[c];
     const ContactParams& p = key.is_wall() ? pw : pg;

@@ -47,17 +47,12 @@ std::size_t block_begin(int k, int blocks, std::size_t n_contacts) {
 constexpr std::size_t kBatch = ContactBatch::kLanes;
 static_assert(kRun % kBatch == 0 && kBatch == ForcePassWorkspace::kEnergyBatch);
 
-// What the scalar path of one contact adds to the energy terms and counts.
+// What the scalar path finds for one contact: its energy terms, counts and loads.
 struct ScalarOutcome {
   double dissipated = 0.0, rolling_work = 0.0;  // J
   bool sliding = false;
-};
-
-// One contact between stages 2 and 3.
-struct Staged {
-  ForcePassWorkspace::Loads on_a, on_b;  // set when closed
-  bool wall = false;
-  bool closed = false;  // u_n > 0 after the law
+  bool closed = false;                   // u_n > 0 after the law
+  ForcePassWorkspace::Loads on_a, on_b;  // zero unless closed
 };
 
 DiskMotion motion_of(const Grains& g, std::size_t i, double dt) {
@@ -144,7 +139,7 @@ ForcePassStats force_pass_impl(Grains& g, Walls& walls, ContactStore& store,
   const ContactParams pg = *in.grain_contact;
   const ContactParams pw = *in.wall_contact;
   const PairKey* const keys = store.keys.data();
-  ContactHistory* const history = store.history.data();
+  ContactHistories& history = store.history;
   const std::uint32_t* const deferred = ws.deferred.data();
   const std::uint32_t* const deferred_end = deferred + ws.deferred.size();
   Loads* const deferred_loads = ws.deferred_loads.data();
@@ -192,17 +187,17 @@ ForcePassStats force_pass_impl(Grains& g, Walls& walls, ContactStore& store,
         held = kNoGrain;
       };
       // The scalar path of one contact (the reference the fast path reproduces bit for bit):
-      // kinematics, law, history and loads; returns the energy terms and counts.
-      const auto scalar_contact = [&](std::size_t c, Staged& st) {
+      // kinematics, law and history; returns the energy terms, counts and loads.
+      const auto scalar_contact = [&](std::size_t c, bool wall) {
         ScalarOutcome out;
         const PairKey key = keys[c];
-        ContactHistory& h = history[c];
+        ContactHistory h = history.get(c);
         const DiskMotion a = motion_of(g, key.a, dt);
         DiskMotion b;
         ContactFrame frame;
         Vec2 relative_displacement;
         bool apart;
-        if (!st.wall) {
+        if (!wall) {
           const std::size_t j = key.b;
           const Vec2 branch = a.centre - Vec2{g.x[j], g.y[j]};
           const double reach = a.r + g.r[j];
@@ -225,47 +220,42 @@ ForcePassStats force_pass_impl(Grains& g, Walls& walls, ContactStore& store,
           }
         }
         if (apart) {
-          h = {0.0, 0.0, 0.0, kUnknown};  // apart, and already apart last step
+          history.set(c, {0.0, 0.0, 0.0, kUnknown});  // apart, and already apart last step
           return out;
         }
         // A pair met for the first time already overlapping: its previous overlap from the
         // motion.
         if (std::isnan(h.u_n_prev)) h.u_n_prev = frame.inc.u_n + dot(relative_displacement, frame.n);
-        const ContactParams& params = st.wall ? pw : pg;
+        const ContactParams& params = wall ? pw : pg;
         const ContactResult result = contact_law<M>(params, frame.inc, h, dt);
-        // Field by field: a struct copy here goes through the stack in 16-byte pieces whose
-        // loads wait on 8-byte stores (store forwarding fails).
-        h.f_s = result.history.f_s;
-        h.f_r = result.history.f_r;
-        h.m_s = result.history.m_s;
-        h.u_n_prev = result.history.u_n_prev;
+        h = result.history;
+        if (frame.inc.u_n <= 0.0) h.u_n_prev = kUnknown;
+        history.set(c, h);
         if (record) record[c] = result.loads;
         out.dissipated = result.loads.dissipated;
-        if (frame.inc.u_n <= 0.0) {
-          h.u_n_prev = kUnknown;
-          return out;
-        }
-        st.closed = true;
+        if (frame.inc.u_n <= 0.0) return out;
+        out.closed = true;
         out.sliding = result.loads.sliding;
         if constexpr (M.rolling_force)
-          out.rolling_work = rolling_force_excess_work(frame, a, b, st.wall, result.loads.f_r,
+          out.rolling_work = rolling_force_excess_work(frame, a, b, wall, result.loads.f_r,
                                                        params.rolling_force);
         const PairLoads loads = distribute_loads(frame, a.r, b.r, result.loads, params.rolling_force);
-        st.on_a = {loads.force_a.x, loads.force_a.y, loads.moment_a};
-        st.on_b = {loads.force_b.x, loads.force_b.y, loads.moment_b};
+        out.on_a = {loads.force_a.x, loads.force_a.y, loads.moment_a};
+        out.on_b = {loads.force_b.x, loads.force_b.y, loads.moment_b};
         return out;
       };
-      Staged staged[kBatch];
       for (std::size_t run_begin = c0; run_begin < c1; run_begin += kRun) {
         const std::size_t run_end = std::min(run_begin + kRun, c1);
         double run_dissipated = 0.0, run_rolling_work = 0.0;
         for (std::size_t batch = run_begin; batch < run_end; batch += kBatch) {
           const std::size_t n_batch = std::min(kBatch, run_end - batch);
           // Stage 1, the fast path over the batch.
-          for (std::size_t s = 0; s < n_batch; ++s) staged[s].wall = keys[batch + s].is_wall();
           if (fast_path) {
-            const BatchInput lane_input{keys + batch, history + batch, g.x.data(), g.y.data(),
-                                        g.vx.data(),  g.vy.data(),     g.omega.data(), g.r.data()};
+            const BatchInput lane_input{
+                keys + batch,           history.f_s.data() + batch, history.f_r.data() + batch,
+                history.m_s.data() + batch, history.u_n_prev.data() + batch, g.x.data(),
+                g.y.data(),             g.vx.data(),                g.vy.data(),
+                g.omega.data(),         g.r.data()};
             contact_batch(lane_input, n_batch, lanes, pg, M, dt, level);
           }
           std::size_t batch_active = 0, batch_sliding = 0;
@@ -276,49 +266,37 @@ ForcePassStats force_pass_impl(Grains& g, Walls& walls, ContactStore& store,
           double(&rolling_work)[kBatch] = lanes.rolling_work;
           for (std::size_t s = fast_path ? n_batch : 0; s < kBatch; ++s)
             dissipated[s] = rolling_work[s] = 0.0;
-          // Stage 2: each contact's results, from the lanes or the scalar path.
+          // Stage 2: each contact's results, from the lanes or the scalar path, onto the grains
+          // (or slots, or the wall's list) in store order. A closed contact's loads go onto each
+          // grain; a shared grain's slot takes them, zero when open.
           for (std::size_t s = 0; s < n_batch; ++s) {
             const std::size_t c = batch + s;
-            Staged& st = staged[s];
-            st.closed = false;
+            const PairKey key = keys[c];
+            const bool wall = key.is_wall();
+            bool closed = false;
+            Loads on_a{}, on_b{};
             const std::int64_t status = fast_path ? lanes.status[s] : ContactBatch::scalar;
             if (status == ContactBatch::fast) {
-              ContactHistory& h = history[c];
-              h.f_s = lanes.f_s[s];
-              h.f_r = lanes.f_r[s];
-              h.m_s = lanes.m_s[s];
-              h.u_n_prev = lanes.u_n[s];
               ++batch_active;
               batch_sliding += lanes.sliding[s];
-              st.closed = true;
-              st.on_a = {lanes.fa_x[s], lanes.fa_y[s], lanes.moment_a[s]};
-              st.on_b = {lanes.fb_x[s], lanes.fb_y[s], lanes.moment_b[s]};
-            } else if (status == ContactBatch::apart) {
-              history[c] = {0.0, 0.0, 0.0, kUnknown};
-              dissipated[s] = rolling_work[s] = 0.0;
-            } else {
-              const ScalarOutcome o = scalar_contact(c, st);
+              closed = true;
+              on_a = {lanes.fa_x[s], lanes.fa_y[s], lanes.moment_a[s]};
+              on_b = {lanes.fb_x[s], lanes.fb_y[s], lanes.moment_b[s]};
+            } else if (status == ContactBatch::scalar) {
+              const ScalarOutcome o = scalar_contact(c, wall);
               dissipated[s] = o.dissipated;
               rolling_work[s] = o.rolling_work;
-              batch_active += st.closed;
+              batch_active += o.closed;
               batch_sliding += o.sliding;
+              closed = o.closed;
+              on_a = o.on_a;
+              on_b = o.on_b;
             }
-          }
-          run_dissipated += energy_batch_sum(dissipated);
-          if constexpr (M.rolling_force) run_rolling_work += energy_batch_sum(rolling_work);
-          // Stage 3, onto the grains (or slots, or the wall's list), in store order. A closed
-          // contact's loads go onto each grain; a shared grain's slot takes them, zero when open.
-          for (std::size_t s = 0; s < n_batch; ++s) {
-            const std::size_t c = batch + s;
-            const Staged& st = staged[s];
-            const PairKey key = keys[c];
-            const Loads on_a = st.closed ? st.on_a : Loads{};
-            const Loads on_b = st.closed ? st.on_b : Loads{};
             const auto entry = static_cast<std::uint32_t>(2 * c);
             if (key.a != held) store_held();
             if (next_deferred != deferred_end && *next_deferred == entry) {
               deferred_loads[next_deferred++ - deferred] = on_a;
-            } else if (st.closed) {
+            } else if (closed) {
               if (held == kNoGrain) {
                 held = key.a;
                 held_fx = fx[held];
@@ -329,16 +307,18 @@ ForcePassStats force_pass_impl(Grains& g, Walls& walls, ContactStore& store,
               held_fy += on_a.fy;
               held_moment += on_a.moment;
             }
-            if (st.wall) {
-              wall_loads[next_wall++ - wall_contacts] = {on_a, st.closed};
+            if (wall) {
+              wall_loads[next_wall++ - wall_contacts] = {on_a, closed};
             } else if (next_deferred != deferred_end && *next_deferred == entry + 1) {
               deferred_loads[next_deferred++ - deferred] = on_b;
-            } else if (st.closed) {
+            } else if (closed) {
               fx[key.b] += on_b.fx;
               fy[key.b] += on_b.fy;
               moment[key.b] += on_b.moment;
             }
           }
+          run_dissipated += energy_batch_sum(dissipated);
+          if constexpr (M.rolling_force) run_rolling_work += energy_batch_sum(rolling_work);
           my_active += batch_active;
           my_sliding += batch_sliding;
         }

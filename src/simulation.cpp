@@ -75,7 +75,7 @@ EnergyLedger Simulation::energy() const {
 void Simulation::restart_ledger() { ledger_ = EnergyLedger{ledger_.kinetic}; }
 
 SimulationInternals Simulation::internals() const {
-  SimulationInternals state{broad_phase_.state(), store_.history, ledger_, last_, time_, steps_};
+  SimulationInternals state{broad_phase_.state(), store_.history.records(), ledger_, last_, time_, steps_};
   state.broad_phase.pairs = store_.keys;  // the broad phase updates the store's keys
   return state;
 }
@@ -85,7 +85,7 @@ void Simulation::restore(const SimulationInternals& state) {
     throw std::invalid_argument("contact histories do not match the candidate pairs");
   broad_phase_.restore(state.broad_phase, grains.size(), walls.size());
   store_.keys = broad_phase_.take_pairs();
-  store_.history = state.history;
+  store_.history.assign(state.history);
   force_workspace_.invalidate();
   ledger_ = state.ledger;
   last_ = state.last_step;
@@ -96,7 +96,7 @@ void Simulation::restore(const SimulationInternals& state) {
 StabilityEstimate Simulation::stability(const std::vector<PairKey>& extra) const {
   std::vector<PairKey> pairs;
   for (std::size_t c = 0; c < store_.size(); ++c)
-    if (store_.history[c].u_n_prev > 0.0) pairs.push_back(store_.keys[c]);
+    if (store_.history.u_n_prev[c] > 0.0) pairs.push_back(store_.keys[c]);
   pairs.insert(pairs.end(), extra.begin(), extra.end());
   std::sort(pairs.begin(), pairs.end());
   pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());

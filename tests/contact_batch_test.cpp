@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "contact_batch.h"
+#include "contact_store.h"
 #include "force_pass.h"
 
 using namespace rolldem;
@@ -28,10 +29,12 @@ std::uint64_t bits(double v) {
 struct Lanes {
   std::vector<double> x, y, vx, vy, omega, r;
   std::vector<PairKey> keys;
-  std::vector<ContactHistory> history;
-  BatchInput input() const {
-    return {keys.data(), history.data(), x.data(), y.data(), vx.data(), vy.data(), omega.data(),
-            r.data()};
+  ContactHistories history;  // the kernel writes it in place
+  BatchInput input() {
+    return {keys.data(),     history.f_s.data(),      history.f_r.data(),
+            history.m_s.data(), history.u_n_prev.data(), x.data(),
+            y.data(),         vx.data(),               vy.data(),
+            omega.data(),     r.data()};
   }
 };
 
@@ -71,10 +74,11 @@ struct Tally {
 };
 
 // Compares lane l of the kernel's output with the scalar path's (force_pass.cpp's scalar_contact
-// for a grain pair), and counts what kind of lane it was.
+// for a grain pair) from the history `h` the lane started with, and counts what kind of lane it
+// was. `in` holds the histories as the kernel left them.
 template <ContactMechanisms M>
-void check_lane(const Lanes& in, const ContactBatch& out, std::size_t l, const ContactParams& p,
-                double dt, Tally& tally) {
+void check_lane(const Lanes& in, const ContactHistory& h, const ContactBatch& out, std::size_t l,
+                const ContactParams& p, double dt, Tally& tally) {
   SCOPED_TRACE("lane " + std::to_string(l));
   const auto motion = [&](std::size_t i) {
     return DiskMotion{{in.x[i], in.y[i]}, {in.vx[i] * dt, in.vy[i] * dt}, in.omega[i] * dt,
@@ -82,16 +86,29 @@ void check_lane(const Lanes& in, const ContactBatch& out, std::size_t l, const C
   };
   const DiskMotion a = motion(2 * l), b = motion(2 * l + 1);
   const std::int64_t status = out.status[l];
+  const ContactHistory after = in.history.get(l);
+  // A lane left to the scalar law keeps the history it came with, bit for bit.
+  const auto expect_unchanged = [&] {
+    EXPECT_EQ(bits(after.f_s), bits(h.f_s));
+    EXPECT_EQ(bits(after.f_r), bits(h.f_r));
+    EXPECT_EQ(bits(after.m_s), bits(h.m_s));
+    EXPECT_EQ(bits(after.u_n_prev), bits(h.u_n_prev));
+  };
   if (in.keys[l].is_wall()) {
     EXPECT_EQ(status, ContactBatch::scalar) << "a wall goes to the scalar law";
+    expect_unchanged();
     ++tally.scalar;
     return;
   }
   const Vec2 branch = a.centre - b.centre;
   const double reach = a.r + b.r;
-  const ContactHistory h = in.history[l];
   if (dot(branch, branch) >= reach * reach && !(h.u_n_prev > 0.0)) {
     EXPECT_EQ(status, ContactBatch::apart);
+    EXPECT_TRUE(after.f_s == 0.0 && after.f_r == 0.0 && after.m_s == 0.0 &&
+                std::isnan(after.u_n_prev))
+        << "an apart lane's history is cleared";
+    EXPECT_EQ(out.dissipated[l], 0.0);
+    EXPECT_EQ(out.rolling_work[l], 0.0);
     ++tally.apart;
     return;
   }
@@ -103,6 +120,7 @@ void check_lane(const Lanes& in, const ContactBatch& out, std::size_t l, const C
                        (p.normal_law == NormalLaw::linear || ratio < 0.05);
   if (!regular) {
     EXPECT_EQ(status, ContactBatch::scalar);
+    expect_unchanged();
     ++tally.scalar;
     return;
   }
@@ -112,10 +130,10 @@ void check_lane(const Lanes& in, const ContactBatch& out, std::size_t l, const C
   tally.total_cap += std::abs(result.loads.f_s) + std::abs(result.loads.f_r) >=
                      p.mu_s * result.loads.f_n * (1.0 - 1e-12);
   EXPECT_EQ(out.sliding[l] != 0, result.loads.sliding);
-  EXPECT_EQ(bits(out.f_s[l]), bits(result.history.f_s));
-  EXPECT_EQ(bits(out.f_r[l]), bits(result.history.f_r));
-  EXPECT_EQ(bits(out.m_s[l]), bits(result.history.m_s));
-  EXPECT_EQ(bits(out.u_n[l]), bits(result.history.u_n_prev));
+  EXPECT_EQ(bits(after.f_s), bits(result.history.f_s));
+  EXPECT_EQ(bits(after.f_r), bits(result.history.f_r));
+  EXPECT_EQ(bits(after.m_s), bits(result.history.m_s));
+  EXPECT_EQ(bits(after.u_n_prev), bits(result.history.u_n_prev));
   EXPECT_EQ(bits(out.dissipated[l]), bits(result.loads.dissipated));
   if constexpr (M.rolling_force) {
     const double work =
@@ -142,8 +160,9 @@ void check_level(SimdLevel level, const ContactParams& p) {
     // Full batches and short ones (a block's last batch).
     const std::size_t n = batch % 5 == 4 ? 1 + batch % ContactBatch::kLanes : ContactBatch::kLanes;
     for (std::size_t l = 0; l < n; ++l) add_random_contact(rng, in, p.k_n);
+    const std::vector<ContactHistory> before = in.history.records();
     contact_batch(in.input(), n, out, p, M, dt, level);
-    for (std::size_t l = 0; l < n; ++l) check_lane<M>(in, out, l, p, dt, tally);
+    for (std::size_t l = 0; l < n; ++l) check_lane<M>(in, before[l], out, l, p, dt, tally);
     if (::testing::Test::HasFailure()) return;
   }
   // Each kind of lane occurs, and most are fast: the comparison is not vacuous.

@@ -25,23 +25,23 @@ TEST(ContactStore, AdoptKeepsNewAndDrops) {
   const PairKey w0{2, PairKey::wall_bit | 0};
   store.adopt({{0, 1}, {0, 3}, {1, 2}, w0});
   ASSERT_EQ(store.size(), 4u);
-  for (const ContactHistory& h : store.history) EXPECT_TRUE(fresh(h));
-  for (std::size_t c = 0; c < store.size(); ++c) store.history[c] = marked(c + 1.0);
+  for (const ContactHistory& h : store.history.records()) EXPECT_TRUE(fresh(h));
+  for (std::size_t c = 0; c < store.size(); ++c) store.history.set(c, marked(c + 1.0));
 
   // Keep (0,3) and the wall pair, drop (0,1) and (1,2), add (0,2) and (3,4).
   const std::vector<PairKey> next{{0, 2}, {0, 3}, {2, PairKey::wall_bit | 0}, {3, 4}};
   store.adopt(next);
   ASSERT_EQ(store.size(), 4u);
   EXPECT_EQ(store.keys, next);
-  EXPECT_TRUE(fresh(store.history[0])) << "new pair (0,2)";
-  EXPECT_EQ(store.history[1].f_s, 2.0) << "(0,3) kept its history";
-  EXPECT_EQ(store.history[1].u_n_prev, 8.0);
-  EXPECT_EQ(store.history[2].m_s, 12.0) << "the wall pair kept its history";
-  EXPECT_TRUE(fresh(store.history[3])) << "new pair (3,4)";
+  EXPECT_TRUE(fresh(store.history.get(0))) << "new pair (0,2)";
+  EXPECT_EQ(store.history.get(1).f_s, 2.0) << "(0,3) kept its history";
+  EXPECT_EQ(store.history.get(1).u_n_prev, 8.0);
+  EXPECT_EQ(store.history.get(2).m_s, 12.0) << "the wall pair kept its history";
+  EXPECT_TRUE(fresh(store.history.get(3))) << "new pair (3,4)";
   // Removed pairs are gone: re-adding (0,1) gives a fresh history, not the old one.
   store.adopt({{0, 1}, {0, 3}});
-  EXPECT_TRUE(fresh(store.history[0]));
-  EXPECT_EQ(store.history[1].f_s, 2.0);
+  EXPECT_TRUE(fresh(store.history.get(0)));
+  EXPECT_EQ(store.history.get(1).f_s, 2.0);
   store.adopt({});
   EXPECT_EQ(store.size(), 0u);
   EXPECT_TRUE(store.history.empty());
@@ -79,7 +79,7 @@ TEST(ContactStore, RandomAdoptionsAgainstAMap) {
     followed.follow_keys(previous);
     ASSERT_EQ(followed.history.size(), next.size());
     for (std::size_t c = 0; c < next.size(); ++c) {
-      const ContactHistory &f = followed.history[c], &h = store.history[c];
+      const ContactHistory f = followed.history.get(c), h = store.history.get(c);
       EXPECT_TRUE(f.f_s == h.f_s && f.f_r == h.f_r && f.m_s == h.m_s &&
                   (f.u_n_prev == h.u_n_prev || (std::isnan(f.u_n_prev) && std::isnan(h.u_n_prev))))
           << "round " << round << ", contact " << c;
@@ -88,17 +88,17 @@ TEST(ContactStore, RandomAdoptionsAgainstAMap) {
     for (std::size_t c = 0; c < store.size(); ++c) {
       const auto it = reference.find(next[c].packed());
       if (it == reference.end()) {
-        EXPECT_TRUE(fresh(store.history[c])) << "round " << round;
+        EXPECT_TRUE(fresh(store.history.get(c))) << "round " << round;
       } else {
-        EXPECT_EQ(store.history[c].f_s, it->second.f_s) << "round " << round;
-        EXPECT_EQ(store.history[c].f_r, it->second.f_r);
-        EXPECT_EQ(store.history[c].m_s, it->second.m_s);
-        const double got = store.history[c].u_n_prev, want = it->second.u_n_prev;
+        EXPECT_EQ(store.history.get(c).f_s, it->second.f_s) << "round " << round;
+        EXPECT_EQ(store.history.get(c).f_r, it->second.f_r);
+        EXPECT_EQ(store.history.get(c).m_s, it->second.m_s);
+        const double got = store.history.get(c).u_n_prev, want = it->second.u_n_prev;
         EXPECT_TRUE(got == want || (std::isnan(got) && std::isnan(want)));
       }
       // The force pass writes histories between adoptions.
-      if (unit(rng) < 0.5) store.history[c] = marked(tag++);
-      kept[next[c].packed()] = store.history[c];
+      if (unit(rng) < 0.5) store.history.set(c, marked(tag++));
+      kept[next[c].packed()] = store.history.get(c);
     }
     reference.swap(kept);
     followed.history = store.history;
@@ -142,7 +142,7 @@ TEST(ContactStore, HistorySurvivesARebuildCausedElsewhere) {
   ASSERT_GE(alone.contacts().size(), 1u);
   const auto find = [](const ContactStore& s, PairKey k) {
     for (std::size_t c = 0; c < s.size(); ++c)
-      if (s.keys[c] == k) return s.history[c];
+      if (s.keys[c] == k) return s.history.get(c);
     ADD_FAILURE() << "pair missing";
     return ContactHistory{};
   };

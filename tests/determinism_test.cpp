@@ -116,6 +116,7 @@ ForcePassStats serial_scatter(Grains& g, Walls& walls, ContactStore& store, cons
   ForcePassStats run;  // the energy terms of the present run
   constexpr std::size_t kEnergyBatch = ForcePassWorkspace::kEnergyBatch;
   double batch_dissipated[kEnergyBatch] = {}, batch_rolling_work[kEnergyBatch] = {};
+  std::vector<ContactHistory> history = store.history.records();  // written back at the end
   const auto end_batch = [&] {
     run.dissipated += energy_batch_sum(batch_dissipated);
     run.rolling_force_work += energy_batch_sum(batch_rolling_work);
@@ -137,7 +138,7 @@ ForcePassStats serial_scatter(Grains& g, Walls& walls, ContactStore& store, cons
     else if (c > 0 && c % kEnergyBatch == 0)
       end_batch();
     const PairKey key = store.keys[c];
-    ContactHistory& h = store.history[c];
+    ContactHistory& h = history[c];
     const DiskMotion a = motion(key.a);
     ContactFrame frame;
     Vec2 relative;
@@ -195,6 +196,7 @@ ForcePassStats serial_scatter(Grains& g, Walls& walls, ContactStore& store, cons
     }
   }
   end_run();
+  store.history.assign(history);
   return stats;
 }
 
@@ -234,7 +236,8 @@ TEST(Determinism, ThreadedPassEqualsTheSerialScatterBitForBit) {
   // Half the pairs with a history (springs up to beyond their caps), as after some steps; the
   // others new (previous overlap unknown).
   for (std::size_t c = 0; c < initial.size(); c += 2)
-    initial.history[c] = {2000.0 * unit(rng), 50.0 * unit(rng), 0.2 * unit(rng), 1e-5 * unit(rng)};
+    initial.history.set(
+        c, {2000.0 * unit(rng), 50.0 * unit(rng), 0.2 * unit(rng), 1e-5 * unit(rng)});
   // Table I (paper mode); the torque mode with the linear law; and without the rolling
   // mechanisms, compiled out (in the pass as in the serial scatter).
   ContactParams torque_linear;
@@ -293,7 +296,7 @@ TEST(Determinism, ThreadedPassEqualsTheSerialScatterBitForBit) {
         mismatches += bits(g.fx[i]) != bits(g_ref.fx[i]) || bits(g.fy[i]) != bits(g_ref.fy[i]) ||
                       bits(g.moment[i]) != bits(g_ref.moment[i]);
       for (std::size_t c = 0; c < s.size(); ++c) {
-        const ContactHistory &h = s.history[c], &r = s_ref.history[c];
+        const ContactHistory h = s.history.get(c), r = s_ref.history.get(c);
         mismatches += bits(h.f_s) != bits(r.f_s) || bits(h.f_r) != bits(r.f_r) ||
                       bits(h.m_s) != bits(r.m_s) || bits(h.u_n_prev) != bits(r.u_n_prev);
       }

@@ -316,10 +316,10 @@ TEST(ForcePass, OnePairIsFrameThenLawThenLoads) {
     EXPECT_DOUBLE_EQ(g.fx[1], loads.force_b.x);
     EXPECT_DOUBLE_EQ(g.fy[1], loads.force_b.y);
     EXPECT_DOUBLE_EQ(g.moment[1], loads.moment_b);
-    EXPECT_DOUBLE_EQ(store.history[0].f_s, law.history.f_s);
-    EXPECT_DOUBLE_EQ(store.history[0].f_r, law.history.f_r);
-    EXPECT_DOUBLE_EQ(store.history[0].m_s, law.history.m_s);
-    EXPECT_DOUBLE_EQ(store.history[0].u_n_prev, f.inc.u_n);
+    EXPECT_DOUBLE_EQ(store.history.get(0).f_s, law.history.f_s);
+    EXPECT_DOUBLE_EQ(store.history.get(0).f_r, law.history.f_r);
+    EXPECT_DOUBLE_EQ(store.history.get(0).m_s, law.history.m_s);
+    EXPECT_DOUBLE_EQ(store.history.get(0).u_n_prev, f.inc.u_n);
   }
 }
 

@@ -336,7 +336,7 @@ TEST(StabilityLattice, EstimateAtLeastTheRotationModesRayleighQuotient) {
   for (std::size_t i = 0; i < g.size(); ++i)
     if (!g.held[i]) inertia += g.I[i];
   for (std::size_t c = 0; c < sim.contacts().size(); ++c) {
-    if (!(sim.contacts().history[c].u_n_prev > 0.0)) continue;
+    if (!(sim.contacts().history.u_n_prev[c] > 0.0)) continue;
     const PairKey k = sim.contacts().keys[c];
     const double ta = g.held[k.a] ? 0.0 : 1.0, tb = g.held[k.b] ? 0.0 : 1.0;
     const double du_s = g.r[k.a] * ta + g.r[k.b] * tb, du_r = g.r[k.a] * ta - g.r[k.b] * tb;

@@ -56,7 +56,7 @@ inline Digests digests(const Simulation& sim) {
   const ContactStore& store = sim.contacts();
   for (std::size_t c = 0; c < store.size(); ++c) {
     keys.add(store.keys[c].packed());
-    const ContactHistory& h = store.history[c];
+    const ContactHistory h = store.history.get(c);
     history.add(h.f_s);
     history.add(h.f_r);
     history.add(h.m_s);

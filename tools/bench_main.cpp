@@ -36,7 +36,7 @@ std::uint64_t state_digest(const Simulation& sim) {
   const Grains& g = sim.grains;
   for (const std::vector<double>* field : {&g.x, &g.y, &g.theta, &g.vx, &g.vy, &g.omega})
     for (double v : *field) add(v);
-  for (const ContactHistory& h : sim.contacts().history)
+  for (const ContactHistory& h : sim.contacts().history.records())
     for (double v : {h.f_s, h.f_r, h.m_s, h.u_n_prev}) add(v);
   return hash;
 }
