@@ -156,7 +156,12 @@ ForcePassStats force_pass_impl(Grains& g, Walls& walls, ContactStore& store,
   const SimdLevel level = resolve_simd_level(in.simd);
   const bool fast_path = level != SimdLevel::scalar && record == nullptr;
 
-#pragma omp parallel num_threads(threads) if (threads > 1)
+  // Each thread its own copy of the pointers and constants (firstprivate): shared, the outlined
+  // region reaches them through a pointer and reloads them after every store to a grain's load.
+#pragma omp parallel num_threads(threads) if (threads > 1)                                   \
+    firstprivate(dt, n_contacts, record, keys, deferred, deferred_end, deferred_loads,        \
+                     wall_contacts, wall_contacts_end, wall_loads, runs, fx, fy, moment, level, \
+                     fast_path)
   {
     // Phase 1, per contact, each block in store order: kinematics, law, history, and the loads
     // onto the grains (or, for a shared grain, into its slot).
