@@ -83,12 +83,13 @@ bool BroadPhase::update(const Grains& grains, const Walls& walls, int threads,
   }
   const b2Vec2 no_displacement(0.0f, 0.0f);
   // Most steps move no box: find the few grains that left theirs in parallel, then let Box2D
-  // re-insert those (MoveProxy applies the same test again).
+  // re-insert those (MoveProxy applies the same test again). The tree boxes are computed from
+  // the inserted ones, which lie in grain order, rather than read from the tree's nodes.
   const std::ptrdiff_t n_grains = static_cast<std::ptrdiff_t>(grains.size());
   outside_.resize(grains.size());
 #pragma omp parallel for schedule(static) num_threads(std::clamp(threads, 1, 64)) if (threads > 1)
   for (std::ptrdiff_t i = 0; i < n_grains; ++i)
-    outside_[i] = !tree_box_still_valid(tree_->GetFatAABB(grain_proxy_[i]), grain_box(grains, i));
+    outside_[i] = !tree_box_still_valid(tree_box_of(grain_inserted_[i]), grain_box(grains, i));
   for (std::ptrdiff_t i = 0; i < n_grains; ++i) {
     if (!outside_[i]) continue;
     const b2AABB box = grain_box(grains, i);

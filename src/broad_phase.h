@@ -45,6 +45,17 @@ inline bool tree_box_still_valid(const b2AABB& tree_box, const b2AABB& tight) {
   return tree_box.Contains(tight) && huge.Contains(tree_box);
 }
 
+// The tree box Box2D 2.4.1 keeps for a proxy (re)inserted with the box `inserted` and no
+// displacement hint: `inserted` grown by b2_aabbExtension on each side, in float, the operations
+// of b2DynamicTree::CreateProxy and MoveProxy (tests/broad_phase_test.cpp holds it to the tree).
+inline b2AABB tree_box_of(const b2AABB& inserted) {
+  const b2Vec2 margin(b2_aabbExtension, b2_aabbExtension);
+  b2AABB box;
+  box.lowerBound = inserted.lowerBound - margin;
+  box.upperBound = inserted.upperBound + margin;
+  return box;
+}
+
 // What the broad phase's future answers depend on, for a checkpoint. Box2D stores a body's
 // fat box as the box it was last (re)inserted with, grown by b2_aabbExtension in float, so
 // inserting the same boxes into a fresh tree gives the same fat boxes bit for bit; a query's

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <memory>
 #include <stdexcept>
 #include <random>
@@ -322,7 +323,8 @@ TEST(BroadPhase, MovableButNotCopyable) {
 
 // The parallel pre-test of BroadPhase::update must give Box2D's own answer: on random moves of
 // a box, small and large, and across edge cases where a box sits on its tree box's boundary,
-// tree_box_still_valid agrees with b2DynamicTree::MoveProxy every time.
+// tree_box_still_valid agrees with b2DynamicTree::MoveProxy every time, and the tree box it is
+// given, tree_box_of the box last inserted, is the tree's own, bit for bit.
 TEST(BroadPhase, PreTestAgreesWithMoveProxy) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<float> unit(-1.0f, 1.0f);
@@ -333,7 +335,12 @@ TEST(BroadPhase, PreTestAgreesWithMoveProxy) {
     b.upperBound.Set(x + half, y + half);
     return b;
   };
-  const std::int32_t id = tree.CreateProxy(box_at(0.0f, 0.0f, 0.05f), nullptr);
+  b2AABB inserted = box_at(0.0f, 0.0f, 0.05f);
+  const std::int32_t id = tree.CreateProxy(inserted, nullptr);
+  const auto same_bits = [](const b2AABB& a, const b2AABB& b) {
+    return std::memcmp(&a, &b, sizeof a) == 0;
+  };
+  ASSERT_TRUE(same_bits(tree_box_of(inserted), tree.GetFatAABB(id)));
   float x = 0.0f, y = 0.0f, half = 0.05f;
   int moved = 0, stayed = 0;
   for (int trial = 0; trial < 200000; ++trial) {
@@ -345,9 +352,11 @@ TEST(BroadPhase, PreTestAgreesWithMoveProxy) {
     if (trial % 97 == 0) half = 0.05f * (1.0f + std::abs(unit(rng)));
     b2AABB tight = box_at(x, y, half);
     if (trial % 13 == 0) tight.lowerBound.x = tree.GetFatAABB(id).lowerBound.x;  // on the edge
-    const bool predicted_stay = tree_box_still_valid(tree.GetFatAABB(id), tight);
+    const bool predicted_stay = tree_box_still_valid(tree_box_of(inserted), tight);
     const bool box2d_moved = tree.MoveProxy(id, tight, b2Vec2(0.0f, 0.0f));
     ASSERT_EQ(predicted_stay, !box2d_moved) << "trial " << trial;
+    if (box2d_moved) inserted = tight;
+    ASSERT_TRUE(same_bits(tree_box_of(inserted), tree.GetFatAABB(id))) << "trial " << trial;
     (box2d_moved ? moved : stayed) += 1;
   }
   EXPECT_GT(moved, 1000);
