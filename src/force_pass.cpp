@@ -191,6 +191,24 @@ ForcePassStats force_pass_impl(Grains& g, Walls& walls, ContactStore& store,
         moment[held] = held_moment;
         held = kNoGrain;
       };
+      // Contact loads onto A (held while A stays the same) and onto B, in store order.
+      const auto onto_a = [&](std::uint32_t a, const Loads& l) {
+        if (a != held) {
+          store_held();
+          held = a;
+          held_fx = fx[a];
+          held_fy = fy[a];
+          held_moment = moment[a];
+        }
+        held_fx += l.fx;
+        held_fy += l.fy;
+        held_moment += l.moment;
+      };
+      const auto onto_b = [&](std::uint32_t b, const Loads& l) {
+        fx[b] += l.fx;
+        fy[b] += l.fy;
+        moment[b] += l.moment;
+      };
       // The scalar path of one contact (the reference the fast path reproduces bit for bit):
       // kinematics, law and history; returns the energy terms, counts and loads.
       const auto scalar_contact = [&](std::size_t c, bool wall) {
@@ -273,8 +291,26 @@ ForcePassStats force_pass_impl(Grains& g, Walls& walls, ContactStore& store,
             dissipated[s] = rolling_work[s] = 0.0;
           // Stage 2: each contact's results, from the lanes or the scalar path, onto the grains
           // (or slots, or the wall's list) in store order. A closed contact's loads go onto each
-          // grain; a shared grain's slot takes them, zero when open.
-          for (std::size_t s = 0; s < n_batch; ++s) {
+          // grain; a shared grain's slot takes them, zero when open. A batch whose lanes are all
+          // fast (so no wall) and touch no shared grain takes a loop without those tests: the
+          // same additions in the same order.
+          bool plain = fast_path &&
+                       (next_deferred == deferred_end || *next_deferred >= 2 * (batch + n_batch));
+          if (plain) {
+            std::int64_t statuses = 0;  // ContactBatch::fast is 0
+            for (std::size_t s = 0; s < n_batch; ++s) statuses |= lanes.status[s];
+            plain = statuses == ContactBatch::fast;
+          }
+          if (plain) {
+            for (std::size_t s = 0; s < n_batch; ++s) {
+              const PairKey key = keys[batch + s];
+              onto_a(key.a, {lanes.fa_x[s], lanes.fa_y[s], lanes.moment_a[s]});
+              onto_b(key.b, {lanes.fb_x[s], lanes.fb_y[s], lanes.moment_b[s]});
+              batch_sliding += lanes.sliding[s];
+            }
+            batch_active = n_batch;
+          }
+          for (std::size_t s = 0; s < n_batch && !plain; ++s) {
             const std::size_t c = batch + s;
             const PairKey key = keys[c];
             const bool wall = key.is_wall();
@@ -302,24 +338,14 @@ ForcePassStats force_pass_impl(Grains& g, Walls& walls, ContactStore& store,
             if (next_deferred != deferred_end && *next_deferred == entry) {
               deferred_loads[next_deferred++ - deferred] = on_a;
             } else if (closed) {
-              if (held == kNoGrain) {
-                held = key.a;
-                held_fx = fx[held];
-                held_fy = fy[held];
-                held_moment = moment[held];
-              }
-              held_fx += on_a.fx;
-              held_fy += on_a.fy;
-              held_moment += on_a.moment;
+              onto_a(key.a, on_a);
             }
             if (wall) {
               wall_loads[next_wall++ - wall_contacts] = {on_a, closed};
             } else if (next_deferred != deferred_end && *next_deferred == entry + 1) {
               deferred_loads[next_deferred++ - deferred] = on_b;
             } else if (closed) {
-              fx[key.b] += on_b.fx;
-              fy[key.b] += on_b.fy;
-              moment[key.b] += on_b.moment;
+              onto_b(key.b, on_b);
             }
           }
           run_dissipated += energy_batch_sum(dissipated);

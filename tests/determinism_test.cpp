@@ -200,6 +200,71 @@ ForcePassStats serial_scatter(Grains& g, Walls& walls, ContactStore& store, cons
   return stats;
 }
 
+// The force pass on every build of its SIMD fast path this CPU runs and none (scalar), on 1 to
+// 64 threads (0 counts as 1; 64 leaves each block one run of contacts or none), each run against
+// the serial scatter bit for bit: the grains' loads, the histories, the walls' reactions, the
+// energy terms and the counts. Returns the serial scatter's stats.
+ForcePassStats expect_pass_equals_serial_scatter(const Grains& grains, const Walls& walls,
+                                                 const ContactStore& initial,
+                                                 const ContactParams& p) {
+  const double dt = 2e-7;
+  Grains g_ref = grains;
+  Walls w_ref = walls;
+  ContactStore s_ref = initial;
+  g_ref.clear_loads();
+  const ForcePassStats want =
+      p.rolling_eccentricity == 0.0
+          ? serial_scatter<ContactMechanisms{false, false}>(g_ref, w_ref, s_ref, p, dt)
+          : serial_scatter<ContactMechanisms{true, true}>(g_ref, w_ref, s_ref, p, dt);
+  const auto bits = [](double v) {
+    std::uint64_t u;
+    std::memcpy(&u, &v, sizeof u);
+    return u;
+  };
+  EXPECT_GT(s_ref.size(), 4 * ForcePassWorkspace::kEnergyRun) << "several energy runs";
+  for (SimdLevel level :
+       {SimdLevel::scalar, SimdLevel::baseline, SimdLevel::avx2, SimdLevel::avx512}) {
+    if (!simd_level_supported(level)) continue;
+    SCOPED_TRACE(simd_level_name(level));
+    for (int threads : {0, 1, 2, 3, 4, 64}) {
+      Grains g = grains;
+      Walls w = walls;
+      ContactStore s = initial;
+      g.clear_loads();
+      ForcePassWorkspace workspace;
+      ForcePassInput in{&p, &p, dt};
+      in.threads = threads;
+      in.workspace = &workspace;
+      in.simd = level;
+      const ForcePassStats got = force_pass(g, w, s, in);
+      if (threads > 1) {
+        EXPECT_GT(workspace.shared_grains.size(), 0u) << "grains on both sides of a block cut";
+      }
+      int mismatches = 0;
+      for (std::size_t i = 0; i < g.size(); ++i)
+        mismatches += bits(g.fx[i]) != bits(g_ref.fx[i]) || bits(g.fy[i]) != bits(g_ref.fy[i]) ||
+                      bits(g.moment[i]) != bits(g_ref.moment[i]);
+      for (std::size_t c = 0; c < s.size(); ++c) {
+        const ContactHistory h = s.history.get(c), r = s_ref.history.get(c);
+        mismatches += bits(h.f_s) != bits(r.f_s) || bits(h.f_r) != bits(r.f_r) ||
+                      bits(h.m_s) != bits(r.m_s) || bits(h.u_n_prev) != bits(r.u_n_prev);
+      }
+      for (std::size_t k = 0; k < w.size(); ++k)
+        mismatches += bits(w[k].force.x) != bits(w_ref[k].force.x) ||
+                      bits(w[k].force.y) != bits(w_ref[k].force.y) ||
+                      bits(w[k].moment) != bits(w_ref[k].moment);
+      EXPECT_EQ(mismatches, 0) << "grains, histories or walls differ on " << threads << " threads";
+      EXPECT_EQ(bits(got.dissipated), bits(want.dissipated)) << threads << " threads";
+      EXPECT_EQ(bits(got.rolling_force_work), bits(want.rolling_force_work))
+          << threads << " threads";
+      EXPECT_EQ(bits(got.wall_work), bits(want.wall_work)) << threads << " threads";
+      EXPECT_EQ(got.active, want.active);
+      EXPECT_EQ(got.sliding, want.sliding);
+    }
+  }
+  return want;
+}
+
 }  // namespace
 
 TEST(Determinism, ThreadedPassEqualsTheSerialScatterBitForBit) {
@@ -250,68 +315,64 @@ TEST(Determinism, ThreadedPassEqualsTheSerialScatterBitForBit) {
     SCOPED_TRACE(p.rolling_eccentricity == 0.0                   ? "no rolling"
                  : p.rolling_force == RollingForceMode::torque ? "torque, linear"
                                                                : "Table I");
-    const double dt = 2e-7;
+    const ForcePassStats want = expect_pass_equals_serial_scatter(grains, walls, initial, p);
+    EXPECT_GT(want.active, 1000u);
+    EXPECT_LT(want.active, initial.size()) << "some candidate pairs should be open";
+    EXPECT_GT(want.sliding, 0u);
+    EXPECT_NE(want.wall_work, 0.0) << "the sliding floor carries grains";
+  }
+}
 
-    Grains g_ref = grains;
-    Walls w_ref = walls;
-    ContactStore s_ref = initial;
-    g_ref.clear_loads();
-    const ForcePassStats want =
-        p.rolling_eccentricity == 0.0
-            ? serial_scatter<ContactMechanisms{false, false}>(g_ref, w_ref, s_ref, p, dt)
-            : serial_scatter<ContactMechanisms{true, true}>(g_ref, w_ref, s_ref, p, dt);
-    ASSERT_GT(want.active, 1000u);
-    ASSERT_LT(want.active, s_ref.size()) << "some candidate pairs should be open";
-    ASSERT_GT(want.sliding, 0u);
-    ASSERT_NE(w_ref[0].force.y, 0.0);
-
-    const auto bits = [](double v) {
-      std::uint64_t u;
-      std::memcpy(&u, &v, sizeof u);
-      return u;
-    };
-    ASSERT_GT(s_ref.size(), 4 * ForcePassWorkspace::kEnergyRun) << "several energy runs";
-    // 0 counts as 1; 64 (the most) leaves each block one run of contacts or none. Every build
-    // of the SIMD fast path this CPU runs, and none (scalar).
-    for (SimdLevel level :
-         {SimdLevel::scalar, SimdLevel::baseline, SimdLevel::avx2, SimdLevel::avx512}) {
-    if (!simd_level_supported(level)) continue;
-    SCOPED_TRACE(simd_level_name(level));
-    for (int threads : {0, 1, 2, 3, 4, 64}) {
-      Grains g = grains;
-      Walls w = walls;
-      ContactStore s = initial;
-      g.clear_loads();
-      ForcePassWorkspace workspace;
-      ForcePassInput in{&p, &p, dt};
-      in.threads = threads;
-      in.workspace = &workspace;
-      in.simd = level;
-      const ForcePassStats got = force_pass(g, w, s, in);
-      if (threads > 1) {
-        EXPECT_GT(workspace.shared_grains.size(), 0u) << "grains on both sides of a block cut";
-      }
-      int mismatches = 0;
-      for (std::size_t i = 0; i < g.size(); ++i)
-        mismatches += bits(g.fx[i]) != bits(g_ref.fx[i]) || bits(g.fy[i]) != bits(g_ref.fy[i]) ||
-                      bits(g.moment[i]) != bits(g_ref.moment[i]);
-      for (std::size_t c = 0; c < s.size(); ++c) {
-        const ContactHistory h = s.history.get(c), r = s_ref.history.get(c);
-        mismatches += bits(h.f_s) != bits(r.f_s) || bits(h.f_r) != bits(r.f_r) ||
-                      bits(h.m_s) != bits(r.m_s) || bits(h.u_n_prev) != bits(r.u_n_prev);
-      }
-      EXPECT_EQ(mismatches, 0) << "grains or histories differ on " << threads << " threads";
-      EXPECT_EQ(bits(w[0].force.x), bits(w_ref[0].force.x)) << threads << " threads";
-      EXPECT_EQ(bits(w[0].force.y), bits(w_ref[0].force.y)) << threads << " threads";
-      EXPECT_EQ(bits(w[0].moment), bits(w_ref[0].moment)) << threads << " threads";
-      EXPECT_EQ(bits(got.dissipated), bits(want.dissipated)) << threads << " threads";
-      EXPECT_EQ(bits(got.rolling_force_work), bits(want.rolling_force_work))
-          << threads << " threads";
-      EXPECT_EQ(bits(got.wall_work), bits(want.wall_work)) << threads << " threads";
-      EXPECT_EQ(got.active, want.active);
-      EXPECT_EQ(got.sliding, want.sliding);
+TEST(Determinism, DenseLatticePassEqualsTheSerialScatterBitForBit) {
+  // The dense panel's case: a compressed hexagonal lattice, every candidate pair closed and met
+  // before, so that whole batches take the fast lanes and the scatter's loop without tests.
+  std::mt19937_64 rng(6);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  const double r = 0.005, spacing = 2.0 * r * (1.0 - 1e-4);
+  Grains grains;
+  for (int row = 0; row < 40; ++row)
+    for (int col = 0; col < 40; ++col) {
+      const std::size_t i =
+          grains.add({spacing * (col + 0.5 * (row % 2)), spacing * 0.5 * std::sqrt(3.0) * row}, r,
+                     mass_properties(MassModel::sphere, 2000.0, r, 1.0));
+      grains.vx[i] = 0.01 * unit(rng);
+      grains.vy[i] = 0.01 * unit(rng);
+      grains.omega[i] = 5.0 * unit(rng);
     }
+  std::vector<PairKey> keys;
+  for (std::uint32_t i = 0; i < grains.size(); ++i)
+    for (std::uint32_t j = i + 1; j < grains.size(); ++j) {
+      const double dx = grains.x[i] - grains.x[j], dy = grains.y[i] - grains.y[j];
+      if (dx * dx + dy * dy < 4.0 * r * r) keys.push_back({i, j});
     }
+  ContactStore initial;
+  initial.adopt(keys);
+  for (std::size_t c = 0; c < initial.size(); ++c)
+    initial.history.set(c, {20.0 * unit(rng), 2.0 * unit(rng), 1e-3 * unit(rng), 2.0 * r * 1e-4});
+  // Every lane fast, checked batch by batch through the kernel itself.
+  ContactParams p;
+  const double dt = 2e-7;
+  if (simd_level_supported(SimdLevel::avx2)) {
+    ContactStore probe = initial;
+    ContactBatch lanes;
+    for (std::size_t c = 0; c < probe.size(); c += ContactBatch::kLanes) {
+      const std::size_t n = std::min(ContactBatch::kLanes, probe.size() - c);
+      contact_batch({probe.keys.data() + c, probe.history.f_s.data() + c,
+                     probe.history.f_r.data() + c, probe.history.m_s.data() + c,
+                     probe.history.u_n_prev.data() + c, grains.x.data(), grains.y.data(),
+                     grains.vx.data(), grains.vy.data(), grains.omega.data(), grains.r.data()},
+                    n, lanes, p, mechanisms_used(p), dt, SimdLevel::avx2);
+      for (std::size_t l = 0; l < n; ++l)
+        ASSERT_EQ(lanes.status[l], ContactBatch::fast) << "contact " << c + l;
+    }
+  }
+  ContactParams no_rolling;
+  no_rolling.mu_r = 0.0;
+  no_rolling.rolling_eccentricity = 0.0;
+  for (const ContactParams& params : {p, no_rolling}) {
+    SCOPED_TRACE(params.rolling_eccentricity == 0.0 ? "no rolling" : "Table I");
+    const ForcePassStats want = expect_pass_equals_serial_scatter(grains, {}, initial, params);
+    EXPECT_EQ(want.active, initial.size()) << "every pair closed";
   }
 }
 
