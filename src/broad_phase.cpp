@@ -27,6 +27,20 @@ b2AABB scaled_box(double x0, double y0, double x1, double y1, double scale) {
   return box;
 }
 
+// For the grains [begin, end): whether each one's box (BroadPhase::grain_box) has left its tree
+// box (tree_box_of the box it was last inserted with), by tree_box_still_valid. One loop over
+// the grains' arrays that the compiler vectorizes; also compiled for x86-64-v4 (AVX-512) and
+// chosen at run time. Float and double operations are IEEE's on both: the same answers.
+[[gnu::target_clones("arch=x86-64-v4", "default")]] void mark_outside(
+    const double* __restrict x, const double* __restrict y, const double* __restrict r,
+    const b2AABB* __restrict inserted, double scale, std::uint8_t* __restrict outside,
+    std::size_t begin, std::size_t end) {
+  for (std::size_t i = begin; i < end; ++i)
+    outside[i] = !tree_box_still_valid(
+        tree_box_of(inserted[i]),
+        scaled_box(x[i] - r[i], y[i] - r[i], x[i] + r[i], y[i] + r[i], scale));
+}
+
 std::uint32_t slot_of(std::uint32_t body, std::size_t grain_count) {
   return (body & PairKey::wall_bit) ? static_cast<std::uint32_t>(grain_count) +
                                           (body & ~PairKey::wall_bit)
@@ -85,11 +99,14 @@ bool BroadPhase::update(const Grains& grains, const Walls& walls, int threads,
   // Most steps move no box: find the few grains that left theirs in parallel, then let Box2D
   // re-insert those (MoveProxy applies the same test again). The tree boxes are computed from
   // the inserted ones, which lie in grain order, rather than read from the tree's nodes.
-  const std::ptrdiff_t n_grains = static_cast<std::ptrdiff_t>(grains.size());
-  outside_.resize(grains.size());
-#pragma omp parallel for schedule(static) num_threads(std::clamp(threads, 1, 64)) if (threads > 1)
-  for (std::ptrdiff_t i = 0; i < n_grains; ++i)
-    outside_[i] = !tree_box_still_valid(tree_box_of(grain_inserted_[i]), grain_box(grains, i));
+  const std::size_t n = grains.size();
+  const std::ptrdiff_t n_grains = static_cast<std::ptrdiff_t>(n);
+  outside_.resize(n);
+  const int blocks = std::clamp(threads, 1, 64);
+#pragma omp parallel for schedule(static) num_threads(blocks) if (blocks > 1)
+  for (int k = 0; k < blocks; ++k)
+    mark_outside(grains.x.data(), grains.y.data(), grains.r.data(), grain_inserted_.data(), scale_,
+                 outside_.data(), n * k / blocks, n * (k + 1) / blocks);
   for (std::ptrdiff_t i = 0; i < n_grains; ++i) {
     if (!outside_[i]) continue;
     const b2AABB box = grain_box(grains, i);

@@ -36,13 +36,18 @@ struct PairKey {
 // Box2D's own test in b2DynamicTree::MoveProxy (2.4.1, no displacement hint) of whether a proxy
 // whose tree box is `tree_box` and whose tight box is now `tight` stays where it is: the tree box
 // still contains the tight box, and is not larger than the tight box fattened five times over.
-// Evaluated with the same float operations, so the answer is Box2D's.
+// Evaluated with the same float operations, so the answer is Box2D's; the comparisons of
+// b2AABB::Contains joined with & rather than && (no branch, so that a loop of them vectorizes).
 inline bool tree_box_still_valid(const b2AABB& tree_box, const b2AABB& tight) {
   const b2Vec2 margin(b2_aabbExtension, b2_aabbExtension);
   b2AABB huge;
   huge.lowerBound = (tight.lowerBound - margin) - 4.0f * margin;
   huge.upperBound = (tight.upperBound + margin) + 4.0f * margin;
-  return tree_box.Contains(tight) && huge.Contains(tree_box);
+  const auto contains = [](const b2AABB& outer, const b2AABB& inner) {
+    return (outer.lowerBound.x <= inner.lowerBound.x) & (outer.lowerBound.y <= inner.lowerBound.y) &
+           (inner.upperBound.x <= outer.upperBound.x) & (inner.upperBound.y <= outer.upperBound.y);
+  };
+  return contains(tree_box, tight) & contains(huge, tree_box);
 }
 
 // The tree box Box2D 2.4.1 keeps for a proxy (re)inserted with the box `inserted` and no
