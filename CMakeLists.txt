@@ -53,10 +53,11 @@ add_library(rolldem_core
   src/plot_script.cpp
 )
 target_include_directories(rolldem_core PUBLIC src)
-# The lanes vectorize only when the compiler may evaluate both sides of a select: sqrt without
-# errno and floating-point operations that do not trap (no result changes; rounding is still
-# IEEE round-to-nearest, and -ffp-contract=off above keeps every rounding).
-set_source_files_properties(src/contact_batch.cpp PROPERTIES
+# The force pass's lanes and the leapfrog's vectorize only when the compiler may evaluate both
+# sides of a select: sqrt without errno and floating-point operations that do not trap (no
+# result changes; rounding is still IEEE round-to-nearest, and -ffp-contract=off above keeps
+# every rounding).
+set_source_files_properties(src/contact_batch.cpp src/integrator.cpp PROPERTIES
   COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")
 target_compile_definitions(rolldem_core PRIVATE ROLLDEM_TOOLS_DIR="${CMAKE_SOURCE_DIR}/tools")
 target_link_libraries(rolldem_core PUBLIC box2d::box2d Eigen3::Eigen OpenMP::OpenMP_CXX)

@@ -1,6 +1,9 @@
 #include "integrator.h"
 
 #include <algorithm>
+#include <cstdint>
+#include <cstring>
+#include <type_traits>
 
 namespace rolldem {
 
@@ -20,35 +23,151 @@ Vec2 BodyForce::at(double t) const {
 
 namespace {
 
-// One degree of freedom: returns the new velocity and books the work (the applied load's is
-// external; the contact load's is the force pass's business).
-template <Integrator M>
-inline double advance_dof(double v_old, double inertia, double contact_load, double applied_load,
-                          bool held, double dt, StepWork& work) {
-  const double load = contact_load + applied_load;
-  double v_new = v_old, v_whole_step = v_old;
-  if (!held) {
-    if constexpr (M == Integrator::velocity_verlet) {
-      v_whole_step = v_old + 0.5 * dt * load / inertia;
-      v_new = v_whole_step + 0.5 * dt * load / inertia;
-    } else {
-      v_new = v_old + dt * load / inertia;
-    }
+// Eight grains at a time in GCC's vector extension: one AVX-512 register in the x86-64-v4 build,
+// four SSE2 registers in the baseline one. Each lane does the scalar code's operations in the
+// same order (IEEE, and -ffp-contract=off fuses none), so every build gives the same bits. The
+// vector types never cross a function boundary that is not inlined (hence no -Wpsabi concern).
+#pragma GCC diagnostic ignored "-Wpsabi"
+constexpr std::size_t kLanes = 8;
+typedef double Lanes __attribute__((vector_size(8 * kLanes)));
+typedef std::int64_t LaneMask __attribute__((vector_size(8 * kLanes)));
+typedef std::uint8_t LaneBytes __attribute__((vector_size(kLanes)));
+
+// One degree of freedom's work this step (J).
+template <class T>
+struct DofWork {
+  T kinetic_mean, external, boundary;
+};
+
+// One degree of freedom (T: double, or Lanes with Mask LaneMask): returns the new velocity and
+// books its work (the applied load's is external; the contact load's is the force pass's
+// business). Branch-free: a held degree keeps its velocity and its support's work is booked.
+template <Integrator M, class T, class Mask>
+[[gnu::always_inline]] inline T advance_dof(T v_old, T inertia, T contact_load, T applied_load,
+                                            Mask held, double dt, DofWork<T>& work) {
+  const T load = contact_load + applied_load;
+  T v_free, v_whole_free;
+  if constexpr (M == Integrator::velocity_verlet) {
+    v_whole_free = v_old + 0.5 * dt * load / inertia;
+    v_free = v_whole_free + 0.5 * dt * load / inertia;
+  } else {
+    v_free = v_whole_free = v_old + dt * load / inertia;
   }
-  const double mean_displacement = 0.5 * (v_old + v_new) * dt;
-  work.external += applied_load * mean_displacement;
-  if (held) {
-    // The support supplies whatever keeps the prescribed velocity: m dv/dt - (all loads).
-    const double support = inertia * (v_new - v_old) / dt - contact_load - applied_load;
-    work.boundary += support * mean_displacement;
-  }
+  const T v_new = held ? v_old : v_free;
+  const T v_whole_step = held ? v_old : v_whole_free;
+  const T mean_displacement = 0.5 * (v_old + v_new) * dt;
+  work.external = applied_load * mean_displacement;
+  // The support supplies whatever keeps the prescribed velocity: m dv/dt - (all loads), where
+  // dv = 0 exactly.
+  const T support = (0.0 - contact_load) - applied_load;
+  work.boundary = held ? support * mean_displacement : T{};
   if constexpr (M == Integrator::leapfrog)
-    work.kinetic_mean += 0.25 * inertia * (v_old * v_old + v_new * v_new);
+    work.kinetic_mean = 0.25 * inertia * (v_old * v_old + v_new * v_new);
   else if constexpr (M == Integrator::velocity_verlet)
-    work.kinetic_mean += 0.5 * inertia * v_whole_step * v_whole_step;
+    work.kinetic_mean = 0.5 * inertia * v_whole_step * v_whole_step;
   else
-    work.kinetic_mean += 0.5 * inertia * v_new * v_new;
+    work.kinetic_mean = 0.5 * inertia * v_new * v_new;
   return v_new;
+}
+
+// The arrays one step reads and writes (grains.h; the kick's loads).
+struct StepArrays {
+  double *x, *y, *theta, *vx, *vy, *omega;
+  const double *m, *I, *fx_ext, *fy_ext, *moment_ext;
+  const double *contact_fx, *contact_fy, *contact_moment;  // null when not kicked
+  const std::uint8_t* held;
+};
+
+// A chunk's work sums, a lane each: grain begin + kLanes q + l adds to lane l, grain after grain;
+// the lanes are then added in a fixed tree.
+struct LaneWork {
+  Lanes kinetic_mean{}, external{}, boundary{};
+};
+
+double lane_sum(Lanes v) {
+  return ((v[0] + v[4]) + (v[2] + v[6])) + ((v[1] + v[5]) + (v[3] + v[7]));
+}
+
+// Reads (T double) one value at `p`, or (Lanes) kLanes consecutive ones.
+template <class T>
+[[gnu::always_inline]] inline T load(const double* p) {
+  T v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+template <class T>
+[[gnu::always_inline]] inline void store(double* p, T v) {
+  std::memcpy(p, &v, sizeof v);
+}
+
+// Grain i (T double, lane l) or grains i .. i + kLanes - 1 (T Lanes): advanced, their work into
+// `work`. Unkicked (kKicked false), no load acts.
+template <Integrator M, bool kKicked, class T>
+[[gnu::always_inline]] inline void advance_grains(const StepArrays& a, std::size_t i,
+                                                  std::size_t l, Vec2 body, double dt,
+                                                  LaneWork& work) {
+  constexpr bool lanes = std::is_same_v<T, Lanes>;
+  using Mask = std::conditional_t<lanes, LaneMask, bool>;
+  using Held = std::conditional_t<lanes, LaneMask, std::uint8_t>;
+  Held held;
+  if constexpr (lanes) {
+    LaneBytes bytes;
+    std::memcpy(&bytes, a.held + i, sizeof bytes);
+    held = __builtin_convertvector(bytes, LaneMask);
+  } else {
+    held = a.held[i];
+  }
+  const T m = load<T>(a.m + i);
+  const T fx = kKicked ? load<T>(a.contact_fx + i) : T{};
+  const T fy = kKicked ? load<T>(a.contact_fy + i) : T{};
+  const T moment = kKicked ? load<T>(a.contact_moment + i) : T{};
+  const T ax = kKicked ? load<T>(a.fx_ext + i) + m * body.x : T{};
+  const T ay = kKicked ? load<T>(a.fy_ext + i) + m * body.y : T{};
+  const T am = kKicked ? load<T>(a.moment_ext + i) : T{};
+  const auto held_dof = [&](HeldDof dof) {
+    return Mask((held & static_cast<std::int64_t>(dof)) != 0);
+  };
+  DofWork<T> on_x, on_y, on_theta;
+  const T vx = advance_dof<M>(load<T>(a.vx + i), m, fx, ax, held_dof(hold_x), dt, on_x);
+  const T vy = advance_dof<M>(load<T>(a.vy + i), m, fy, ay, held_dof(hold_y), dt, on_y);
+  const T omega = advance_dof<M>(load<T>(a.omega + i), load<T>(a.I + i), moment, am,
+                                 held_dof(hold_theta), dt, on_theta);
+  store(a.vx + i, vx);
+  store(a.vy + i, vy);
+  store(a.omega + i, omega);
+  store(a.x + i, load<T>(a.x + i) + dt * vx);
+  store(a.y + i, load<T>(a.y + i) + dt * vy);
+  store(a.theta + i, load<T>(a.theta + i) + dt * omega);
+  const auto add = [&](Lanes& sum, const T& x, const T& y, const T& theta) {
+    if constexpr (lanes) {
+      sum += x;
+      sum += y;
+      sum += theta;
+    } else {
+      sum[l] += x;
+      sum[l] += y;
+      sum[l] += theta;
+    }
+  };
+  add(work.kinetic_mean, on_x.kinetic_mean, on_y.kinetic_mean, on_theta.kinetic_mean);
+  add(work.external, on_x.external, on_y.external, on_theta.external);
+  add(work.boundary, on_x.boundary, on_y.boundary, on_theta.boundary);
+}
+
+// Grains [begin, end): whole groups of kLanes as vectors, then the rest one by one into the same
+// lanes. Also compiled for x86-64-v4 (AVX-512) and chosen at run time; the same bits.
+template <Integrator M>
+[[gnu::target_clones("arch=x86-64-v4", "default")]] StepWork advance_chunk(
+    const StepArrays& a, bool kicked, std::size_t begin, std::size_t end, Vec2 body, double dt) {
+  LaneWork work;
+  std::size_t i = begin;
+  for (; i + kLanes <= end; i += kLanes)
+    kicked ? advance_grains<M, true, Lanes>(a, i, 0, body, dt, work)
+           : advance_grains<M, false, Lanes>(a, i, 0, body, dt, work);
+  for (std::size_t l = 0; i < end; ++i, ++l)
+    kicked ? advance_grains<M, true, double>(a, i, l, body, dt, work)
+           : advance_grains<M, false, double>(a, i, l, body, dt, work);
+  return {lane_sum(work.kinetic_mean), lane_sum(work.external), lane_sum(work.boundary)};
 }
 
 template <Integrator M>
@@ -56,28 +175,16 @@ StepWork integrate(Grains& g, const KickLoads& kick, double dt, int threads) {
   const std::size_t n = g.size();
   const bool kicked = kick.contact_fx != nullptr;
   const Vec2 body = kicked ? kick.body_acceleration : Vec2{};
+  const StepArrays arrays{g.x.data(),        g.y.data(),        g.theta.data(),
+                          g.vx.data(),       g.vy.data(),       g.omega.data(),
+                          g.m.data(),        g.I.data(),        g.fx_ext.data(),
+                          g.fy_ext.data(),   g.moment_ext.data(), kick.contact_fx,
+                          kick.contact_fy,   kick.contact_moment, g.held.data()};
   StepWork chunk_work[kWorkChunks];
 #pragma omp parallel for schedule(static) num_threads(std::clamp(threads, 1, 64)) if (threads > 1)
-  for (int k = 0; k < kWorkChunks; ++k) {
-    StepWork work;
-    const std::size_t end = n * static_cast<std::size_t>(k + 1) / kWorkChunks;
-    for (std::size_t i = n * static_cast<std::size_t>(k) / kWorkChunks; i < end; ++i) {
-      const std::uint8_t held = g.held[i];
-      const double m = g.m[i];
-      const double fx = kicked ? kick.contact_fx[i] : 0.0, fy = kicked ? kick.contact_fy[i] : 0.0,
-                   moment = kicked ? kick.contact_moment[i] : 0.0;
-      const double ax = kicked ? g.fx_ext[i] + m * body.x : 0.0,
-                   ay = kicked ? g.fy_ext[i] + m * body.y : 0.0,
-                   am = kicked ? g.moment_ext[i] : 0.0;
-      g.vx[i] = advance_dof<M>(g.vx[i], m, fx, ax, held & hold_x, dt, work);
-      g.vy[i] = advance_dof<M>(g.vy[i], m, fy, ay, held & hold_y, dt, work);
-      g.omega[i] = advance_dof<M>(g.omega[i], g.I[i], moment, am, held & hold_theta, dt, work);
-      g.x[i] += dt * g.vx[i];
-      g.y[i] += dt * g.vy[i];
-      g.theta[i] += dt * g.omega[i];
-    }
-    chunk_work[k] = work;
-  }
+  for (int k = 0; k < kWorkChunks; ++k)
+    chunk_work[k] = advance_chunk<M>(arrays, kicked, n * static_cast<std::size_t>(k) / kWorkChunks,
+                                     n * static_cast<std::size_t>(k + 1) / kWorkChunks, body, dt);
   StepWork total;
   for (const StepWork& w : chunk_work) {
     total.kinetic_mean += w.kinetic_mean;
