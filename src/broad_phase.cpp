@@ -27,19 +27,40 @@ b2AABB scaled_box(double x0, double y0, double x1, double y1, double scale) {
   return box;
 }
 
-// For the grains [begin, end): whether each one's box (BroadPhase::grain_box) has left its tree
-// box (tree_box_of the box it was last inserted with), by tree_box_still_valid. One loop over
-// the grains' arrays that the compiler vectorizes; also compiled for x86-64-v4 (AVX-512) and
-// chosen at run time. Float and double operations are IEEE's on both: the same answers.
-[[gnu::target_clones("arch=x86-64-v4", "default")]] void mark_outside(
-    const double* __restrict x, const double* __restrict y, const double* __restrict r,
-    const b2AABB* __restrict inserted, double scale, std::uint8_t* __restrict outside,
-    std::size_t begin, std::size_t end) {
+// One loop over the grains' arrays that the compiler vectorizes (mark_grains_outside).
+[[gnu::always_inline]] inline void mark_outside(const double* __restrict x,
+                                                const double* __restrict y,
+                                                const double* __restrict r,
+                                                const b2AABB* __restrict inserted, double scale,
+                                                std::uint8_t* __restrict outside,
+                                                std::size_t begin, std::size_t end) {
   for (std::size_t i = begin; i < end; ++i)
     outside[i] = !tree_box_still_valid(
         tree_box_of(inserted[i]),
         scaled_box(x[i] - r[i], y[i] - r[i], x[i] + r[i], y[i] + r[i], scale));
 }
+
+// One build of it per instruction set; the bodies are the same source.
+using MarkFn = void (*)(const double*, const double*, const double*, const b2AABB*, double,
+                        std::uint8_t*, std::size_t, std::size_t);
+void mark_baseline(const double* x, const double* y, const double* r, const b2AABB* inserted,
+                   double scale, std::uint8_t* outside, std::size_t begin, std::size_t end) {
+  mark_outside(x, y, r, inserted, scale, outside, begin, end);
+}
+#ifdef ROLLDEM_X86_BUILDS
+[[gnu::target("arch=x86-64-v3")]] void mark_avx2(const double* x, const double* y,
+                                                 const double* r, const b2AABB* inserted,
+                                                 double scale, std::uint8_t* outside,
+                                                 std::size_t begin, std::size_t end) {
+  mark_outside(x, y, r, inserted, scale, outside, begin, end);
+}
+[[gnu::target("arch=x86-64-v4")]] void mark_avx512(const double* x, const double* y,
+                                                   const double* r, const b2AABB* inserted,
+                                                   double scale, std::uint8_t* outside,
+                                                   std::size_t begin, std::size_t end) {
+  mark_outside(x, y, r, inserted, scale, outside, begin, end);
+}
+#endif
 
 std::uint32_t slot_of(std::uint32_t body, std::size_t grain_count) {
   return (body & PairKey::wall_bit) ? static_cast<std::uint32_t>(grain_count) +
@@ -51,6 +72,19 @@ std::uint32_t slot_of(std::uint32_t body, std::size_t grain_count) {
 
 BroadPhase::BroadPhase(double skin)
     : skin_(skin), scale_(b2_aabbExtension / skin), tree_(std::make_unique<b2DynamicTree>()) {}
+
+void mark_grains_outside(SimdLevel level, const Grains& g, const std::vector<b2AABB>& inserted,
+                         double scale, std::size_t begin, std::size_t end,
+                         std::uint8_t* outside) {
+  MarkFn mark = mark_baseline;
+#ifdef ROLLDEM_X86_BUILDS
+  const SimdLevel resolved = resolve_simd_level(level);
+  if (resolved == SimdLevel::avx512) mark = mark_avx512;
+  if (resolved == SimdLevel::avx2) mark = mark_avx2;
+#endif
+  (void)level;
+  mark(g.x.data(), g.y.data(), g.r.data(), inserted.data(), scale, outside, begin, end);
+}
 
 b2AABB BroadPhase::grain_box(const Grains& g, std::size_t i) const {
   return scaled_box(g.x[i] - g.r[i], g.y[i] - g.r[i], g.x[i] + g.r[i], g.y[i] + g.r[i], scale_);
@@ -79,12 +113,12 @@ void BroadPhase::add_proxies(const Grains& grains, const Walls& walls) {
   }
 }
 
-bool BroadPhase::update(const Grains& grains, const Walls& walls, int threads) {
-  return update(grains, walls, threads, pairs_);
+bool BroadPhase::update(const Grains& grains, const Walls& walls, int threads, SimdLevel simd) {
+  return update(grains, walls, threads, pairs_, simd);
 }
 
 bool BroadPhase::update(const Grains& grains, const Walls& walls, int threads,
-                        std::vector<PairKey>& pairs) {
+                        std::vector<PairKey>& pairs, SimdLevel simd) {
   moved_bodies_.clear();
   const bool grown = grain_proxy_.size() < grains.size() || wall_proxy_.size() < walls.size();
   if (grown) {
@@ -105,8 +139,8 @@ bool BroadPhase::update(const Grains& grains, const Walls& walls, int threads,
   const int blocks = std::clamp(threads, 1, 64);
 #pragma omp parallel for schedule(static) num_threads(blocks) if (blocks > 1)
   for (int k = 0; k < blocks; ++k)
-    mark_outside(grains.x.data(), grains.y.data(), grains.r.data(), grain_inserted_.data(), scale_,
-                 outside_.data(), n * k / blocks, n * (k + 1) / blocks);
+    mark_grains_outside(simd, grains, grain_inserted_, scale_, n * k / blocks,
+                        n * (k + 1) / blocks, outside_.data());
   for (std::ptrdiff_t i = 0; i < n_grains; ++i) {
     if (!outside_[i]) continue;
     const b2AABB box = grain_box(grains, i);

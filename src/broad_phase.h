@@ -8,6 +8,7 @@
 // boxes: a contact is never missed (tests/broad_phase_test.cpp checks against brute force).
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <utility>
@@ -17,6 +18,7 @@
 #include <box2d/b2_dynamic_tree.h>
 
 #include "grains.h"
+#include "simd_level.h"
 #include "walls.h"
 
 namespace rolldem {
@@ -61,6 +63,12 @@ inline b2AABB tree_box_of(const b2AABB& inserted) {
   return box;
 }
 
+// For the grains [begin, end): outside[i] = 1 where grain i's box (BroadPhase's, in Box2D units
+// `scale` per metre) has left its tree box, tree_box_of(inserted[i]), by tree_box_still_valid;
+// else 0. One loop in the build `level` (simd_level.h); every build gives the same answers.
+void mark_grains_outside(SimdLevel level, const Grains& g, const std::vector<b2AABB>& inserted,
+                         double scale, std::size_t begin, std::size_t end, std::uint8_t* outside);
+
 // What the broad phase's future answers depend on, for a checkpoint. Box2D stores a body's
 // fat box as the box it was last (re)inserted with, grown by b2_aabbExtension in float, so
 // inserting the same boxes into a fresh tree gives the same fat boxes bit for bit; a query's
@@ -82,16 +90,19 @@ class BroadPhase {
 
   // Brings the tree up to date with the bodies; returns true when the candidate set may have
   // changed (some box was re-inserted), in which case pairs() is rebuilt, sorted. The test of
-  // which grains left their boxes runs on `threads` OpenMP threads (1 to 64); the re-insertions
-  // and queries that follow are serial, so the result does not depend on the count.
-  bool update(const Grains& grains, const Walls& walls, int threads = 1);
+  // which grains left their boxes (mark_grains_outside, in the build `simd`) runs on `threads`
+  // OpenMP threads (1 to 64); the re-insertions and queries that follow are serial, so the
+  // result does not depend on the count.
+  bool update(const Grains& grains, const Walls& walls, int threads = 1,
+              SimdLevel simd = SimdLevel::best);
   const std::vector<PairKey>& pairs() const { return pairs_; }
 
   // The same, on a pair list kept by the caller (the contact store's keys, so that the pairs
   // are stored once): `pairs` holds the present candidates, and after a rebuild the new ones;
   // previous_pairs() then holds the list they replaced, until the next update. Once used so,
   // pairs() is not kept up to date: hand it over first with take_pairs().
-  bool update(const Grains& grains, const Walls& walls, int threads, std::vector<PairKey>& pairs);
+  bool update(const Grains& grains, const Walls& walls, int threads, std::vector<PairKey>& pairs,
+              SimdLevel simd = SimdLevel::best);
   const std::vector<PairKey>& previous_pairs() const { return merged_; }
   // Moves the pair list out (after restore(), to an owner that passes it to update()).
   std::vector<PairKey> take_pairs() { return std::move(pairs_); }

@@ -207,8 +207,7 @@ void kernel_baseline(const BatchInput& in, std::size_t n, ContactBatch& b, const
   dispatch_mechanisms(in, n, b, p, m);
 }
 
-#if defined(__x86_64__) && defined(__GNUC__)
-#define ROLLDEM_X86_KERNELS 1
+#ifdef ROLLDEM_X86_BUILDS
 [[gnu::target("arch=x86-64-v3")]] void kernel_avx2(const BatchInput& in, std::size_t n,
                                                    ContactBatch& b, const LaneParams& p,
                                                    ContactMechanisms m) {
@@ -222,7 +221,7 @@ void kernel_baseline(const BatchInput& in, std::size_t n, ContactBatch& b, const
 #endif
 
 Kernel kernel_for(SimdLevel level) {
-#ifdef ROLLDEM_X86_KERNELS
+#ifdef ROLLDEM_X86_BUILDS
   if (level == SimdLevel::avx512) return kernel_avx512;
   if (level == SimdLevel::avx2) return kernel_avx2;
 #endif
@@ -231,46 +230,6 @@ Kernel kernel_for(SimdLevel level) {
 }
 
 }  // namespace
-
-bool simd_level_supported(SimdLevel level) {
-  switch (level) {
-    case SimdLevel::best:
-    case SimdLevel::scalar:
-    case SimdLevel::baseline:
-      return true;
-#ifdef ROLLDEM_X86_KERNELS
-    case SimdLevel::avx2:
-      return __builtin_cpu_supports("x86-64-v3");
-    case SimdLevel::avx512:
-      return __builtin_cpu_supports("x86-64-v4");
-#else
-    case SimdLevel::avx2:
-    case SimdLevel::avx512:
-      return false;
-#endif
-  }
-  return false;
-}
-
-SimdLevel resolve_simd_level(SimdLevel level) {
-  if (level != SimdLevel::best) return level;
-  if (simd_level_supported(SimdLevel::avx512)) return SimdLevel::avx512;
-  if (simd_level_supported(SimdLevel::avx2)) return SimdLevel::avx2;
-  // Two lanes a register do not pay for evaluating both sides of every select: the baseline
-  // build ran 1.22x slower than the scalar path on the dense panel (docs/benchmarks.md).
-  return SimdLevel::scalar;
-}
-
-const char* simd_level_name(SimdLevel level) {
-  switch (level) {
-    case SimdLevel::best: return "best";
-    case SimdLevel::scalar: return "scalar";
-    case SimdLevel::baseline: return "baseline";
-    case SimdLevel::avx2: return "avx2";
-    case SimdLevel::avx512: return "avx512";
-  }
-  return "?";
-}
 
 void contact_batch(const BatchInput& in, std::size_t n, ContactBatch& out, const ContactParams& p,
                    ContactMechanisms m, double dt, SimdLevel level) {

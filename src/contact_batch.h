@@ -14,23 +14,9 @@
 
 #include "broad_phase.h"
 #include "contact_law.h"
+#include "simd_level.h"
 
 namespace rolldem {
-
-// Which build of the fast path the force pass runs. Every choice gives the same bits.
-enum class SimdLevel : std::uint8_t {
-  best,      // the widest this CPU supports: avx512, else avx2, else scalar (faster than baseline)
-  scalar,    // no fast path: every contact through the scalar law (the reference path)
-  baseline,  // the fast path compiled for the x86-64 baseline (SSE2: 2 doubles a register)
-  avx2,      // x86-64-v3 (AVX2, 4 doubles)
-  avx512,    // x86-64-v4 (AVX-512, 8 doubles)
-};
-
-// Whether this CPU (and build) can run `level`; best and scalar always can.
-bool simd_level_supported(SimdLevel level);
-// `best` resolved for this CPU; other levels unchanged.
-SimdLevel resolve_simd_level(SimdLevel level);
-const char* simd_level_name(SimdLevel level);
 
 // What the kernel works on, in place: a batch of consecutive contacts of the store (their keys
 // and histories, ContactHistories' arrays from the batch's first contact) and the grains

@@ -24,7 +24,7 @@ Vec2 BodyForce::at(double t) const {
 namespace {
 
 // Eight grains at a time in GCC's vector extension: one AVX-512 register in the x86-64-v4 build,
-// four SSE2 registers in the baseline one. Each lane does the scalar code's operations in the
+// two AVX2 ones in the x86-64-v3 build, four SSE2 ones in the baseline build (simd_level.h). Each lane does the scalar code's operations in the
 // same order (IEEE, and -ffp-contract=off fuses none), so every build gives the same bits. The
 // vector types never cross a function boundary that is not inlined (hence no -Wpsabi concern).
 #pragma GCC diagnostic ignored "-Wpsabi"
@@ -155,10 +155,11 @@ template <Integrator M, bool kKicked, class T>
 }
 
 // Grains [begin, end): whole groups of kLanes as vectors, then the rest one by one into the same
-// lanes. Also compiled for x86-64-v4 (AVX-512) and chosen at run time; the same bits.
+// lanes.
 template <Integrator M>
-[[gnu::target_clones("arch=x86-64-v4", "default")]] StepWork advance_chunk(
-    const StepArrays& a, bool kicked, std::size_t begin, std::size_t end, Vec2 body, double dt) {
+[[gnu::always_inline]] inline StepWork advance_chunk(const StepArrays& a, bool kicked,
+                                                     std::size_t begin, std::size_t end, Vec2 body,
+                                                     double dt) {
   LaneWork work;
   std::size_t i = begin;
   for (; i + kLanes <= end; i += kLanes)
@@ -170,8 +171,47 @@ template <Integrator M>
   return {lane_sum(work.kinetic_mean), lane_sum(work.external), lane_sum(work.boundary)};
 }
 
+// One build of advance_chunk per instruction set; the bodies are the same source.
+using ChunkFn = StepWork (*)(const StepArrays&, bool, std::size_t, std::size_t, Vec2, double);
+
 template <Integrator M>
-StepWork integrate(Grains& g, const KickLoads& kick, double dt, int threads) {
+StepWork chunk_baseline(const StepArrays& a, bool kicked, std::size_t begin, std::size_t end,
+                        Vec2 body, double dt) {
+  return advance_chunk<M>(a, kicked, begin, end, body, dt);
+}
+
+#ifdef ROLLDEM_X86_BUILDS
+template <Integrator M>
+[[gnu::target("arch=x86-64-v3")]] StepWork chunk_avx2(const StepArrays& a, bool kicked,
+                                                      std::size_t begin, std::size_t end,
+                                                      Vec2 body, double dt) {
+  return advance_chunk<M>(a, kicked, begin, end, body, dt);
+}
+template <Integrator M>
+[[gnu::target("arch=x86-64-v4")]] StepWork chunk_avx512(const StepArrays& a, bool kicked,
+                                                        std::size_t begin, std::size_t end,
+                                                        Vec2 body, double dt) {
+  return advance_chunk<M>(a, kicked, begin, end, body, dt);
+}
+#endif
+
+// The build for `level` (scalar: the baseline build; it has no separate scalar path).
+template <Integrator M>
+ChunkFn chunk_for(SimdLevel level) {
+#ifdef ROLLDEM_X86_BUILDS
+  switch (resolve_simd_level(level)) {
+    case SimdLevel::avx512: return chunk_avx512<M>;
+    case SimdLevel::avx2: return chunk_avx2<M>;
+    default: break;
+  }
+#endif
+  (void)level;
+  return chunk_baseline<M>;
+}
+
+template <Integrator M>
+StepWork integrate(Grains& g, const KickLoads& kick, double dt, int threads, SimdLevel simd) {
+  const ChunkFn advance = chunk_for<M>(simd);
   const std::size_t n = g.size();
   const bool kicked = kick.contact_fx != nullptr;
   const Vec2 body = kicked ? kick.body_acceleration : Vec2{};
@@ -183,8 +223,8 @@ StepWork integrate(Grains& g, const KickLoads& kick, double dt, int threads) {
   StepWork chunk_work[kWorkChunks];
 #pragma omp parallel for schedule(static) num_threads(std::clamp(threads, 1, 64)) if (threads > 1)
   for (int k = 0; k < kWorkChunks; ++k)
-    chunk_work[k] = advance_chunk<M>(arrays, kicked, n * static_cast<std::size_t>(k) / kWorkChunks,
-                                     n * static_cast<std::size_t>(k + 1) / kWorkChunks, body, dt);
+    chunk_work[k] = advance(arrays, kicked, n * static_cast<std::size_t>(k) / kWorkChunks,
+                            n * static_cast<std::size_t>(k + 1) / kWorkChunks, body, dt);
   StepWork total;
   for (const StepWork& w : chunk_work) {
     total.kinetic_mean += w.kinetic_mean;
@@ -197,14 +237,14 @@ StepWork integrate(Grains& g, const KickLoads& kick, double dt, int threads) {
 }  // namespace
 
 StepWork integrate_step(Integrator method, Grains& grains, const KickLoads& kick, double dt,
-                        int threads) {
+                        int threads, SimdLevel simd) {
   switch (method) {
     case Integrator::velocity_verlet:
-      return integrate<Integrator::velocity_verlet>(grains, kick, dt, threads);
-    case Integrator::euler: return integrate<Integrator::euler>(grains, kick, dt, threads);
+      return integrate<Integrator::velocity_verlet>(grains, kick, dt, threads, simd);
+    case Integrator::euler: return integrate<Integrator::euler>(grains, kick, dt, threads, simd);
     case Integrator::leapfrog: break;
   }
-  return integrate<Integrator::leapfrog>(grains, kick, dt, threads);
+  return integrate<Integrator::leapfrog>(grains, kick, dt, threads, simd);
 }
 
 StepWork leapfrog_step(Grains& g, Vec2 body_acceleration, double dt, int threads) {

@@ -25,6 +25,7 @@
 #include <cstdint>
 
 #include "grains.h"
+#include "simd_level.h"
 #include "vec2.h"
 
 namespace rolldem {
@@ -63,11 +64,13 @@ struct KickLoads {
 };
 
 // Advances every grain by one step of `method`, kicked by `kick`, on `threads` OpenMP threads
-// (1 to 64). The grains are cut into kWorkChunks ranges that depend on the grain count alone;
-// each range sums its work grain after grain and the ranges' sums are added in order, so every
-// number is the same, bit for bit, for any thread count.
+// (1 to 64), eight grains at a time in the build `simd` (simd_level.h). The grains are cut into
+// kWorkChunks ranges that depend on the grain count alone; each range sums its work in eight
+// lanes (grain k of the range into lane k % 8, in order), the lanes in a fixed tree, and the
+// ranges' sums are added in order, so every number is the same, bit for bit, for any thread
+// count and build.
 StepWork integrate_step(Integrator method, Grains& grains, const KickLoads& kick, double dt,
-                        int threads = 1);
+                        int threads = 1, SimdLevel simd = SimdLevel::best);
 // The leapfrog kicked by grains.fx/fy/moment (the contact loads of the step) and the body force.
 StepWork leapfrog_step(Grains& grains, Vec2 body_acceleration, double dt, int threads = 1);
 inline constexpr int kWorkChunks = 64;

@@ -34,7 +34,7 @@ void Simulation::step(std::vector<ContactLoads>* record) {
     kick = steps_ == 0 ? KickLoads{}
                        : KickLoads{previous_fx_.data(), previous_fy_.data(), previous_moment_.data(),
                                    body_force.at(time_ - dt)};
-  const StepWork work = integrate_step(integrator, grains, kick, dt, threads);
+  const StepWork work = integrate_step(integrator, grains, kick, dt, threads, simd);
   for (const Footing& f : footings) advance_footing_rotation(f, walls[f.wall], dt);
   for (Wall& w : walls) advance_wall(w, dt);
 
@@ -54,7 +54,7 @@ void Simulation::step(std::vector<ContactLoads>* record) {
 bool Simulation::update_pairs() {
   // The candidate pairs are kept once, as the store's keys: the broad phase updates them in
   // place, and the histories follow from the list they replaced.
-  if (!broad_phase_.update(grains, walls, threads, store_.keys)) return false;
+  if (!broad_phase_.update(grains, walls, threads, store_.keys, simd)) return false;
   store_.follow_keys(broad_phase_.previous_pairs());
   force_workspace_.invalidate();
   return true;

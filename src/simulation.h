@@ -53,8 +53,8 @@ class Simulation {
   // OpenMP threads for the force pass, 1 (serial) to 64. Results are identical bit for bit
   // whatever the number (force_pass.h, integrator.h, broad_phase.h).
   int threads = 1;
-  // Which build of the force pass's SIMD fast path runs (contact_batch.h); the same bits for
-  // every choice.
+  // Which build of the vectorized loops runs (simd_level.h: the force pass's fast path, the
+  // integrator, the broad phase's box test); the same bits for every choice.
   SimdLevel simd = SimdLevel::best;
   // Time integration scheme (integrator.h). A change between steps takes effect at the next.
   Integrator integrator = Integrator::leapfrog;

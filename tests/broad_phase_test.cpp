@@ -13,6 +13,7 @@
 #include <vector>
 
 #include <type_traits>
+#include <utility>
 
 #include <unistd.h>
 
@@ -361,4 +362,42 @@ TEST(BroadPhase, PreTestAgreesWithMoveProxy) {
   }
   EXPECT_GT(moved, 1000);
   EXPECT_GT(stayed, 1000);
+}
+
+// The box test's builds (mark_grains_outside) give the same answers, on grains that have moved
+// from their inserted boxes by up to twice the margin, and on ranges that are not whole vectors
+// (that the answers are Box2D's: PreTestAgreesWithMoveProxy, and the tests of update above).
+TEST(BroadPhase, BoxTestSameOnEveryBuild) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  const double scale = 100.0;  // Box2D units per metre (a 1 cm skin)
+  Grains g;
+  std::vector<b2AABB> inserted;
+  for (int i = 0; i < 1001; ++i) {
+    const double r = 0.005 * (1.0 + 0.5 * unit(rng));
+    const double x = 0.3 * unit(rng), y = 0.3 * unit(rng);
+    g.add({x, y}, r, mass_properties(MassModel::sphere, 2000.0, r, 1.0));
+    // Inserted about where the grain is now, off by up to twice Box2D's margin.
+    const double off = 2.0 * b2_aabbExtension / scale;
+    b2AABB box;
+    box.lowerBound.Set(static_cast<float>((x - r + off * unit(rng)) * scale),
+                       static_cast<float>((y - r + off * unit(rng)) * scale));
+    box.upperBound.Set(static_cast<float>((x + r + off * unit(rng)) * scale),
+                       static_cast<float>((y + r + off * unit(rng)) * scale));
+    inserted.push_back(box);
+  }
+  std::vector<std::uint8_t> want(g.size(), 7);
+  mark_grains_outside(SimdLevel::baseline, g, inserted, scale, 0, g.size(), want.data());
+  const auto outside = static_cast<std::size_t>(std::count(want.begin(), want.end(), 1));
+  EXPECT_GT(outside, 100u);
+  EXPECT_LT(outside, g.size() - 100) << "both answers occur";
+  for (SimdLevel level : {SimdLevel::avx2, SimdLevel::avx512}) {
+    if (!simd_level_supported(level)) continue;
+    std::vector<std::uint8_t> got(g.size(), 7);
+    // In three ranges, the first and last not multiples of a vector.
+    for (const auto& [begin, end] : {std::pair<std::size_t, std::size_t>{0, 13}, {13, 990},
+                                     {990, g.size()}})
+      mark_grains_outside(level, g, inserted, scale, begin, end, got.data());
+    EXPECT_EQ(got, want) << simd_level_name(level);
+  }
 }

@@ -6,7 +6,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdint>
+#include <cstring>
 #include <numbers>
+#include <random>
+#include <string>
 #include <vector>
 
 #include "integrator.h"
@@ -373,6 +377,78 @@ TEST(Integrators, EveryThreadCountGivesTheSameBits) {
       ASSERT_EQ(state, reference) << integrator_name(method) << ", threads " << threads;
     }
   }
+}
+
+TEST(Integrators, EveryBuildGivesTheSameBitsAsTheScalarFormula) {
+  // Enough grains that each of the kWorkChunks ranges holds whole groups of eight lanes and a
+  // rest; random loads and held degrees of freedom; kicked and not (Euler's first step).
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  Grains initial;
+  const std::size_t n = kWorkChunks * 8 * 3 + 37;
+  std::vector<double> fx(n), fy(n), moment(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    initial.add({unit(rng), unit(rng)}, 0.005, mass_of(0.005 * (1.0 + 0.1 * unit(rng))));
+    initial.vx[i] = unit(rng);
+    initial.vy[i] = unit(rng);
+    initial.omega[i] = 50.0 * unit(rng);
+    initial.held[i] = static_cast<std::uint8_t>(rng() % 8);
+    initial.fx_ext[i] = 0.01 * unit(rng);
+    initial.fy_ext[i] = 0.01 * unit(rng);
+    initial.moment_ext[i] = 1e-5 * unit(rng);
+    fx[i] = unit(rng);
+    fy[i] = unit(rng);
+    moment[i] = 1e-3 * unit(rng);
+  }
+  const double dt = 1e-5;
+  const Vec2 gravity{0.0, -9.81};
+  const auto bits = [](double v) {
+    std::uint64_t u;
+    std::memcpy(&u, &v, sizeof u);
+    return u;
+  };
+  for (Integrator method : kAllIntegrators)
+    for (bool kicked : {true, false}) {
+      SCOPED_TRACE(std::string(integrator_name(method)) + (kicked ? ", kicked" : ", no kick"));
+      const KickLoads kick =
+          kicked ? KickLoads{fx.data(), fy.data(), moment.data(), gravity} : KickLoads{};
+      Grains reference = initial;
+      const StepWork want =
+          integrate_step(method, reference, kick, dt, 1, SimdLevel::baseline);
+      if (method == Integrator::leapfrog && kicked) {
+        // The scalar formula of MODEL.md section 5, bit for bit.
+        for (std::size_t i = 0; i < n; ++i) {
+          const double load = fx[i] + (initial.fx_ext[i] + initial.m[i] * gravity.x);
+          const double vx =
+              (initial.held[i] & hold_x) ? initial.vx[i] : initial.vx[i] + dt * load / initial.m[i];
+          ASSERT_EQ(bits(reference.vx[i]), bits(vx)) << "grain " << i;
+          ASSERT_EQ(bits(reference.x[i]), bits(initial.x[i] + dt * vx)) << "grain " << i;
+        }
+      }
+      int levels = 0;
+      for (SimdLevel level : {SimdLevel::scalar, SimdLevel::avx2, SimdLevel::avx512}) {
+        if (!simd_level_supported(level)) continue;
+        ++levels;
+        Grains g = initial;
+        const StepWork got = integrate_step(method, g, kick, dt, 2, level);
+        int mismatches = 0;
+        for (std::size_t i = 0; i < n; ++i)
+          mismatches += bits(g.x[i]) != bits(reference.x[i]) ||
+                        bits(g.y[i]) != bits(reference.y[i]) ||
+                        bits(g.theta[i]) != bits(reference.theta[i]) ||
+                        bits(g.vx[i]) != bits(reference.vx[i]) ||
+                        bits(g.vy[i]) != bits(reference.vy[i]) ||
+                        bits(g.omega[i]) != bits(reference.omega[i]);
+        EXPECT_EQ(mismatches, 0) << simd_level_name(level);
+        EXPECT_EQ(bits(got.kinetic_mean), bits(want.kinetic_mean)) << simd_level_name(level);
+        EXPECT_EQ(bits(got.external), bits(want.external)) << simd_level_name(level);
+        EXPECT_EQ(bits(got.boundary), bits(want.boundary)) << simd_level_name(level);
+      }
+      EXPECT_GE(levels, 1);
+      if (kicked) {
+        EXPECT_NE(want.boundary, 0.0) << "held degrees of freedom were loaded";
+      }
+    }
 }
 
 TEST(Integrators, EulersFirstStepDriftsWithTheInitialVelocityAndNoKick) {
