@@ -1,6 +1,7 @@
 #include "contact_batch.h"
 
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 namespace rolldem {
@@ -42,22 +43,69 @@ struct LaneCapped {
           within ? damping * increment : capped_loss, within ? 0 : 1};
 }
 
+// The A grains' fields, lane by lane, for a batch whose A grains lie within kSpan consecutive
+// grains (the store is sorted by A, so a full batch usually does): one vector load a field from
+// the first lane's A and a permute a half-batch, instead of a load a lane and field.
+constexpr std::size_t kSpan = 8;
+struct ASide {
+  alignas(64) double x[ContactBatch::kLanes], y[ContactBatch::kLanes];
+  alignas(64) double vx[ContactBatch::kLanes], vy[ContactBatch::kLanes];
+  alignas(64) double omega[ContactBatch::kLanes], r[ContactBatch::kLanes];
+};
+typedef double SpanValues __attribute__((vector_size(8 * kSpan)));
+typedef std::int64_t SpanIndices __attribute__((vector_size(8 * kSpan)));
+
+// Fills `a` for the n lanes of `in` and returns true, or returns false when the batch is short
+// or its A grains do not lie within kSpan grains that exist.
+[[gnu::always_inline]] inline bool stage_a_side(const BatchInput& in, std::size_t n, ASide& a) {
+  static_assert(ContactBatch::kLanes == 2 * kSpan);
+  if (n != ContactBatch::kLanes) return false;
+  const std::uint32_t first = in.keys[0].a;
+  if (in.keys[n - 1].a - first >= kSpan || first + kSpan > in.n_grains) return false;
+  SpanIndices half[2];
+  for (std::size_t l = 0; l < n; ++l) half[l / kSpan][l % kSpan] = in.keys[l].a - first;
+  const auto permute = [&](const double* field, double* out) {
+    SpanValues values;
+    std::memcpy(&values, field + first, sizeof values);
+    const SpanValues low = __builtin_shuffle(values, half[0]);
+    const SpanValues high = __builtin_shuffle(values, half[1]);
+    std::memcpy(out, &low, sizeof low);
+    std::memcpy(out + kSpan, &high, sizeof high);
+  };
+  permute(in.x, a.x);
+  permute(in.y, a.y);
+  permute(in.vx, a.vx);
+  permute(in.vy, a.vy);
+  permute(in.omega, a.omega);
+  permute(in.r, a.r);
+  return true;
+}
+
 // One lane: disk_disk_frame, the first-met overlap, contact_law<M>, rolling_force_excess_work
-// and distribute_loads, each step as in the scalar functions (MODEL.md sections 2-4).
-template <ContactMechanisms M, bool kPaper>
+// and distribute_loads, each step as in the scalar functions (MODEL.md sections 2-4). kStagedA:
+// A's fields from `a_side` (stage_a_side), else from the grains by index.
+template <ContactMechanisms M, bool kPaper, bool kStagedA>
 [[gnu::always_inline]] inline void lane(const BatchInput& __restrict in, ContactBatch& __restrict b, std::size_t l,
-                                        const LaneParams& p) {
+                                        const LaneParams& p, const ASide& __restrict a_side) {
   const PairKey key = in.keys[l];
   const bool wall = (key.b & PairKey::wall_bit) != 0;
   const std::uint32_t i = key.a, j = wall ? key.a : key.b;
   const double h_f_s = in.f_s[l], h_f_r = in.f_r[l], h_m_s = in.m_s[l];
   const double h_u_n_prev = in.u_n_prev[l];
+  double a_x, a_y, a_vx, a_vy, a_omega, r_a;
+  if constexpr (kStagedA) {
+    a_x = a_side.x[l], a_y = a_side.y[l], a_vx = a_side.vx[l], a_vy = a_side.vy[l];
+    a_omega = a_side.omega[l], r_a = a_side.r[l];
+  } else {
+    a_x = in.x[i], a_y = in.y[i], a_vx = in.vx[i], a_vy = in.vy[i], a_omega = in.omega[i];
+    r_a = in.r[i];
+  }
   // motion_of: displacements over the step.
-  const double a_dx = in.vx[i] * p.dt, a_dy = in.vy[i] * p.dt, a_dtheta = in.omega[i] * p.dt;
+  const double a_dx = a_vx * p.dt, a_dy = a_vy * p.dt, a_dtheta = a_omega * p.dt;
   const double b_dx = in.vx[j] * p.dt, b_dy = in.vy[j] * p.dt, b_dtheta = in.omega[j] * p.dt;
-  const double r_a = in.r[i], r_b = in.r[j];
+  const double r_b = in.r[j];
   // The pass's apart test, then disk_disk_frame.
-  const double branch_x = in.x[i] - in.x[j], branch_y = in.y[i] - in.y[j];
+  const double branch_x = a_x - in.x[j], branch_y = a_y - in.y[j];
   const double distance_sq = branch_x * branch_x + branch_y * branch_y;
   const double reach = r_a + r_b;
   const bool apart = (distance_sq >= reach * reach) & !(h_u_n_prev > 0.0) & !wall;
@@ -176,47 +224,61 @@ template <ContactMechanisms M, bool kPaper>
   in.u_n_prev[l] = apart ? std::numeric_limits<double>::quiet_NaN() : fast ? u_n : h_u_n_prev;
 }
 
-template <ContactMechanisms M>
-[[gnu::always_inline]] inline void lanes(const BatchInput& __restrict in, std::size_t n, ContactBatch& __restrict b,
-                                         const LaneParams& p) {
+template <ContactMechanisms M, bool kStagedA>
+[[gnu::always_inline]] inline void lanes_of(const BatchInput& __restrict in, std::size_t n,
+                                            ContactBatch& __restrict b, const LaneParams& p,
+                                            const ASide& __restrict a_side) {
   if (p.paper) {
 #pragma omp simd
-    for (std::size_t l = 0; l < n; ++l) lane<M, true>(in, b, l, p);
+    for (std::size_t l = 0; l < n; ++l) lane<M, true, kStagedA>(in, b, l, p, a_side);
   } else {
 #pragma omp simd
-    for (std::size_t l = 0; l < n; ++l) lane<M, false>(in, b, l, p);
+    for (std::size_t l = 0; l < n; ++l) lane<M, false, kStagedA>(in, b, l, p, a_side);
   }
+}
+
+// kPermute (the AVX-512 build, whose permutes take 8 doubles): A's fields staged when the batch
+// allows (stage_a_side).
+template <ContactMechanisms M, bool kPermute>
+[[gnu::always_inline]] inline void lanes(const BatchInput& __restrict in, std::size_t n,
+                                         ContactBatch& __restrict b, const LaneParams& p) {
+  ASide a_side;
+  if (kPermute && stage_a_side(in, n, a_side))
+    lanes_of<M, true>(in, n, b, p, a_side);
+  else
+    lanes_of<M, false>(in, n, b, p, a_side);
 }
 
 // One build of the kernel per instruction set; the bodies are the same source.
 using Kernel = void (*)(const BatchInput&, std::size_t, ContactBatch&, const LaneParams&,
                         ContactMechanisms);
 
+template <bool kPermute>
 [[gnu::always_inline]] inline void dispatch_mechanisms(const BatchInput& in, std::size_t n,
                                                        ContactBatch& b, const LaneParams& p,
                                                        ContactMechanisms m) {
   if (m.rolling_force && m.rolling_moment)
-    return lanes<ContactMechanisms{true, true}>(in, n, b, p);
-  if (m.rolling_force) return lanes<ContactMechanisms{true, false}>(in, n, b, p);
-  if (m.rolling_moment) return lanes<ContactMechanisms{false, true}>(in, n, b, p);
-  lanes<ContactMechanisms{false, false}>(in, n, b, p);
+    return lanes<ContactMechanisms{true, true}, kPermute>(in, n, b, p);
+  if (m.rolling_force) return lanes<ContactMechanisms{true, false}, kPermute>(in, n, b, p);
+  if (m.rolling_moment) return lanes<ContactMechanisms{false, true}, kPermute>(in, n, b, p);
+  lanes<ContactMechanisms{false, false}, kPermute>(in, n, b, p);
 }
 
 void kernel_baseline(const BatchInput& in, std::size_t n, ContactBatch& b, const LaneParams& p,
                      ContactMechanisms m) {
-  dispatch_mechanisms(in, n, b, p, m);
+  dispatch_mechanisms<false>(in, n, b, p, m);
 }
 
 #ifdef ROLLDEM_X86_BUILDS
 [[gnu::target("arch=x86-64-v3")]] void kernel_avx2(const BatchInput& in, std::size_t n,
                                                    ContactBatch& b, const LaneParams& p,
                                                    ContactMechanisms m) {
-  dispatch_mechanisms(in, n, b, p, m);
+  dispatch_mechanisms<false>(in, n, b, p, m);
 }
 [[gnu::target("arch=x86-64-v4")]] void kernel_avx512(const BatchInput& in, std::size_t n,
                                                      ContactBatch& b, const LaneParams& p,
                                                      ContactMechanisms m) {
-  dispatch_mechanisms(in, n, b, p, m);
+  dispatch_mechanisms<true>(in, n, b, p, m);
 }
 #endif
 

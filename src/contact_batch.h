@@ -30,6 +30,7 @@ struct BatchInput {
   const double *x = nullptr, *y = nullptr;                      // m
   const double *vx = nullptr, *vy = nullptr, *omega = nullptr;  // m/s, rad/s (half step)
   const double* r = nullptr;                                    // m
+  std::size_t n_grains = 0;  // the grain arrays' length
 };
 
 // The kernel's results for a batch, a lane per contact.

@@ -278,7 +278,7 @@ ForcePassStats force_pass_impl(Grains& g, Walls& walls, ContactStore& store,
                 keys + batch,           history.f_s.data() + batch, history.f_r.data() + batch,
                 history.m_s.data() + batch, history.u_n_prev.data() + batch, g.x.data(),
                 g.y.data(),             g.vx.data(),                g.vy.data(),
-                g.omega.data(),         g.r.data()};
+                g.omega.data(),         g.r.data(),                 g.size()};
             contact_batch(lane_input, n_batch, lanes, pg, M, dt, level);
           }
           std::size_t batch_active = 0, batch_sliding = 0;

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <cstring>
 #include <limits>
+#include <optional>
 #include <random>
 #include <string>
 #include <vector>
@@ -25,7 +26,7 @@ std::uint64_t bits(double v) {
   return u;
 }
 
-// A batch's contacts and grains: contact l joins grains 2 l (A) and 2 l + 1 (B, unless a wall).
+// A batch's contacts and grains: contact l joins grains keys[l].a and keys[l].b (or a wall).
 struct Lanes {
   std::vector<double> x, y, vx, vy, omega, r;
   std::vector<PairKey> keys;
@@ -34,31 +35,44 @@ struct Lanes {
     return {keys.data(),     history.f_s.data(),      history.f_r.data(),
             history.m_s.data(), history.u_n_prev.data(), x.data(),
             y.data(),         vx.data(),               vy.data(),
-            omega.data(),     r.data()};
+            omega.data(),     r.data(),                x.size()};
   }
 };
 
+// A grain at rest position (x, y) of radius r, with the velocities and spin of a shaken panel.
+std::uint32_t add_grain(std::mt19937_64& rng, Lanes& lanes, double x, double y, double r) {
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  lanes.x.push_back(x);
+  lanes.y.push_back(y);
+  lanes.r.push_back(r);
+  lanes.vx.push_back(unit(rng));
+  lanes.vy.push_back(unit(rng));
+  lanes.omega.push_back(300.0 * unit(rng));
+  return static_cast<std::uint32_t>(lanes.x.size() - 1);
+}
+
+// A grain about 5 mm in radius somewhere in a 0.2 m square.
+std::uint32_t add_random_grain(std::mt19937_64& rng, Lanes& lanes) {
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  const double x = 0.1 * unit(rng), y = 0.1 * unit(rng), r = 0.005 * (1.0 + 0.02 * unit(rng));
+  return add_grain(rng, lanes, x, y, r);
+}
+
 // A random contact of two grains about 5 mm in radius: overlap ratios u_n / (r_A + r_B) from
 // -0.01 (apart) to 0.06 (beyond exp_small's series), spins and velocities of a shaken panel,
-// histories up to twice their caps, some first met (NaN), some just opened, some walls.
-void add_random_contact(std::mt19937_64& rng, Lanes& lanes, double k_n) {
+// histories up to twice their caps, some first met (NaN), some just opened, some walls. A is
+// the grain `shared_a` when given (several contacts on one grain), else a new one.
+void add_random_contact(std::mt19937_64& rng, Lanes& lanes, double k_n,
+                        std::optional<std::uint32_t> shared_a = std::nullopt) {
   std::uniform_real_distribution<double> unit(-1.0, 1.0), fraction(0.0, 1.0);
-  const double r_a = 0.005 * (1.0 + 0.02 * unit(rng)), r_b = 0.005 * (1.0 + 0.02 * unit(rng));
+  const std::uint32_t a = shared_a ? *shared_a : add_random_grain(rng, lanes);
+  const double r_a = lanes.r[a], r_b = 0.005 * (1.0 + 0.02 * unit(rng));
   const double ratio = -0.01 + 0.07 * fraction(rng);
   const double d = (r_a + r_b) * (1.0 - ratio);
   const double angle = 3.14159 * unit(rng);
-  const double ax = 0.1 * unit(rng), ay = 0.1 * unit(rng);
-  const auto grain = [&](double x, double y, double r) {
-    lanes.x.push_back(x);
-    lanes.y.push_back(y);
-    lanes.r.push_back(r);
-    lanes.vx.push_back(unit(rng));
-    lanes.vy.push_back(unit(rng));
-    lanes.omega.push_back(300.0 * unit(rng));
-    return static_cast<std::uint32_t>(lanes.x.size() - 1);
-  };
-  const std::uint32_t a = grain(ax, ay, r_a);
-  const std::uint32_t b = grain(ax - d * std::cos(angle), ay - d * std::sin(angle), r_b);
+  const double ax = lanes.x[a], ay = lanes.y[a];
+  const std::uint32_t b =
+      add_grain(rng, lanes, ax - d * std::cos(angle), ay - d * std::sin(angle), r_b);
   lanes.keys.push_back({a, fraction(rng) < 0.05 ? PairKey::wall_bit : b});
   const double cap = 0.5 * k_n * std::abs(ratio) * (r_a + r_b);
   const double pick = fraction(rng);
@@ -84,7 +98,8 @@ void check_lane(const Lanes& in, const ContactHistory& h, const ContactBatch& ou
     return DiskMotion{{in.x[i], in.y[i]}, {in.vx[i] * dt, in.vy[i] * dt}, in.omega[i] * dt,
                       in.r[i]};
   };
-  const DiskMotion a = motion(2 * l), b = motion(2 * l + 1);
+  const PairKey key = in.keys[l];
+  const DiskMotion a = motion(key.a), b = motion(key.is_wall() ? key.a : key.b);
   const std::int64_t status = out.status[l];
   const ContactHistory after = in.history.get(l);
   // A lane left to the scalar law keeps the history it came with, bit for bit.
@@ -94,7 +109,7 @@ void check_lane(const Lanes& in, const ContactHistory& h, const ContactBatch& ou
     EXPECT_EQ(bits(after.m_s), bits(h.m_s));
     EXPECT_EQ(bits(after.u_n_prev), bits(h.u_n_prev));
   };
-  if (in.keys[l].is_wall()) {
+  if (key.is_wall()) {
     EXPECT_EQ(status, ContactBatch::scalar) << "a wall goes to the scalar law";
     expect_unchanged();
     ++tally.scalar;
@@ -159,7 +174,15 @@ void check_level(SimdLevel level, const ContactParams& p) {
     ContactBatch out;
     // Full batches and short ones (a block's last batch).
     const std::size_t n = batch % 5 == 4 ? 1 + batch % ContactBatch::kLanes : ContactBatch::kLanes;
-    for (std::size_t l = 0; l < n; ++l) add_random_contact(rng, in, p.k_n);
+    if (batch % 2 == 0) {
+      for (std::size_t l = 0; l < n; ++l) add_random_contact(rng, in, p.k_n);
+    } else {
+      // Three contacts a grain, the A grains first and consecutive, as in the store (sorted by
+      // A): the AVX-512 build stages A's fields by permutes.
+      for (std::size_t l = 0; l < n; l += 3) add_random_grain(rng, in);
+      for (std::size_t l = 0; l < n; ++l)
+        add_random_contact(rng, in, p.k_n, static_cast<std::uint32_t>(l / 3));
+    }
     const std::vector<ContactHistory> before = in.history.records();
     contact_batch(in.input(), n, out, p, M, dt, level);
     for (std::size_t l = 0; l < n; ++l) check_lane<M>(in, before[l], out, l, p, dt, tally);

@@ -360,7 +360,8 @@ TEST(Determinism, DenseLatticePassEqualsTheSerialScatterBitForBit) {
       contact_batch({probe.keys.data() + c, probe.history.f_s.data() + c,
                      probe.history.f_r.data() + c, probe.history.m_s.data() + c,
                      probe.history.u_n_prev.data() + c, grains.x.data(), grains.y.data(),
-                     grains.vx.data(), grains.vy.data(), grains.omega.data(), grains.r.data()},
+                     grains.vx.data(), grains.vy.data(), grains.omega.data(), grains.r.data(),
+                     grains.size()},
                     n, lanes, p, mechanisms_used(p), dt, SimdLevel::avx2);
       for (std::size_t l = 0; l < n; ++l)
         ASSERT_EQ(lanes.status[l], ContactBatch::fast) << "contact " << c + l;
