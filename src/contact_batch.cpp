@@ -8,14 +8,7 @@ namespace rolldem {
 
 namespace {
 
-
-// The law's parameters as the lanes read them, with 1/dt taken once (as the scalar law does).
-struct LaneParams {
-  double dt, inv_dt;
-  std::int64_t exponential;  // 0 or 1 (not bool: a flag as wide as the doubles vectorizes)
-  bool paper;                // the rolling force's mode: a template argument of the lanes
-  double k_n, c_n, k_s, c_s, mu_s, k_r, c_r, mu_r, k_theta, c_theta, eccentricity;
-};
+using LaneParams = ContactKernel::Params;
 
 struct LaneCapped {
   double value, spring, dissipated;
@@ -250,8 +243,7 @@ template <ContactMechanisms M, bool kPermute>
 }
 
 // One build of the kernel per instruction set; the bodies are the same source.
-using Kernel = void (*)(const BatchInput&, std::size_t, ContactBatch&, const LaneParams&,
-                        ContactMechanisms);
+using Kernel = ContactKernel::Entry;
 
 template <bool kPermute>
 [[gnu::always_inline]] inline void dispatch_mechanisms(const BatchInput& in, std::size_t n,
@@ -293,24 +285,15 @@ Kernel kernel_for(SimdLevel level) {
 
 }  // namespace
 
-void contact_batch(const BatchInput& in, std::size_t n, ContactBatch& out, const ContactParams& p,
-                   ContactMechanisms m, double dt, SimdLevel level) {
-  const LaneParams lane_params{dt,
-                               1.0 / dt,
-                               p.normal_law == NormalLaw::exponential ? 1 : 0,
-                               p.rolling_force == RollingForceMode::paper,
-                               p.k_n,
-                               p.c_n,
-                               p.k_s,
-                               p.c_s,
-                               p.mu_s,
-                               p.k_r,
-                               p.c_r,
-                               p.mu_r,
-                               p.k_theta,
-                               p.c_theta,
-                               p.rolling_eccentricity};
-  kernel_for(resolve_simd_level(level))(in, n, out, lane_params, m);
-}
+ContactKernel::ContactKernel(const ContactParams& p, ContactMechanisms m, double dt,
+                             SimdLevel level)
+    : params_{dt,      1.0 / dt, p.normal_law == NormalLaw::exponential ? 1 : 0,
+              p.rolling_force == RollingForceMode::paper,
+              p.k_n,   p.c_n,    p.k_s,
+              p.c_s,   p.mu_s,   p.k_r,
+              p.c_r,   p.mu_r,   p.k_theta,
+              p.c_theta, p.rolling_eccentricity},
+      mechanisms_(m),
+      entry_(kernel_for(resolve_simd_level(level))) {}
 
 }  // namespace rolldem

@@ -52,9 +52,30 @@ struct ContactBatch {
   alignas(64) double fb_x[kLanes], fb_y[kLanes], moment_b[kLanes];
 };
 
-// Runs the n <= kLanes contacts of `in` with the grain-grain law `p` and mechanisms `m` on the
-// build `level` (not scalar; best is resolved here). dt in s.
-void contact_batch(const BatchInput& in, std::size_t n, ContactBatch& out, const ContactParams& p,
-                   ContactMechanisms m, double dt, SimdLevel level);
+// The fast path for the grain-grain law `p` with mechanisms `m`, time step dt (s), on the build
+// `level` (not scalar; best is resolved here), prepared once for a pass: the parameters as the
+// lanes read them (1/dt taken once, as the scalar law does) and the build's entry.
+class ContactKernel {
+ public:
+  struct Params {
+    double dt, inv_dt;
+    std::int64_t exponential;  // 0 or 1 (not bool: a flag as wide as the doubles vectorizes)
+    bool paper;                // the rolling force's mode: a template argument of the lanes
+    double k_n, c_n, k_s, c_s, mu_s, k_r, c_r, mu_r, k_theta, c_theta, eccentricity;
+  };
+  using Entry = void (*)(const BatchInput&, std::size_t, ContactBatch&, const Params&,
+                         ContactMechanisms);
+
+  ContactKernel(const ContactParams& p, ContactMechanisms m, double dt, SimdLevel level);
+  // Runs the n <= ContactBatch::kLanes contacts of `in`.
+  void operator()(const BatchInput& in, std::size_t n, ContactBatch& out) const {
+    entry_(in, n, out, params_, mechanisms_);
+  }
+
+ private:
+  Params params_;
+  ContactMechanisms mechanisms_;
+  Entry entry_;
+};
 
 }  // namespace rolldem

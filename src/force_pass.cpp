@@ -167,6 +167,7 @@ ForcePassStats force_pass_impl(Grains& g, Walls& walls, ContactStore& store,
     // onto the grains (or, for a shared grain, into its slot).
     std::size_t my_active = 0, my_sliding = 0;
     ContactBatch lanes;  // this thread's
+    const ContactKernel kernel(pg, M, dt, level);  // called only on the fast path
     // Block k to thread k: its grains are, roughly, the ones the same thread integrates and
     // boxes (grain ranges cut evenly, contacts sorted by A), so they stay in its core's cache.
     // Handing blocks to whichever thread is free, 4 a thread, was 12% slower on 2 threads (the
@@ -279,7 +280,7 @@ ForcePassStats force_pass_impl(Grains& g, Walls& walls, ContactStore& store,
                 history.m_s.data() + batch, history.u_n_prev.data() + batch, g.x.data(),
                 g.y.data(),             g.vx.data(),                g.vy.data(),
                 g.omega.data(),         g.r.data(),                 g.size()};
-            contact_batch(lane_input, n_batch, lanes, pg, M, dt, level);
+            kernel(lane_input, n_batch, lanes);
           }
           std::size_t batch_active = 0, batch_sliding = 0;
           // Each slot's energy terms, for energy_batch_sum: the fast lanes' where the kernel left

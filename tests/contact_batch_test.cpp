@@ -184,7 +184,7 @@ void check_level(SimdLevel level, const ContactParams& p) {
         add_random_contact(rng, in, p.k_n, static_cast<std::uint32_t>(l / 3));
     }
     const std::vector<ContactHistory> before = in.history.records();
-    contact_batch(in.input(), n, out, p, M, dt, level);
+    ContactKernel(p, M, dt, level)(in.input(), n, out);
     for (std::size_t l = 0; l < n; ++l) check_lane<M>(in, before[l], out, l, p, dt, tally);
     if (::testing::Test::HasFailure()) return;
   }
