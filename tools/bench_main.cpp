@@ -36,8 +36,11 @@ std::uint64_t state_digest(const Simulation& sim) {
   const Grains& g = sim.grains;
   for (const std::vector<double>* field : {&g.x, &g.y, &g.theta, &g.vx, &g.vy, &g.omega})
     for (double v : *field) add(v);
-  for (const ContactHistory& h : sim.contacts().history.records())
+  const ContactHistories& history = sim.contacts().history;
+  for (std::size_t c = 0; c < history.size(); ++c) {
+    const ContactHistory h = history.get(c);
     for (double v : {h.f_s, h.f_r, h.m_s, h.u_n_prev}) add(v);
+  }
   return hash;
 }
 
