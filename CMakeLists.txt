@@ -58,8 +58,12 @@ target_include_directories(rolldem_core PUBLIC src)
 # sides of a select: sqrt without errno and floating-point operations that do not trap (no
 # result changes; rounding is still IEEE round-to-nearest, and -ffp-contract=off above keeps
 # every rounding).
-set_source_files_properties(src/contact_batch.cpp src/integrator.cpp PROPERTIES
+set_source_files_properties(src/contact_batch.cpp PROPERTIES
   COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")
+# The leapfrog's 8-double vector types never cross a call that is not inlined, so GCC's note on
+# their calling convention (-Wpsabi) does not apply.
+set_source_files_properties(src/integrator.cpp PROPERTIES
+  COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math;-Wno-psabi")
 target_compile_definitions(rolldem_core PRIVATE ROLLDEM_TOOLS_DIR="${CMAKE_SOURCE_DIR}/tools")
 target_link_libraries(rolldem_core PUBLIC box2d::box2d Eigen3::Eigen OpenMP::OpenMP_CXX)
 

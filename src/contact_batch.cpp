@@ -48,6 +48,18 @@ struct ASide {
 typedef double SpanValues __attribute__((vector_size(8 * kSpan)));
 typedef std::int64_t SpanIndices __attribute__((vector_size(8 * kSpan)));
 
+// out[l] = field[first + lane[l]] for the 16 lanes, lane[] in two halves of kSpan. Vector values
+// never cross a call that is not inlined (the builds pass them differently), hence always_inline.
+[[gnu::always_inline]] inline void permute_field(const double* field, std::uint32_t first,
+                                                 const SpanIndices (&lane)[2], double* out) {
+  SpanValues values;
+  std::memcpy(&values, field + first, sizeof values);
+  const SpanValues low = __builtin_shuffle(values, lane[0]);
+  const SpanValues high = __builtin_shuffle(values, lane[1]);
+  std::memcpy(out, &low, sizeof low);
+  std::memcpy(out + kSpan, &high, sizeof high);
+}
+
 // Fills `a` for the n lanes of `in` and returns true, or returns false when the batch is short
 // or its A grains do not lie within kSpan grains that exist.
 [[gnu::always_inline]] inline bool stage_a_side(const BatchInput& in, std::size_t n, ASide& a) {
@@ -57,20 +69,12 @@ typedef std::int64_t SpanIndices __attribute__((vector_size(8 * kSpan)));
   if (in.keys[n - 1].a - first >= kSpan || first + kSpan > in.n_grains) return false;
   SpanIndices half[2];
   for (std::size_t l = 0; l < n; ++l) half[l / kSpan][l % kSpan] = in.keys[l].a - first;
-  const auto permute = [&](const double* field, double* out) {
-    SpanValues values;
-    std::memcpy(&values, field + first, sizeof values);
-    const SpanValues low = __builtin_shuffle(values, half[0]);
-    const SpanValues high = __builtin_shuffle(values, half[1]);
-    std::memcpy(out, &low, sizeof low);
-    std::memcpy(out + kSpan, &high, sizeof high);
-  };
-  permute(in.x, a.x);
-  permute(in.y, a.y);
-  permute(in.vx, a.vx);
-  permute(in.vy, a.vy);
-  permute(in.omega, a.omega);
-  permute(in.r, a.r);
+  permute_field(in.x, first, half, a.x);
+  permute_field(in.y, first, half, a.y);
+  permute_field(in.vx, first, half, a.vx);
+  permute_field(in.vy, first, half, a.vy);
+  permute_field(in.omega, first, half, a.omega);
+  permute_field(in.r, first, half, a.r);
   return true;
 }
 

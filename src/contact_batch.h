@@ -20,9 +20,11 @@ namespace rolldem {
 
 // What the kernel works on, in place: a batch of consecutive contacts of the store (their keys
 // and histories, ContactHistories' arrays from the batch's first contact) and the grains
-// (structure of arrays, grains.h; SI units). The lanes gather their grains by index and load and
-// store the histories as vectors: a fast lane's new history and an apart lane's cleared one are
-// written back; every other lane's is left as it was, for the scalar law to read.
+// (structure of arrays, grains.h; SI units). The lanes gather their grains by index (the AVX-512
+// build loads a full batch's A grains as one vector a field and permutes it, when they lie within
+// 8 consecutive grains) and load and store the histories as vectors: a fast lane's new history
+// and an apart lane's cleared one are written back; every other lane's is left as it was, for
+// the scalar law to read.
 struct BatchInput {
   const PairKey* keys = nullptr;  // the batch's first contact's
   double *f_s = nullptr, *f_r = nullptr, *m_s = nullptr;  // N, N, N m

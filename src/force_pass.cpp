@@ -252,9 +252,12 @@ ForcePassStats force_pass_impl(Grains& g, Walls& walls, ContactStore& store,
         if (std::isnan(h.u_n_prev)) h.u_n_prev = frame.inc.u_n + dot(relative_displacement, frame.n);
         const ContactParams& params = wall ? pw : pg;
         const ContactResult result = contact_law<M>(params, frame.inc, h, dt);
-        h = result.history;
-        if (frame.inc.u_n <= 0.0) h.u_n_prev = kUnknown;
-        history.set(c, h);
+        // Field by field: a struct copy here goes through the stack in 16-byte pieces whose
+        // loads wait on 8-byte stores (store forwarding fails).
+        history.f_s[c] = result.history.f_s;
+        history.f_r[c] = result.history.f_r;
+        history.m_s[c] = result.history.m_s;
+        history.u_n_prev[c] = frame.inc.u_n <= 0.0 ? kUnknown : result.history.u_n_prev;
         if (record) record[c] = result.loads;
         out.dissipated = result.loads.dissipated;
         if (frame.inc.u_n <= 0.0) return out;

@@ -24,10 +24,12 @@ Vec2 BodyForce::at(double t) const {
 namespace {
 
 // Eight grains at a time in GCC's vector extension: one AVX-512 register in the x86-64-v4 build,
-// two AVX2 ones in the x86-64-v3 build, four SSE2 ones in the baseline build (simd_level.h). Each lane does the scalar code's operations in the
-// same order (IEEE, and -ffp-contract=off fuses none), so every build gives the same bits. The
-// vector types never cross a function boundary that is not inlined (hence no -Wpsabi concern).
-#pragma GCC diagnostic ignored "-Wpsabi"
+// two AVX2 ones in the x86-64-v3 build, four SSE2 ones in the baseline build (simd_level.h).
+// Each lane does the scalar code's operations in the same order (IEEE, and -ffp-contract=off
+// fuses none), so every build gives the same bits. A value of these types must not cross a call
+// that is not inlined: the builds pass 64-byte vectors differently (in a zmm register, or in
+// memory), so every function below that takes or returns one is always_inline, at every
+// optimization level (this is GCC's -Wpsabi note, silenced for this file in CMakeLists.txt).
 constexpr std::size_t kLanes = 8;
 typedef double Lanes __attribute__((vector_size(8 * kLanes)));
 typedef std::int64_t LaneMask __attribute__((vector_size(8 * kLanes)));
@@ -84,7 +86,7 @@ struct LaneWork {
   Lanes kinetic_mean{}, external{}, boundary{};
 };
 
-double lane_sum(Lanes v) {
+[[gnu::always_inline]] inline double lane_sum(const Lanes& v) {
   return ((v[0] + v[4]) + (v[2] + v[6])) + ((v[1] + v[5]) + (v[3] + v[7]));
 }
 
@@ -98,6 +100,28 @@ template <class T>
 template <class T>
 [[gnu::always_inline]] inline void store(double* p, T v) {
   std::memcpy(p, &v, sizeof v);
+}
+
+// Whether a grain's (Mask bool) or each lane's (Mask LaneMask) degree of freedom `dof` is held.
+template <class Mask, class Held>
+[[gnu::always_inline]] inline Mask held_dof(Held held, HeldDof dof) {
+  return Mask((held & static_cast<std::int64_t>(dof)) != 0);
+}
+
+// Adds one grain's three terms to `sum`: as vectors (T Lanes) or into lane l (T double), x, then
+// y, then theta.
+template <class T>
+[[gnu::always_inline]] inline void add_terms(Lanes& sum, std::size_t l, const T& x, const T& y,
+                                             const T& theta) {
+  if constexpr (std::is_same_v<T, Lanes>) {
+    sum += x;
+    sum += y;
+    sum += theta;
+  } else {
+    sum[l] += x;
+    sum[l] += y;
+    sum[l] += theta;
+  }
 }
 
 // Grain i (T double, lane l) or grains i .. i + kLanes - 1 (T Lanes): advanced, their work into
@@ -124,34 +148,22 @@ template <Integrator M, bool kKicked, class T>
   const T ax = kKicked ? load<T>(a.fx_ext + i) + m * body.x : T{};
   const T ay = kKicked ? load<T>(a.fy_ext + i) + m * body.y : T{};
   const T am = kKicked ? load<T>(a.moment_ext + i) : T{};
-  const auto held_dof = [&](HeldDof dof) {
-    return Mask((held & static_cast<std::int64_t>(dof)) != 0);
-  };
   DofWork<T> on_x, on_y, on_theta;
-  const T vx = advance_dof<M>(load<T>(a.vx + i), m, fx, ax, held_dof(hold_x), dt, on_x);
-  const T vy = advance_dof<M>(load<T>(a.vy + i), m, fy, ay, held_dof(hold_y), dt, on_y);
+  const T vx =
+      advance_dof<M>(load<T>(a.vx + i), m, fx, ax, held_dof<Mask>(held, hold_x), dt, on_x);
+  const T vy =
+      advance_dof<M>(load<T>(a.vy + i), m, fy, ay, held_dof<Mask>(held, hold_y), dt, on_y);
   const T omega = advance_dof<M>(load<T>(a.omega + i), load<T>(a.I + i), moment, am,
-                                 held_dof(hold_theta), dt, on_theta);
+                                 held_dof<Mask>(held, hold_theta), dt, on_theta);
   store(a.vx + i, vx);
   store(a.vy + i, vy);
   store(a.omega + i, omega);
   store(a.x + i, load<T>(a.x + i) + dt * vx);
   store(a.y + i, load<T>(a.y + i) + dt * vy);
   store(a.theta + i, load<T>(a.theta + i) + dt * omega);
-  const auto add = [&](Lanes& sum, const T& x, const T& y, const T& theta) {
-    if constexpr (lanes) {
-      sum += x;
-      sum += y;
-      sum += theta;
-    } else {
-      sum[l] += x;
-      sum[l] += y;
-      sum[l] += theta;
-    }
-  };
-  add(work.kinetic_mean, on_x.kinetic_mean, on_y.kinetic_mean, on_theta.kinetic_mean);
-  add(work.external, on_x.external, on_y.external, on_theta.external);
-  add(work.boundary, on_x.boundary, on_y.boundary, on_theta.boundary);
+  add_terms(work.kinetic_mean, l, on_x.kinetic_mean, on_y.kinetic_mean, on_theta.kinetic_mean);
+  add_terms(work.external, l, on_x.external, on_y.external, on_theta.external);
+  add_terms(work.boundary, l, on_x.boundary, on_y.boundary, on_theta.boundary);
 }
 
 // Grains [begin, end): whole groups of kLanes as vectors, then the rest one by one into the same
