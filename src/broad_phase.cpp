@@ -47,20 +47,18 @@ void mark_baseline(const double* x, const double* y, const double* r, const b2AA
                    double scale, std::uint8_t* outside, std::size_t begin, std::size_t end) {
   mark_outside(x, y, r, inserted, scale, outside, begin, end);
 }
-#ifdef ROLLDEM_X86_BUILDS
-[[gnu::target("arch=x86-64-v3")]] void mark_avx2(const double* x, const double* y,
+ROLLDEM_BUILD_AVX2 void mark_avx2(const double* x, const double* y,
                                                  const double* r, const b2AABB* inserted,
                                                  double scale, std::uint8_t* outside,
                                                  std::size_t begin, std::size_t end) {
   mark_outside(x, y, r, inserted, scale, outside, begin, end);
 }
-[[gnu::target("arch=x86-64-v4")]] void mark_avx512(const double* x, const double* y,
+ROLLDEM_BUILD_AVX512 void mark_avx512(const double* x, const double* y,
                                                    const double* r, const b2AABB* inserted,
                                                    double scale, std::uint8_t* outside,
                                                    std::size_t begin, std::size_t end) {
   mark_outside(x, y, r, inserted, scale, outside, begin, end);
 }
-#endif
 
 std::uint32_t slot_of(std::uint32_t body, std::size_t grain_count) {
   return (body & PairKey::wall_bit) ? static_cast<std::uint32_t>(grain_count) +
@@ -76,13 +74,7 @@ BroadPhase::BroadPhase(double skin)
 void mark_grains_outside(SimdLevel level, const Grains& g, const std::vector<b2AABB>& inserted,
                          double scale, std::size_t begin, std::size_t end,
                          std::uint8_t* outside) {
-  MarkFn mark = mark_baseline;
-#ifdef ROLLDEM_X86_BUILDS
-  const SimdLevel resolved = resolve_simd_level(level);
-  if (resolved == SimdLevel::avx512) mark = mark_avx512;
-  if (resolved == SimdLevel::avx2) mark = mark_avx2;
-#endif
-  (void)level;
+  const MarkFn mark = build_for<MarkFn>(level, mark_baseline, mark_avx2, mark_avx512);
   mark(g.x.data(), g.y.data(), g.r.data(), inserted.data(), scale, outside, begin, end);
 }
 

@@ -265,26 +265,15 @@ void kernel_baseline(const BatchInput& in, std::size_t n, ContactBatch& b, const
   dispatch_mechanisms<false>(in, n, b, p, m);
 }
 
-#ifdef ROLLDEM_X86_BUILDS
-[[gnu::target("arch=x86-64-v3")]] void kernel_avx2(const BatchInput& in, std::size_t n,
+ROLLDEM_BUILD_AVX2 void kernel_avx2(const BatchInput& in, std::size_t n,
                                                    ContactBatch& b, const LaneParams& p,
                                                    ContactMechanisms m) {
   dispatch_mechanisms<false>(in, n, b, p, m);
 }
-[[gnu::target("arch=x86-64-v4")]] void kernel_avx512(const BatchInput& in, std::size_t n,
+ROLLDEM_BUILD_AVX512 void kernel_avx512(const BatchInput& in, std::size_t n,
                                                      ContactBatch& b, const LaneParams& p,
                                                      ContactMechanisms m) {
   dispatch_mechanisms<true>(in, n, b, p, m);
-}
-#endif
-
-Kernel kernel_for(SimdLevel level) {
-#ifdef ROLLDEM_X86_BUILDS
-  if (level == SimdLevel::avx512) return kernel_avx512;
-  if (level == SimdLevel::avx2) return kernel_avx2;
-#endif
-  (void)level;
-  return kernel_baseline;
 }
 
 }  // namespace
@@ -298,6 +287,6 @@ ContactKernel::ContactKernel(const ContactParams& p, ContactMechanisms m, double
               p.c_r,   p.mu_r,   p.k_theta,
               p.c_theta, p.rolling_eccentricity},
       mechanisms_(m),
-      entry_(kernel_for(resolve_simd_level(level))) {}
+      entry_(build_for<Kernel>(level, kernel_baseline, kernel_avx2, kernel_avx512)) {}
 
 }  // namespace rolldem

@@ -14,6 +14,7 @@
 
 #include "broad_phase.h"
 #include "contact_law.h"
+#include "contact_store.h"
 #include "simd_level.h"
 
 namespace rolldem {
@@ -34,6 +35,15 @@ struct BatchInput {
   const double* r = nullptr;                                    // m
   std::size_t n_grains = 0;  // the grain arrays' length
 };
+
+// The batch of `store` starting at contact `first`, over the grains `g`.
+inline BatchInput batch_input(ContactStore& store, std::size_t first, const Grains& g) {
+  ContactHistories& h = store.history;
+  return {store.keys.data() + first, h.f_s.data() + first, h.f_r.data() + first,
+          h.m_s.data() + first,      h.u_n_prev.data() + first, g.x.data(),
+          g.y.data(),                g.vx.data(),              g.vy.data(),
+          g.omega.data(),            g.r.data(),               g.size()};
+}
 
 // The kernel's results for a batch, a lane per contact.
 struct ContactBatch {

@@ -277,14 +277,7 @@ ForcePassStats force_pass_impl(Grains& g, Walls& walls, ContactStore& store,
         for (std::size_t batch = run_begin; batch < run_end; batch += kBatch) {
           const std::size_t n_batch = std::min(kBatch, run_end - batch);
           // Stage 1, the fast path over the batch.
-          if (fast_path) {
-            const BatchInput lane_input{
-                keys + batch,           history.f_s.data() + batch, history.f_r.data() + batch,
-                history.m_s.data() + batch, history.u_n_prev.data() + batch, g.x.data(),
-                g.y.data(),             g.vx.data(),                g.vy.data(),
-                g.omega.data(),         g.r.data(),                 g.size()};
-            kernel(lane_input, n_batch, lanes);
-          }
+          if (fast_path) kernel(batch_input(store, batch, g), n_batch, lanes);
           std::size_t batch_active = 0, batch_sliding = 0;
           // Each slot's energy terms, for energy_batch_sum: the fast lanes' where the kernel left
           // them (added as the vectors it stored), the others' written below, zero where open

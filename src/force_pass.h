@@ -10,6 +10,7 @@
 #include "contact_law.h"
 #include "contact_store.h"
 #include "grains.h"
+#include "tree_sum.h"
 #include "walls.h"
 
 namespace rolldem {
@@ -58,13 +59,13 @@ double rolling_force_excess_work(const ContactFrame& f, const DiskMotion& a, con
 
 // The sum of one batch's energy terms (contact c of the store in slot c % kEnergyBatch, zero in
 // the slots of open contacts and past the store's end), in a fixed pairwise tree: slot k with
-// k + 8, those sums k with k + 4, then k + 2, then k + 1. The order is the one a vector of the
-// 16 adds in, so the terms do not wait on each other one contact after another.
+// k + 8, then those eight by tree_sum8 (k with k + 4, then k + 2, then k + 1). The order is the
+// one a vector of the 16 adds in, so the terms do not wait on each other one contact after
+// another.
 inline double energy_batch_sum(const double (&terms)[16]) {
-  double half[8], quarter[4];
+  double half[8];
   for (int k = 0; k < 8; ++k) half[k] = terms[k] + terms[k + 8];
-  for (int k = 0; k < 4; ++k) quarter[k] = half[k] + half[k + 4];
-  return (quarter[0] + quarter[2]) + (quarter[1] + quarter[3]);
+  return tree_sum8(half);
 }
 
 struct ForcePassStats {
@@ -86,10 +87,9 @@ struct ForcePassStats {
 // batch of kEnergyBatch contacts (energy_batch_sum), the batch sums per run of kEnergyRun
 // contacts (in store order, from zero), then the run sums in run order; the walls' reactions in
 // store order after the team. Every number is therefore the same, bit for bit, for any thread
-// count. The layout depends on the candidate
-// pairs and the block count only: it is rebuilt when invalidate() was called (Simulation does so
-// whenever its store adopts new pairs), or the store's size, the grain count or the block count
-// changed.
+// count. The layout depends on the candidate pairs and the block count only: it is rebuilt when
+// invalidate() was called (Simulation does so whenever its store adopts new pairs), or the
+// store's size, the grain count or the block count changed.
 struct ForcePassWorkspace {
   static constexpr std::size_t kEnergyRun = 256;  // contacts per energy run and block unit
   static constexpr std::size_t kEnergyBatch = 16;  // contacts per energy tree (energy_batch_sum)

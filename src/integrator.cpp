@@ -5,6 +5,8 @@
 #include <cstring>
 #include <type_traits>
 
+#include "tree_sum.h"
+
 namespace rolldem {
 
 const char* integrator_name(Integrator method) {
@@ -81,14 +83,12 @@ struct StepArrays {
 };
 
 // A chunk's work sums, a lane each: grain begin + kLanes q + l adds to lane l, grain after grain;
-// the lanes are then added in a fixed tree.
+// the lanes are then added by tree_sum8.
 struct LaneWork {
   Lanes kinetic_mean{}, external{}, boundary{};
 };
 
-[[gnu::always_inline]] inline double lane_sum(const Lanes& v) {
-  return ((v[0] + v[4]) + (v[2] + v[6])) + ((v[1] + v[5]) + (v[3] + v[7]));
-}
+static_assert(kLanes == 8, "the lanes are added by tree_sum8");
 
 // Reads (T double) one value at `p`, or (Lanes) kLanes consecutive ones.
 template <class T>
@@ -180,7 +180,7 @@ template <Integrator M>
   for (std::size_t l = 0; i < end; ++i, ++l)
     kicked ? advance_grains<M, true, double>(a, i, l, body, dt, work)
            : advance_grains<M, false, double>(a, i, l, body, dt, work);
-  return {lane_sum(work.kinetic_mean), lane_sum(work.external), lane_sum(work.boundary)};
+  return {tree_sum8(work.kinetic_mean), tree_sum8(work.external), tree_sum8(work.boundary)};
 }
 
 // One build of advance_chunk per instruction set; the bodies are the same source.
@@ -192,38 +192,24 @@ StepWork chunk_baseline(const StepArrays& a, bool kicked, std::size_t begin, std
   return advance_chunk<M>(a, kicked, begin, end, body, dt);
 }
 
-#ifdef ROLLDEM_X86_BUILDS
 template <Integrator M>
-[[gnu::target("arch=x86-64-v3")]] StepWork chunk_avx2(const StepArrays& a, bool kicked,
+ROLLDEM_BUILD_AVX2 StepWork chunk_avx2(const StepArrays& a, bool kicked,
                                                       std::size_t begin, std::size_t end,
                                                       Vec2 body, double dt) {
   return advance_chunk<M>(a, kicked, begin, end, body, dt);
 }
 template <Integrator M>
-[[gnu::target("arch=x86-64-v4")]] StepWork chunk_avx512(const StepArrays& a, bool kicked,
+ROLLDEM_BUILD_AVX512 StepWork chunk_avx512(const StepArrays& a, bool kicked,
                                                         std::size_t begin, std::size_t end,
                                                         Vec2 body, double dt) {
   return advance_chunk<M>(a, kicked, begin, end, body, dt);
 }
-#endif
-
-// The build for `level` (scalar: the baseline build; it has no separate scalar path).
-template <Integrator M>
-ChunkFn chunk_for(SimdLevel level) {
-#ifdef ROLLDEM_X86_BUILDS
-  switch (resolve_simd_level(level)) {
-    case SimdLevel::avx512: return chunk_avx512<M>;
-    case SimdLevel::avx2: return chunk_avx2<M>;
-    default: break;
-  }
-#endif
-  (void)level;
-  return chunk_baseline<M>;
-}
 
 template <Integrator M>
 StepWork integrate(Grains& g, const KickLoads& kick, double dt, int threads, SimdLevel simd) {
-  const ChunkFn advance = chunk_for<M>(simd);
+  // The build for `simd` (scalar: the baseline build; the leapfrog has no separate scalar path).
+  const ChunkFn advance =
+      build_for<ChunkFn>(simd, chunk_baseline<M>, chunk_avx2<M>, chunk_avx512<M>);
   const std::size_t n = g.size();
   const bool kicked = kick.contact_fx != nullptr;
   const Vec2 body = kicked ? kick.body_acceleration : Vec2{};

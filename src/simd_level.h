@@ -8,8 +8,14 @@
 #include <cstdint>
 
 #if defined(__x86_64__) && defined(__GNUC__)
-// This compiler builds the x86-64-v3 and -v4 versions (gnu::target).
+// This compiler builds the x86-64-v3 and -v4 versions (gnu::target): a function's avx2 and
+// avx512 builds are declared with these; elsewhere they are plain copies of the baseline one.
 #define ROLLDEM_X86_BUILDS 1
+#define ROLLDEM_BUILD_AVX2 [[gnu::target("arch=x86-64-v3")]]
+#define ROLLDEM_BUILD_AVX512 [[gnu::target("arch=x86-64-v4")]]
+#else
+#define ROLLDEM_BUILD_AVX2
+#define ROLLDEM_BUILD_AVX512
 #endif
 
 namespace rolldem {
@@ -28,5 +34,15 @@ bool simd_level_supported(SimdLevel level);
 // `best` resolved for this CPU; other levels unchanged.
 SimdLevel resolve_simd_level(SimdLevel level);
 const char* simd_level_name(SimdLevel level);
+
+// Which of a function's three builds runs for `level` (best resolved here; scalar: baseline).
+template <class Function>
+Function build_for(SimdLevel level, Function baseline, Function avx2, Function avx512) {
+  switch (resolve_simd_level(level)) {
+    case SimdLevel::avx512: return avx512;
+    case SimdLevel::avx2: return avx2;
+    default: return baseline;
+  }
+}
 
 }  // namespace rolldem

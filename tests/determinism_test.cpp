@@ -358,11 +358,7 @@ TEST(Determinism, DenseLatticePassEqualsTheSerialScatterBitForBit) {
     const ContactKernel kernel(p, mechanisms_used(p), dt, SimdLevel::avx2);
     for (std::size_t c = 0; c < probe.size(); c += ContactBatch::kLanes) {
       const std::size_t n = std::min(ContactBatch::kLanes, probe.size() - c);
-      kernel({probe.keys.data() + c, probe.history.f_s.data() + c,
-                     probe.history.f_r.data() + c, probe.history.m_s.data() + c,
-                     probe.history.u_n_prev.data() + c, grains.x.data(), grains.y.data(),
-                     grains.vx.data(), grains.vy.data(), grains.omega.data(), grains.r.data(),
-                     grains.size()}, n, lanes);
+      kernel(batch_input(probe, c, grains), n, lanes);
       for (std::size_t l = 0; l < n; ++l)
         ASSERT_EQ(lanes.status[l], ContactBatch::fast) << "contact " << c + l;
     }
