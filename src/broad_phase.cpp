@@ -27,6 +27,12 @@ b2AABB scaled_box(double x0, double y0, double x1, double y1, double scale) {
   return box;
 }
 
+// A grain's box: its centre (x, y) +- its radius r, in Box2D units (`scale` per metre), never
+// inside the exact one (BroadPhase::grain_box).
+b2AABB grain_box_of(double x, double y, double r, double scale) {
+  return scaled_box(x - r, y - r, x + r, y + r, scale);
+}
+
 // One loop over the grains' arrays that the compiler vectorizes (mark_grains_outside).
 [[gnu::always_inline]] inline void mark_outside(const double* __restrict x,
                                                 const double* __restrict y,
@@ -35,9 +41,8 @@ b2AABB scaled_box(double x0, double y0, double x1, double y1, double scale) {
                                                 std::uint8_t* __restrict outside,
                                                 std::size_t begin, std::size_t end) {
   for (std::size_t i = begin; i < end; ++i)
-    outside[i] = !tree_box_still_valid(
-        tree_box_of(inserted[i]),
-        scaled_box(x[i] - r[i], y[i] - r[i], x[i] + r[i], y[i] + r[i], scale));
+    outside[i] =
+        !tree_box_still_valid(tree_box_of(inserted[i]), grain_box_of(x[i], y[i], r[i], scale));
 }
 
 // One build of it per instruction set; the bodies are the same source.
@@ -47,16 +52,14 @@ void mark_baseline(const double* x, const double* y, const double* r, const b2AA
                    double scale, std::uint8_t* outside, std::size_t begin, std::size_t end) {
   mark_outside(x, y, r, inserted, scale, outside, begin, end);
 }
-ROLLDEM_BUILD_AVX2 void mark_avx2(const double* x, const double* y,
-                                                 const double* r, const b2AABB* inserted,
-                                                 double scale, std::uint8_t* outside,
-                                                 std::size_t begin, std::size_t end) {
+ROLLDEM_BUILD_AVX2 void mark_avx2(const double* x, const double* y, const double* r,
+                                   const b2AABB* inserted, double scale, std::uint8_t* outside,
+                                   std::size_t begin, std::size_t end) {
   mark_outside(x, y, r, inserted, scale, outside, begin, end);
 }
-ROLLDEM_BUILD_AVX512 void mark_avx512(const double* x, const double* y,
-                                                   const double* r, const b2AABB* inserted,
-                                                   double scale, std::uint8_t* outside,
-                                                   std::size_t begin, std::size_t end) {
+ROLLDEM_BUILD_AVX512 void mark_avx512(const double* x, const double* y, const double* r,
+                                       const b2AABB* inserted, double scale,
+                                       std::uint8_t* outside, std::size_t begin, std::size_t end) {
   mark_outside(x, y, r, inserted, scale, outside, begin, end);
 }
 
@@ -79,7 +82,7 @@ void mark_grains_outside(SimdLevel level, const Grains& g, const std::vector<b2A
 }
 
 b2AABB BroadPhase::grain_box(const Grains& g, std::size_t i) const {
-  return scaled_box(g.x[i] - g.r[i], g.y[i] - g.r[i], g.x[i] + g.r[i], g.y[i] + g.r[i], scale_);
+  return grain_box_of(g.x[i], g.y[i], g.r[i], scale_);
 }
 
 b2AABB BroadPhase::wall_box(const Wall& w) const {

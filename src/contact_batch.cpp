@@ -265,14 +265,12 @@ void kernel_baseline(const BatchInput& in, std::size_t n, ContactBatch& b, const
   dispatch_mechanisms<false>(in, n, b, p, m);
 }
 
-ROLLDEM_BUILD_AVX2 void kernel_avx2(const BatchInput& in, std::size_t n,
-                                                   ContactBatch& b, const LaneParams& p,
-                                                   ContactMechanisms m) {
+ROLLDEM_BUILD_AVX2 void kernel_avx2(const BatchInput& in, std::size_t n, ContactBatch& b,
+                                    const LaneParams& p, ContactMechanisms m) {
   dispatch_mechanisms<false>(in, n, b, p, m);
 }
-ROLLDEM_BUILD_AVX512 void kernel_avx512(const BatchInput& in, std::size_t n,
-                                                     ContactBatch& b, const LaneParams& p,
-                                                     ContactMechanisms m) {
+ROLLDEM_BUILD_AVX512 void kernel_avx512(const BatchInput& in, std::size_t n, ContactBatch& b,
+                                        const LaneParams& p, ContactMechanisms m) {
   dispatch_mechanisms<true>(in, n, b, p, m);
 }
 

@@ -193,15 +193,13 @@ StepWork chunk_baseline(const StepArrays& a, bool kicked, std::size_t begin, std
 }
 
 template <Integrator M>
-ROLLDEM_BUILD_AVX2 StepWork chunk_avx2(const StepArrays& a, bool kicked,
-                                                      std::size_t begin, std::size_t end,
-                                                      Vec2 body, double dt) {
+ROLLDEM_BUILD_AVX2 StepWork chunk_avx2(const StepArrays& a, bool kicked, std::size_t begin,
+                                       std::size_t end, Vec2 body, double dt) {
   return advance_chunk<M>(a, kicked, begin, end, body, dt);
 }
 template <Integrator M>
-ROLLDEM_BUILD_AVX512 StepWork chunk_avx512(const StepArrays& a, bool kicked,
-                                                        std::size_t begin, std::size_t end,
-                                                        Vec2 body, double dt) {
+ROLLDEM_BUILD_AVX512 StepWork chunk_avx512(const StepArrays& a, bool kicked, std::size_t begin,
+                                           std::size_t end, Vec2 body, double dt) {
   return advance_chunk<M>(a, kicked, begin, end, body, dt);
 }
 
