@@ -45,6 +45,7 @@ add_library(rolldem_core
   src/energy.cpp
   src/simulation.cpp
   src/thread_count.cpp
+  src/thread_balance.cpp
   src/checkpoint.cpp
   src/stop_signal.cpp
   src/atomic_file.cpp

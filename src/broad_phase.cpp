@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 
@@ -113,7 +114,8 @@ bool BroadPhase::update(const Grains& grains, const Walls& walls, int threads, S
 }
 
 bool BroadPhase::update(const Grains& grains, const Walls& walls, int threads,
-                        std::vector<PairKey>& pairs, SimdLevel simd) {
+                        std::vector<PairKey>& pairs, SimdLevel simd,
+                        const ThreadBalance* balance) {
   moved_bodies_.clear();
   const bool grown = grain_proxy_.size() < grains.size() || wall_proxy_.size() < walls.size();
   if (grown) {
@@ -130,18 +132,28 @@ bool BroadPhase::update(const Grains& grains, const Walls& walls, int threads,
   // the inserted ones, which lie in grain order, rather than read from the tree's nodes.
   const std::size_t n = grains.size();
   const std::ptrdiff_t n_grains = static_cast<std::ptrdiff_t>(n);
-  outside_.resize(n);
-  const int blocks = std::clamp(threads, 1, 64);
+  // Padded with zeros to whole words of eight flags, for the scan below.
+  outside_.resize((n + 7) / 8 * 8);
+  std::fill(outside_.begin() + static_cast<std::ptrdiff_t>(n), outside_.end(), 0);
+  const int blocks = std::clamp(threads, 1, ThreadBalance::kMaxThreads);
+  if (balance && balance->threads() != blocks) balance = nullptr;
+  const auto first_grain = [&](int k) { return balance ? balance->begin(k, n) : n * k / blocks; };
 #pragma omp parallel for schedule(static) num_threads(blocks) if (blocks > 1)
   for (int k = 0; k < blocks; ++k)
-    mark_grains_outside(simd, grains, grain_inserted_, scale_, n * k / blocks,
-                        n * (k + 1) / blocks, outside_.data());
-  for (std::ptrdiff_t i = 0; i < n_grains; ++i) {
-    if (!outside_[i]) continue;
-    const b2AABB box = grain_box(grains, i);
-    if (tree_->MoveProxy(grain_proxy_[i], box, no_displacement)) {
-      grain_inserted_[i] = box;
-      moved_bodies_.push_back(static_cast<std::uint32_t>(i));
+    mark_grains_outside(simd, grains, grain_inserted_, scale_, first_grain(k), first_grain(k + 1),
+                        outside_.data());
+  // Eight flags a word: nearly all are 0.
+  for (std::ptrdiff_t word = 0; word < n_grains; word += 8) {
+    std::uint64_t flags;
+    std::memcpy(&flags, outside_.data() + word, sizeof flags);
+    if (flags == 0) continue;
+    for (std::ptrdiff_t i = word; i < word + 8; ++i) {
+      if (!outside_[i]) continue;
+      const b2AABB box = grain_box(grains, i);
+      if (tree_->MoveProxy(grain_proxy_[i], box, no_displacement)) {
+        grain_inserted_[i] = box;
+        moved_bodies_.push_back(static_cast<std::uint32_t>(i));
+      }
     }
   }
   for (std::size_t k = 0; k < walls.size(); ++k) {

@@ -19,6 +19,7 @@
 
 #include "grains.h"
 #include "simd_level.h"
+#include "thread_balance.h"
 #include "walls.h"
 
 namespace rolldem {
@@ -91,8 +92,9 @@ class BroadPhase {
   // Brings the tree up to date with the bodies; returns true when the candidate set may have
   // changed (some box was re-inserted), in which case pairs() is rebuilt, sorted. The test of
   // which grains left their boxes (mark_grains_outside, in the build `simd`) runs on `threads`
-  // OpenMP threads (1 to 64); the re-insertions and queries that follow are serial, so the
-  // result does not depend on the count.
+  // OpenMP threads (1 to 64), the grains cut by `balance` when it is for `threads` threads
+  // (else evenly); the re-insertions and queries that follow are serial, so the result does
+  // not depend on the count.
   bool update(const Grains& grains, const Walls& walls, int threads = 1,
               SimdLevel simd = SimdLevel::best);
   const std::vector<PairKey>& pairs() const { return pairs_; }
@@ -102,7 +104,7 @@ class BroadPhase {
   // previous_pairs() then holds the list they replaced, until the next update. Once used so,
   // pairs() is not kept up to date: hand it over first with take_pairs().
   bool update(const Grains& grains, const Walls& walls, int threads, std::vector<PairKey>& pairs,
-              SimdLevel simd = SimdLevel::best);
+              SimdLevel simd = SimdLevel::best, const ThreadBalance* balance = nullptr);
   const std::vector<PairKey>& previous_pairs() const { return merged_; }
   // Moves the pair list out (after restore(), to an owner that passes it to update()).
   std::vector<PairKey> take_pairs() { return std::move(pairs_); }

@@ -1,6 +1,7 @@
 #include "force_pass.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstddef>
 #include <limits>
@@ -36,11 +37,20 @@ constexpr std::size_t kRun = ForcePassWorkspace::kEnergyRun;
 constexpr std::uint8_t kNoBlock = 0xFF, kSharedGrain = 0xFE;
 constexpr std::size_t kNoGrain = static_cast<std::size_t>(-1);
 
-// First contact of block k of `blocks`: block k holds runs [R k / blocks, R (k + 1) / blocks)
-// of the R runs of kRun contacts (the last run may be short).
-std::size_t block_begin(int k, int blocks, std::size_t n_contacts) {
+// The balance that cuts the blocks: `balance` when it is for `blocks` threads, else none (even
+// cuts, untimed).
+ThreadBalance* balance_for(ThreadBalance* balance, int blocks) {
+  return balance && balance->threads() == blocks ? balance : nullptr;
+}
+
+// First contact of block k of `blocks`: block k holds the runs from the cut of `balance` (or
+// an even one, R k / blocks) to block k + 1's, of the R runs of kRun contacts (the last run may
+// be short).
+std::size_t block_begin(int k, int blocks, std::size_t n_contacts, const ThreadBalance* balance) {
   const std::size_t runs = (n_contacts + kRun - 1) / kRun;
-  return std::min(n_contacts, runs * static_cast<std::size_t>(k) / blocks * kRun);
+  const std::size_t first_run =
+      balance ? balance->begin(k, runs) : runs * static_cast<std::size_t>(k) / blocks;
+  return std::min(n_contacts, first_run * kRun);
 }
 
 // Contacts taken through each stage of phase 1 together (a divisor of kRun).
@@ -62,8 +72,10 @@ DiskMotion motion_of(const Grains& g, std::size_t i, double dt) {
 // The wall contacts, the energy runs and, on several blocks, the shared grains with their
 // contributions (ForcePassWorkspace). Allocates only when the store outgrows the buffers.
 void build_layout(ForcePassWorkspace& ws, const ContactStore& store, std::size_t n_grains,
-                  int blocks) {
+                  int blocks, const ThreadBalance* balance) {
   const std::size_t n = store.size();
+  ws.block_first.resize(static_cast<std::size_t>(blocks) + 1);
+  for (int k = 0; k <= blocks; ++k) ws.block_first[k] = block_begin(k, blocks, n, balance);
   ws.wall_contacts.clear();
   for (std::size_t c = 0; c < n; ++c)
     if (store.keys[c].is_wall()) ws.wall_contacts.push_back(static_cast<std::uint32_t>(c));
@@ -85,7 +97,7 @@ void build_layout(ForcePassWorkspace& ws, const ContactStore& store, std::size_t
     };
     int k = 0;
     for (std::size_t c = 0; c < n; ++c) {
-      while (c >= block_begin(k + 1, blocks, n)) ++k;
+      while (c >= ws.block_first[k + 1]) ++k;
       const PairKey key = store.keys[c];
       mark(key.a, k);
       if (!key.is_wall()) mark(key.b, k);
@@ -122,16 +134,16 @@ void build_layout(ForcePassWorkspace& ws, const ContactStore& store, std::size_t
   ws.layout_contacts = n;
   ws.layout_grains = n_grains;
   ws.layout_blocks = blocks;
+  ws.layout_cuts = balance ? balance->version() : 0;
   ws.layout_valid = true;
 }
 
 template <ContactMechanisms M>
 ForcePassStats force_pass_impl(Grains& g, Walls& walls, ContactStore& store,
                                const ForcePassInput& in, ForcePassWorkspace& ws, int threads,
-                               int blocks) {
+                               int blocks, ThreadBalance* balance) {
   using Loads = ForcePassWorkspace::Loads;
   const double dt = in.dt;
-  const std::size_t n_contacts = store.size();
   if (in.record) in.record->assign(store.size(), ContactLoads{});
   ContactLoads* const record = in.record ? in.record->data() : nullptr;
   // Local copies: the stores into the grains cannot alias them, so what the law derives from
@@ -139,6 +151,7 @@ ForcePassStats force_pass_impl(Grains& g, Walls& walls, ContactStore& store,
   const ContactParams pg = *in.grain_contact;
   const ContactParams pw = *in.wall_contact;
   const PairKey* const keys = store.keys.data();
+  const std::size_t* const block_first = ws.block_first.data();
   ContactHistories& history = store.history;
   const std::uint32_t* const deferred = ws.deferred.data();
   const std::uint32_t* const deferred_end = deferred + ws.deferred.size();
@@ -150,7 +163,6 @@ ForcePassStats force_pass_impl(Grains& g, Walls& walls, ContactStore& store,
   double* const fx = g.fx.data();
   double* const fy = g.fy.data();
   double* const moment = g.moment.data();
-  std::size_t active = 0, sliding = 0;
   // The fast path gives what the pass needs, not the record's every field (the tangent
   // stiffness): a recorded pass takes the scalar path throughout.
   const SimdLevel level = resolve_simd_level(in.simd);
@@ -159,13 +171,12 @@ ForcePassStats force_pass_impl(Grains& g, Walls& walls, ContactStore& store,
   // Each thread its own copy of the pointers and constants (firstprivate): shared, the outlined
   // region reaches them through a pointer and reloads them after every store to a grain's load.
 #pragma omp parallel num_threads(threads) if (threads > 1)                                   \
-    firstprivate(dt, n_contacts, record, keys, deferred, deferred_end, deferred_loads,        \
+    firstprivate(dt, block_first, record, keys, deferred, deferred_end, deferred_loads,        \
                      wall_contacts, wall_contacts_end, wall_loads, runs, fx, fy, moment, level, \
                      fast_path)
   {
     // Phase 1, per contact, each block in store order: kinematics, law, history, and the loads
     // onto the grains (or, for a shared grain, into its slot).
-    std::size_t my_active = 0, my_sliding = 0;
     ContactBatch lanes;  // this thread's
     const ContactKernel kernel(pg, M, dt, level);  // called only on the fast path
     // Block k to thread k: its grains are, roughly, the ones the same thread integrates and
@@ -174,8 +185,9 @@ ForcePassStats force_pass_impl(Grains& g, Walls& walls, ContactStore& store,
     // grains' loads and positions changing core every step). Who computes a block changes no bit.
 #pragma omp for schedule(static) nowait
     for (int k = 0; k < blocks; ++k) {
-      const std::size_t c0 = block_begin(k, blocks, n_contacts);
-      const std::size_t c1 = block_begin(k + 1, blocks, n_contacts);
+      const auto block_start = std::chrono::steady_clock::now();
+      const std::size_t c0 = block_first[k];
+      const std::size_t c1 = block_first[k + 1];
       const std::uint32_t* next_deferred =
           std::lower_bound(deferred, deferred_end, static_cast<std::uint32_t>(2 * c0));
       const std::uint32_t* next_wall =
@@ -274,6 +286,7 @@ ForcePassStats force_pass_impl(Grains& g, Walls& walls, ContactStore& store,
       for (std::size_t run_begin = c0; run_begin < c1; run_begin += kRun) {
         const std::size_t run_end = std::min(run_begin + kRun, c1);
         double run_dissipated = 0.0, run_rolling_work = 0.0;
+        std::size_t run_active = 0, run_sliding = 0;
         for (std::size_t batch = run_begin; batch < run_end; batch += kBatch) {
           const std::size_t n_batch = std::min(kBatch, run_end - batch);
           // Stage 1, the fast path over the batch.
@@ -347,22 +360,24 @@ ForcePassStats force_pass_impl(Grains& g, Walls& walls, ContactStore& store,
           }
           run_dissipated += energy_batch_sum(dissipated);
           if constexpr (M.rolling_force) run_rolling_work += energy_batch_sum(rolling_work);
-          my_active += batch_active;
-          my_sliding += batch_sliding;
+          run_active += batch_active;
+          run_sliding += batch_sliding;
         }
-        runs[run_begin / kRun] = {run_dissipated, run_rolling_work};
+        runs[run_begin / kRun] = {run_dissipated, run_rolling_work, run_active, run_sliding};
       }
       store_held();
+      if (balance)
+        balance->record(k,
+                        std::chrono::duration<double>(std::chrono::steady_clock::now() -
+                                                      block_start).count(),
+                        c1 - c0);
     }
-#pragma omp atomic
-    active += my_active;
-#pragma omp atomic
-    sliding += my_sliding;
 #pragma omp barrier
 
-    // Phase 2, the shared grains: their slots added in the order of the store.
+    // Phase 2, the shared grains: their slots added in the order of the store (the team's end
+    // is the barrier after it).
     const std::size_t n_shared = ws.shared_grains.size();
-#pragma omp for schedule(static)
+#pragma omp for schedule(static) nowait
     for (int k = 0; k < blocks; ++k) {
       for (std::size_t s = n_shared * k / blocks; s < n_shared * (k + 1) / blocks; ++s) {
         const std::uint32_t grain = ws.shared_grains[s];
@@ -384,6 +399,8 @@ ForcePassStats force_pass_impl(Grains& g, Walls& walls, ContactStore& store,
   for (const ForcePassWorkspace::RunSums& run : ws.runs) {
     stats.dissipated += run.dissipated;
     if constexpr (M.rolling_force) stats.rolling_force_work += run.rolling_work;
+    stats.active += run.active;
+    stats.sliding += run.sliding;
   }
   // The walls' reactions, in store order: each wall takes the opposite of what A gets, moments
   // taken about its pivot.
@@ -400,8 +417,6 @@ ForcePassStats force_pass_impl(Grains& g, Walls& walls, ContactStore& store,
     // Power of the wall's prescribed motion on A, over the coming step.
     stats.wall_work += (dot(force_a, w.velocity) + moment_about_pivot * w.omega) * dt;
   }
-  stats.active = active;
-  stats.sliding = sliding;
   return stats;
 }
 
@@ -413,9 +428,11 @@ ForcePassStats force_pass(Grains& grains, Walls& walls, ContactStore& store,
   ForcePassWorkspace& ws = input.workspace ? *input.workspace : local;
   const int threads = std::clamp(input.threads, 1, kMaxThreads);
   const int blocks = threads;
+  ThreadBalance* const balance = balance_for(input.balance, blocks);
   if (!ws.layout_valid || ws.layout_contacts != store.size() ||
-      ws.layout_grains != grains.size() || ws.layout_blocks != blocks)
-    build_layout(ws, store, grains.size(), blocks);
+      ws.layout_grains != grains.size() || ws.layout_blocks != blocks ||
+      ws.layout_cuts != (balance ? balance->version() : 0))
+    build_layout(ws, store, grains.size(), blocks, balance);
 
   const ContactMechanisms a = mechanisms_used(*input.grain_contact);
   const ContactMechanisms b = mechanisms_used(*input.wall_contact);
@@ -423,15 +440,15 @@ ForcePassStats force_pass(Grains& grains, Walls& walls, ContactStore& store,
   const bool rolling_moment = a.rolling_moment || b.rolling_moment;
   if (rolling_force && rolling_moment)
     return force_pass_impl<ContactMechanisms{true, true}>(grains, walls, store, input, ws, threads,
-                                                          blocks);
+                                                          blocks, balance);
   if (rolling_force)
     return force_pass_impl<ContactMechanisms{true, false}>(grains, walls, store, input, ws, threads,
-                                                          blocks);
+                                                          blocks, balance);
   if (rolling_moment)
     return force_pass_impl<ContactMechanisms{false, true}>(grains, walls, store, input, ws, threads,
-                                                          blocks);
+                                                          blocks, balance);
   return force_pass_impl<ContactMechanisms{false, false}>(grains, walls, store, input, ws, threads,
-                                                          blocks);
+                                                          blocks, balance);
 }
 
 }  // namespace rolldem

@@ -10,6 +10,7 @@
 #include "contact_law.h"
 #include "contact_store.h"
 #include "grains.h"
+#include "thread_balance.h"
 #include "tree_sum.h"
 #include "walls.h"
 
@@ -89,7 +90,7 @@ struct ForcePassStats {
 // store order after the team. Every number is therefore the same, bit for bit, for any thread
 // count. The layout depends on the candidate pairs and the block count only: it is rebuilt when
 // invalidate() was called (Simulation does so whenever its store adopts new pairs), or the
-// store's size, the grain count or the block count changed.
+// store's size, the grain count, the block count or the cuts of the ThreadBalance changed.
 struct ForcePassWorkspace {
   static constexpr std::size_t kEnergyRun = 256;  // contacts per energy run and block unit
   static constexpr std::size_t kEnergyBatch = 16;  // contacts per energy tree (energy_batch_sum)
@@ -103,6 +104,8 @@ struct ForcePassWorkspace {
   struct RunSums {
     double dissipated = 0.0;    // J
     double rolling_work = 0.0;  // rolling_force_excess_work, J
+    std::size_t active = 0;     // contacts closed (u_n > 0)
+    std::size_t sliding = 0;    // of which a friction cap binds
   };
   struct WallContactLoads {
     Loads on_a;           // A's loads, for the wall's reaction
@@ -111,7 +114,9 @@ struct ForcePassWorkspace {
   std::size_t layout_contacts = 0;  // store size the layout was built for
   std::size_t layout_grains = 0;    // grain count it was built for
   int layout_blocks = 0;            // block count it was built for (from the thread count)
+  std::uint64_t layout_cuts = 0;    // ThreadBalance::version it was built for
   bool layout_valid = false;
+  std::vector<std::size_t> block_first;      // block k: contacts [block_first[k], [k + 1])
   std::vector<std::uint32_t> wall_contacts;  // contacts with a wall, ascending
   std::vector<WallContactLoads> wall_loads;  // one per wall_contacts entry
   std::vector<RunSums> runs;                 // one per run of kEnergyRun contacts
@@ -139,6 +144,9 @@ struct ForcePassInput {
   // Which build of the SIMD fast path runs the grain-grain contacts (contact_batch.h); scalar:
   // none. Every choice gives the same bits.
   SimdLevel simd = SimdLevel::best;
+  // Where the blocks are cut, and what records each block's time (thread_balance.h); nullptr,
+  // or a balance for another thread count: even cuts, untimed.
+  ThreadBalance* balance = nullptr;
 };
 
 // Adds contact loads to grains.fx/fy/moment (which the caller clears) and to walls' force and

@@ -204,7 +204,8 @@ ROLLDEM_BUILD_AVX512 StepWork chunk_avx512(const StepArrays& a, bool kicked, std
 }
 
 template <Integrator M>
-StepWork integrate(Grains& g, const KickLoads& kick, double dt, int threads, SimdLevel simd) {
+StepWork integrate(Grains& g, const KickLoads& kick, double dt, int threads, SimdLevel simd,
+                   const ThreadBalance* balance) {
   // The build for `simd` (scalar: the baseline build; the leapfrog has no separate scalar path).
   const ChunkFn advance =
       build_for<ChunkFn>(simd, chunk_baseline<M>, chunk_avx2<M>, chunk_avx512<M>);
@@ -217,10 +218,17 @@ StepWork integrate(Grains& g, const KickLoads& kick, double dt, int threads, Sim
                           g.fy_ext.data(),   g.moment_ext.data(), kick.contact_fx,
                           kick.contact_fy,   kick.contact_moment, g.held.data()};
   StepWork chunk_work[kWorkChunks];
-#pragma omp parallel for schedule(static) num_threads(std::clamp(threads, 1, 64)) if (threads > 1)
-  for (int k = 0; k < kWorkChunks; ++k)
-    chunk_work[k] = advance(arrays, kicked, n * static_cast<std::size_t>(k) / kWorkChunks,
-                            n * static_cast<std::size_t>(k + 1) / kWorkChunks, body, dt);
+  const int blocks = std::clamp(threads, 1, ThreadBalance::kMaxThreads);
+  if (balance && balance->threads() != blocks) balance = nullptr;
+  // Thread t's chunks: [first_chunk(t), first_chunk(t + 1)).
+  const auto first_chunk = [&](int t) {
+    return static_cast<int>(balance ? balance->begin(t, kWorkChunks) : kWorkChunks * t / blocks);
+  };
+#pragma omp parallel for schedule(static) num_threads(blocks) if (blocks > 1)
+  for (int t = 0; t < blocks; ++t)
+    for (int k = first_chunk(t); k < first_chunk(t + 1); ++k)
+      chunk_work[k] = advance(arrays, kicked, n * static_cast<std::size_t>(k) / kWorkChunks,
+                              n * static_cast<std::size_t>(k + 1) / kWorkChunks, body, dt);
   StepWork total;
   for (const StepWork& w : chunk_work) {
     total.kinetic_mean += w.kinetic_mean;
@@ -233,14 +241,15 @@ StepWork integrate(Grains& g, const KickLoads& kick, double dt, int threads, Sim
 }  // namespace
 
 StepWork integrate_step(Integrator method, Grains& grains, const KickLoads& kick, double dt,
-                        int threads, SimdLevel simd) {
+                        int threads, SimdLevel simd, const ThreadBalance* balance) {
   switch (method) {
     case Integrator::velocity_verlet:
-      return integrate<Integrator::velocity_verlet>(grains, kick, dt, threads, simd);
-    case Integrator::euler: return integrate<Integrator::euler>(grains, kick, dt, threads, simd);
+      return integrate<Integrator::velocity_verlet>(grains, kick, dt, threads, simd, balance);
+    case Integrator::euler:
+      return integrate<Integrator::euler>(grains, kick, dt, threads, simd, balance);
     case Integrator::leapfrog: break;
   }
-  return integrate<Integrator::leapfrog>(grains, kick, dt, threads, simd);
+  return integrate<Integrator::leapfrog>(grains, kick, dt, threads, simd, balance);
 }
 
 StepWork leapfrog_step(Grains& g, Vec2 body_acceleration, double dt, int threads) {

@@ -26,6 +26,7 @@
 
 #include "grains.h"
 #include "simd_level.h"
+#include "thread_balance.h"
 #include "vec2.h"
 
 namespace rolldem {
@@ -68,9 +69,11 @@ struct KickLoads {
 // kWorkChunks ranges that depend on the grain count alone; each range sums its work in eight
 // lanes (grain k of the range into lane k % 8, in order), the lanes in a fixed tree, and the
 // ranges' sums are added in order, so every number is the same, bit for bit, for any thread
-// count and build.
+// count, build and cut of the ranges among the threads (`balance`'s when it is for `threads`
+// threads, else even).
 StepWork integrate_step(Integrator method, Grains& grains, const KickLoads& kick, double dt,
-                        int threads = 1, SimdLevel simd = SimdLevel::best);
+                        int threads = 1, SimdLevel simd = SimdLevel::best,
+                        const ThreadBalance* balance = nullptr);
 // The leapfrog kicked by grains.fx/fy/moment (the contact loads of the step) and the body force.
 StepWork leapfrog_step(Grains& grains, Vec2 body_acceleration, double dt, int threads = 1);
 inline constexpr int kWorkChunks = 64;

@@ -9,6 +9,8 @@ Simulation::Simulation(double skin) : broad_phase_(skin) {}
 
 void Simulation::step(std::vector<ContactLoads>* record) {
   if (!(dt > 0.0)) throw std::logic_error("Simulation::dt must be > 0 before stepping");
+  if (balance_.threads() != std::clamp(threads, 1, ThreadBalance::kMaxThreads))
+    balance_ = ThreadBalance(threads);
   last_.pairs_rebuilt = update_pairs();
 
   const bool euler = integrator == Integrator::euler;
@@ -24,7 +26,9 @@ void Simulation::step(std::vector<ContactLoads>* record) {
   }
   const ForcePassStats pass =
       force_pass(grains, walls, store_,
-                 {&grain_contact, &wall_contact, dt, record, threads, &force_workspace_, simd});
+                 {&grain_contact, &wall_contact, dt, record, threads, &force_workspace_, simd,
+                  &balance_});
+  balance_.adapt();
   const Vec2 body_acceleration = body_force.at(time_);
   PlateFrictionStats plate_stats;
   if (!plates.contacts.empty())
@@ -34,7 +38,7 @@ void Simulation::step(std::vector<ContactLoads>* record) {
     kick = steps_ == 0 ? KickLoads{}
                        : KickLoads{previous_fx_.data(), previous_fy_.data(), previous_moment_.data(),
                                    body_force.at(time_ - dt)};
-  const StepWork work = integrate_step(integrator, grains, kick, dt, threads, simd);
+  const StepWork work = integrate_step(integrator, grains, kick, dt, threads, simd, &balance_);
   for (const Footing& f : footings) advance_footing_rotation(f, walls[f.wall], dt);
   for (Wall& w : walls) advance_wall(w, dt);
 
@@ -54,7 +58,7 @@ void Simulation::step(std::vector<ContactLoads>* record) {
 bool Simulation::update_pairs() {
   // The candidate pairs are kept once, as the store's keys: the broad phase updates them in
   // place, and the histories follow from the list they replaced.
-  if (!broad_phase_.update(grains, walls, threads, store_.keys, simd)) return false;
+  if (!broad_phase_.update(grains, walls, threads, store_.keys, simd, &balance_)) return false;
   store_.follow_keys(broad_phase_.previous_pairs());
   force_workspace_.invalidate();
   return true;

@@ -73,6 +73,8 @@ class Simulation {
   // The candidate pairs are contacts().keys: the broad phase updates them in place, and its own
   // pairs() stays empty.
   const BroadPhase& broad_phase() const { return broad_phase_; }
+  // How the threaded loops are cut among the threads now (thread_balance.h).
+  const ThreadBalance& thread_balance() const { return balance_; }
   // Energy ledger at the current step (stored energy computed on demand).
   EnergyLedger energy() const;
   // Starts the cumulative terms of the ledger (dissipated, works) from zero again, e.g. when
@@ -91,6 +93,9 @@ class Simulation {
   BroadPhase broad_phase_;
   ContactStore store_;
   ForcePassWorkspace force_workspace_;  // invalidated whenever store_ adopts new pairs
+  // How the threaded loops are cut among `threads` threads, from the force pass's timings
+  // (thread_balance.h); started afresh, even, when `threads` changes.
+  ThreadBalance balance_;
   // Forward Euler's kick: the contact loads of the step before (N, N, N m), copied from grains
   // before the force pass overwrites them (grains, and so checkpoints, hold them between steps).
   std::vector<double> previous_fx_, previous_fy_, previous_moment_;

@@ -138,9 +138,12 @@ void run_random_motion(std::uint64_t seed, double skin, int steps) {
   add_grains(300);
 
   BroadPhase bp(skin);
-  // One more, on a pair list kept outside it (as Simulation keeps it in its contact store).
+  // One more, on a pair list kept outside it (as Simulation keeps it in its contact store),
+  // its box test on three threads cut unevenly.
   BroadPhase external(skin);
   std::vector<PairKey> external_pairs;
+  ThreadBalance uneven(3);
+  uneven.set_shares({1.0, 4.0, 2.0});
   // From two thirds on, a copy restored from bp's state (as a checkpoint does) must give the
   // same answers, although its tree is built in another order.
   std::unique_ptr<BroadPhase> restored;
@@ -154,7 +157,8 @@ void run_random_motion(std::uint64_t seed, double skin, int steps) {
     const bool rebuilt = bp.update(g, walls);
     rebuilds += rebuilt;
     const std::vector<PairKey> before = external_pairs;
-    ASSERT_EQ(external.update(g, walls, 1, external_pairs), rebuilt) << "step " << step;
+    ASSERT_EQ(external.update(g, walls, 3, external_pairs, SimdLevel::best, &uneven), rebuilt)
+        << "step " << step;
     ASSERT_EQ(external_pairs, bp.pairs()) << "step " << step;
     if (rebuilt) {
       ASSERT_EQ(external.previous_pairs(), before) << "step " << step;

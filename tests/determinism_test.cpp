@@ -226,17 +226,30 @@ ForcePassStats expect_pass_equals_serial_scatter(const Grains& grains, const Wal
        {SimdLevel::scalar, SimdLevel::baseline, SimdLevel::avx2, SimdLevel::avx512}) {
     if (!simd_level_supported(level)) continue;
     SCOPED_TRACE(simd_level_name(level));
-    for (int threads : {0, 1, 2, 3, 4, 64}) {
+    // Each thread count cut evenly, and (uneven) by a ThreadBalance's shares of 1, 2, 3, ...
+    for (auto [threads, uneven] : {std::pair{0, false}, {1, false}, {2, false}, {2, true},
+                                   {3, false}, {3, true}, {4, false}, {64, false}, {64, true}}) {
+      SCOPED_TRACE(uneven ? "uneven cuts" : "even cuts");
       Grains g = grains;
       Walls w = walls;
       ContactStore s = initial;
       g.clear_loads();
       ForcePassWorkspace workspace;
+      ThreadBalance balance(threads);
+      std::vector<double> shares;
+      for (int k = 0; k < balance.threads(); ++k) shares.push_back(k + 1.0);
+      if (uneven) balance.set_shares(shares);
       ForcePassInput in{&p, &p, dt};
       in.threads = threads;
       in.workspace = &workspace;
       in.simd = level;
+      in.balance = &balance;
       const ForcePassStats got = force_pass(g, w, s, in);
+      if (uneven && threads < 64) {  // 64 blocks: most of them empty, either way
+        EXPECT_LT(workspace.block_first[1] - workspace.block_first[0],
+                  workspace.block_first[threads] - workspace.block_first[threads - 1])
+            << "the first block smaller than the last";
+      }
       if (threads > 1) {
         EXPECT_GT(workspace.shared_grains.size(), 0u) << "grains on both sides of a block cut";
       }

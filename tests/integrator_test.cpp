@@ -425,24 +425,30 @@ TEST(Integrators, EveryBuildGivesTheSameBitsAsTheScalarFormula) {
           ASSERT_EQ(bits(reference.x[i]), bits(initial.x[i] + dt * vx)) << "grain " << i;
         }
       }
+      // Two threads cut evenly, three by shares of 5, 1 and 2 (thread_balance.h).
+      ThreadBalance uneven(3);
+      uneven.set_shares({5.0, 1.0, 2.0});
       int levels = 0;
       for (SimdLevel level : {SimdLevel::scalar, SimdLevel::avx2, SimdLevel::avx512}) {
         if (!simd_level_supported(level)) continue;
-        ++levels;
-        Grains g = initial;
-        const StepWork got = integrate_step(method, g, kick, dt, 2, level);
-        int mismatches = 0;
-        for (std::size_t i = 0; i < n; ++i)
-          mismatches += bits(g.x[i]) != bits(reference.x[i]) ||
-                        bits(g.y[i]) != bits(reference.y[i]) ||
-                        bits(g.theta[i]) != bits(reference.theta[i]) ||
-                        bits(g.vx[i]) != bits(reference.vx[i]) ||
-                        bits(g.vy[i]) != bits(reference.vy[i]) ||
-                        bits(g.omega[i]) != bits(reference.omega[i]);
-        EXPECT_EQ(mismatches, 0) << simd_level_name(level);
-        EXPECT_EQ(bits(got.kinetic_mean), bits(want.kinetic_mean)) << simd_level_name(level);
-        EXPECT_EQ(bits(got.external), bits(want.external)) << simd_level_name(level);
-        EXPECT_EQ(bits(got.boundary), bits(want.boundary)) << simd_level_name(level);
+        for (int threads : {2, 3}) {
+          ++levels;
+          SCOPED_TRACE(threads == 2 ? "2 threads, even" : "3 threads, uneven");
+          Grains g = initial;
+          const StepWork got = integrate_step(method, g, kick, dt, threads, level, &uneven);
+          int mismatches = 0;
+          for (std::size_t i = 0; i < n; ++i)
+            mismatches += bits(g.x[i]) != bits(reference.x[i]) ||
+                          bits(g.y[i]) != bits(reference.y[i]) ||
+                          bits(g.theta[i]) != bits(reference.theta[i]) ||
+                          bits(g.vx[i]) != bits(reference.vx[i]) ||
+                          bits(g.vy[i]) != bits(reference.vy[i]) ||
+                          bits(g.omega[i]) != bits(reference.omega[i]);
+          EXPECT_EQ(mismatches, 0) << simd_level_name(level);
+          EXPECT_EQ(bits(got.kinetic_mean), bits(want.kinetic_mean)) << simd_level_name(level);
+          EXPECT_EQ(bits(got.external), bits(want.external)) << simd_level_name(level);
+          EXPECT_EQ(bits(got.boundary), bits(want.boundary)) << simd_level_name(level);
+        }
       }
       EXPECT_GE(levels, 1);
       if (kicked) {

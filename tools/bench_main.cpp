@@ -191,6 +191,13 @@ int main(int argc, char** argv) {
   std::printf("grains %zu, closed contacts %zu, candidate pairs %zu, rolling %s, dt %.4g s, threads %d\n",
               n, sim.last_step().active_contacts, sim.contacts().size(), rolling.c_str(), sim.dt,
               threads);
+  if (threads > 1) {
+    const ThreadBalance& balance = sim.thread_balance();
+    std::printf("thread shares at the end:");
+    for (int k = 0; k < balance.threads(); ++k) std::printf(" %.3f", balance.share(k));
+    std::printf(" (the cuts moved %llu times)\n",
+                static_cast<unsigned long long>(balance.version()));
+  }
   std::printf("state digest after %lld steps: %016llx\n", static_cast<long long>(sim.step_count()),
               static_cast<unsigned long long>(state_digest(sim)));
   for (std::size_t k = 0; k < n_levels; ++k) {
