@@ -46,6 +46,7 @@ add_library(rolldem_core
   src/simulation.cpp
   src/thread_count.cpp
   src/thread_balance.cpp
+  src/thread_team.cpp
   src/checkpoint.cpp
   src/stop_signal.cpp
   src/atomic_file.cpp

@@ -105,7 +105,7 @@ void add_scene_run_flags(CLI::App& app, SceneRunOptions& run, SceneRunFlags& fla
                  "displacement of " + loaded + " between rows of load.csv, m")
       ->check(finite_positive())->capture_default_str();
   app.add_option("--threads", flags.threads,
-                 "OpenMP threads, 0 = one per idle core (cores less the threads running elsewhere); "
+                 "threads, 0 = one per idle core (cores less the threads running elsewhere); "
                  "results are identical bit for bit for any count")
       ->check(CLI::Range(0, 64))->capture_default_str();
   app.add_option("--skin", flags.skin,

@@ -13,7 +13,7 @@
 namespace rolldem {
 
 struct SceneRunFlags {
-  int threads = 0;           // OpenMP threads, 0: one per idle core
+  int threads = 0;           // threads of the step's loops, 0: one per idle core
   double skin = 0.0;         // broad-phase skin as a fraction of the smallest radius, -; 0: the scene's
   double skin_length(double r_min, double scene_default) const;  // m
   std::string quality;       // --quality preset ("" = none given)

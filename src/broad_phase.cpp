@@ -9,6 +9,8 @@
 
 #include <box2d/b2_common.h>
 
+#include "thread_team.h"
+
 namespace rolldem {
 
 namespace {
@@ -138,10 +140,10 @@ bool BroadPhase::update(const Grains& grains, const Walls& walls, int threads,
   const int blocks = std::clamp(threads, 1, ThreadBalance::kMaxThreads);
   if (balance && balance->threads() != blocks) balance = nullptr;
   const auto first_grain = [&](int k) { return balance ? balance->begin(k, n) : n * k / blocks; };
-#pragma omp parallel for schedule(static) num_threads(blocks) if (blocks > 1)
-  for (int k = 0; k < blocks; ++k)
+  ThreadTeam::local().run(blocks, [&](int k) {
     mark_grains_outside(simd, grains, grain_inserted_, scale_, first_grain(k), first_grain(k + 1),
                         outside_.data());
+  });
   // Eight flags a word: nearly all are 0.
   for (std::ptrdiff_t word = 0; word < n_grains; word += 8) {
     std::uint64_t flags;

@@ -92,7 +92,7 @@ class BroadPhase {
   // Brings the tree up to date with the bodies; returns true when the candidate set may have
   // changed (some box was re-inserted), in which case pairs() is rebuilt, sorted. The test of
   // which grains left their boxes (mark_grains_outside, in the build `simd`) runs on `threads`
-  // OpenMP threads (1 to 64), the grains cut by `balance` when it is for `threads` threads
+  // threads (1 to 64, thread_team.h), the grains cut by `balance` when it is for `threads` threads
   // (else evenly); the re-insertions and queries that follow are serial, so the result does
   // not depend on the count.
   bool update(const Grains& grains, const Walls& walls, int threads = 1,

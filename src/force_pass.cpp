@@ -6,6 +6,8 @@
 #include <cstddef>
 #include <limits>
 
+#include "thread_team.h"
+
 namespace rolldem {
 
 ContactMechanisms mechanisms_used(const ContactParams& p) {
@@ -143,48 +145,43 @@ ForcePassStats force_pass_impl(Grains& g, Walls& walls, ContactStore& store,
                                const ForcePassInput& in, ForcePassWorkspace& ws, int threads,
                                int blocks, ThreadBalance* balance) {
   using Loads = ForcePassWorkspace::Loads;
-  const double dt = in.dt;
   if (in.record) in.record->assign(store.size(), ContactLoads{});
-  ContactLoads* const record = in.record ? in.record->data() : nullptr;
-  // Local copies: the stores into the grains cannot alias them, so what the law derives from
-  // the parameters alone (1/k, 1/dt) stays out of the loop.
-  const ContactParams pg = *in.grain_contact;
-  const ContactParams pw = *in.wall_contact;
-  const PairKey* const keys = store.keys.data();
-  const std::size_t* const block_first = ws.block_first.data();
-  ContactHistories& history = store.history;
-  const std::uint32_t* const deferred = ws.deferred.data();
-  const std::uint32_t* const deferred_end = deferred + ws.deferred.size();
-  Loads* const deferred_loads = ws.deferred_loads.data();
-  const std::uint32_t* const wall_contacts = ws.wall_contacts.data();
-  const std::uint32_t* const wall_contacts_end = wall_contacts + ws.wall_contacts.size();
-  ForcePassWorkspace::WallContactLoads* const wall_loads = ws.wall_loads.data();
-  ForcePassWorkspace::RunSums* const runs = ws.runs.data();
-  double* const fx = g.fx.data();
-  double* const fy = g.fy.data();
-  double* const moment = g.moment.data();
-  // The fast path gives what the pass needs, not the record's every field (the tangent
-  // stiffness): a recorded pass takes the scalar path throughout.
-  const SimdLevel level = resolve_simd_level(in.simd);
-  const bool fast_path = level != SimdLevel::scalar && record == nullptr;
-
-  // Each thread its own copy of the pointers and constants (firstprivate): shared, the outlined
-  // region reaches them through a pointer and reloads them after every store to a grain's load.
-#pragma omp parallel num_threads(threads) if (threads > 1)                                   \
-    firstprivate(dt, block_first, record, keys, deferred, deferred_end, deferred_loads,        \
-                     wall_contacts, wall_contacts_end, wall_loads, runs, fx, fy, moment, level, \
-                     fast_path)
-  {
-    // Phase 1, per contact, each block in store order: kinematics, law, history, and the loads
-    // onto the grains (or, for a shared grain, into its slot).
+  ThreadTeam& team = ThreadTeam::local();
+  team.run(threads, [&](int k) {
+    // Each thread its own copies of the pointers and constants, locals whose address no one
+    // takes: reached through the closure, they would be reloaded after every store to a
+    // grain's load (and the parameters copied, so that what the law derives from them alone,
+    // 1/k and 1/dt, stays out of the loop).
+    const double dt = in.dt;
+    ContactLoads* const record = in.record ? in.record->data() : nullptr;
+    const ContactParams pg = *in.grain_contact;
+    const ContactParams pw = *in.wall_contact;
+    const PairKey* const keys = store.keys.data();
+    const std::size_t* const block_first = ws.block_first.data();
+    ContactHistories& history = store.history;
+    const std::uint32_t* const deferred = ws.deferred.data();
+    const std::uint32_t* const deferred_end = deferred + ws.deferred.size();
+    Loads* const deferred_loads = ws.deferred_loads.data();
+    const std::uint32_t* const wall_contacts = ws.wall_contacts.data();
+    const std::uint32_t* const wall_contacts_end = wall_contacts + ws.wall_contacts.size();
+    ForcePassWorkspace::WallContactLoads* const wall_loads = ws.wall_loads.data();
+    ForcePassWorkspace::RunSums* const runs = ws.runs.data();
+    double* const fx = g.fx.data();
+    double* const fy = g.fy.data();
+    double* const moment = g.moment.data();
+    // The fast path gives what the pass needs, not the record's every field (the tangent
+    // stiffness): a recorded pass takes the scalar path throughout.
+    const SimdLevel level = resolve_simd_level(in.simd);
+    const bool fast_path = level != SimdLevel::scalar && record == nullptr;
+    // Phase 1, per contact, in store order: kinematics, law, history, and the loads onto the
+    // grains (or, for a shared grain, into its slot).
     ContactBatch lanes;  // this thread's
     const ContactKernel kernel(pg, M, dt, level);  // called only on the fast path
-    // Block k to thread k: its grains are, roughly, the ones the same thread integrates and
-    // boxes (grain ranges cut evenly, contacts sorted by A), so they stay in its core's cache.
-    // Handing blocks to whichever thread is free, 4 a thread, was 12% slower on 2 threads (the
-    // grains' loads and positions changing core every step). Who computes a block changes no bit.
-#pragma omp for schedule(static) nowait
-    for (int k = 0; k < blocks; ++k) {
+    // Block k on thread k: its grains are, roughly, the ones the same thread integrates and
+    // boxes (the same cuts, contacts sorted by A), so they stay in its core's cache. Handing
+    // blocks to whichever thread is free, 4 a thread, was 12% slower on 2 threads (the grains'
+    // loads and positions changing core every step). Who computes a block changes no bit.
+    {
       const auto block_start = std::chrono::steady_clock::now();
       const std::size_t c0 = block_first[k];
       const std::size_t c1 = block_first[k + 1];
@@ -372,13 +369,11 @@ ForcePassStats force_pass_impl(Grains& g, Walls& walls, ContactStore& store,
                                                       block_start).count(),
                         c1 - c0);
     }
-#pragma omp barrier
+    team.barrier();
 
-    // Phase 2, the shared grains: their slots added in the order of the store (the team's end
-    // is the barrier after it).
+    // Phase 2, the shared grains: their slots added in the order of the store.
     const std::size_t n_shared = ws.shared_grains.size();
-#pragma omp for schedule(static) nowait
-    for (int k = 0; k < blocks; ++k) {
+    {
       for (std::size_t s = n_shared * k / blocks; s < n_shared * (k + 1) / blocks; ++s) {
         const std::uint32_t grain = ws.shared_grains[s];
         double sum_fx = fx[grain], sum_fy = fy[grain], sum_moment = moment[grain];
@@ -393,7 +388,7 @@ ForcePassStats force_pass_impl(Grains& g, Walls& walls, ContactStore& store,
         moment[grain] = sum_moment;
       }
     }
-  }
+  });
 
   ForcePassStats stats;
   for (const ForcePassWorkspace::RunSums& run : ws.runs) {
@@ -405,17 +400,17 @@ ForcePassStats force_pass_impl(Grains& g, Walls& walls, ContactStore& store,
   // The walls' reactions, in store order: each wall takes the opposite of what A gets, moments
   // taken about its pivot.
   for (std::size_t w_c = 0; w_c < ws.wall_contacts.size(); ++w_c) {
-    if (!wall_loads[w_c].closed) continue;
-    const PairKey key = keys[wall_contacts[w_c]];
+    if (!ws.wall_loads[w_c].closed) continue;
+    const PairKey key = store.keys[ws.wall_contacts[w_c]];
     Wall& w = walls[key.wall_index()];
-    const Loads& on_a = wall_loads[w_c].on_a;
+    const Loads& on_a = ws.wall_loads[w_c].on_a;
     const Vec2 centre{g.x[key.a], g.y[key.a]};
     const Vec2 force_a{on_a.fx, on_a.fy};
     const double moment_about_pivot = cross(centre - w.pivot, force_a) + on_a.moment;
     w.force = w.force - force_a;
     w.moment -= moment_about_pivot;
     // Power of the wall's prescribed motion on A, over the coming step.
-    stats.wall_work += (dot(force_a, w.velocity) + moment_about_pivot * w.omega) * dt;
+    stats.wall_work += (dot(force_a, w.velocity) + moment_about_pivot * w.omega) * in.dt;
   }
   return stats;
 }

@@ -136,7 +136,7 @@ struct ForcePassInput {
   // When set, receives the law's loads of every candidate pair (zero when open), in the
   // order of the store. For the pair lab and tests; the hot path passes nullptr.
   std::vector<ContactLoads>* record = nullptr;
-  // OpenMP threads for the pass, 1 to 64 (values outside are clamped). Every result, bit for
+  // Threads for the pass (thread_team.h), 1 to 64 (values outside are clamped). Every result, bit for
   // bit, is the same whatever the number (ForcePassWorkspace says why).
   int threads = 1;
   // Buffers kept between calls; nullptr: the pass uses (and allocates) its own.

@@ -5,6 +5,7 @@
 #include <cstring>
 #include <type_traits>
 
+#include "thread_team.h"
 #include "tree_sum.h"
 
 namespace rolldem {
@@ -224,11 +225,11 @@ StepWork integrate(Grains& g, const KickLoads& kick, double dt, int threads, Sim
   const auto first_chunk = [&](int t) {
     return static_cast<int>(balance ? balance->begin(t, kWorkChunks) : kWorkChunks * t / blocks);
   };
-#pragma omp parallel for schedule(static) num_threads(blocks) if (blocks > 1)
-  for (int t = 0; t < blocks; ++t)
+  ThreadTeam::local().run(blocks, [&](int t) {
     for (int k = first_chunk(t); k < first_chunk(t + 1); ++k)
       chunk_work[k] = advance(arrays, kicked, n * static_cast<std::size_t>(k) / kWorkChunks,
                               n * static_cast<std::size_t>(k + 1) / kWorkChunks, body, dt);
+  });
   StepWork total;
   for (const StepWork& w : chunk_work) {
     total.kinetic_mean += w.kinetic_mean;

@@ -64,7 +64,7 @@ struct KickLoads {
   Vec2 body_acceleration;
 };
 
-// Advances every grain by one step of `method`, kicked by `kick`, on `threads` OpenMP threads
+// Advances every grain by one step of `method`, kicked by `kick`, on `threads` threads (thread_team.h)
 // (1 to 64), eight grains at a time in the build `simd` (simd_level.h). The grains are cut into
 // kWorkChunks ranges that depend on the grain count alone; each range sums its work in eight
 // lanes (grain k of the range into lane k % 8, in order), the lanes in a fixed tree, and the

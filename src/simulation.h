@@ -50,8 +50,8 @@ class Simulation {
   PlateFriction plates;          // grains held vertically and sliding on loading plates
   std::vector<Footing> footings; // walls turning freely about their pivot (src/footing.h)
   double dt = 0.0;               // s (must be set > 0 before stepping)
-  // OpenMP threads for the force pass, 1 (serial) to 64. Results are identical bit for bit
-  // whatever the number (force_pass.h, integrator.h, broad_phase.h).
+  // Threads of the step's loops (thread_team.h), 1 (serial) to 64. Results are identical bit
+  // for bit whatever the number (force_pass.h, integrator.h, broad_phase.h).
   int threads = 1;
   // Which build of the vectorized loops runs (simd_level.h: the force pass's fast path, the
   // integrator, the broad phase's box test); the same bits for every choice.

@@ -1,7 +1,7 @@
 // rolldem-bench: force pass + broad phase + integration on the panel's dense hexagonal
 // packing (4950 grains, pre-compressed, perimeter held so every contact stays closed).
 // Prints the median over repeats of ns per particle-step and per contact-step. --threads N runs
-// the force pass on N OpenMP threads (the results do not depend on N). It also prints the peak
+// the step's loops on N threads (the results do not depend on N). It also prints the peak
 // resident memory (VmHWM) per grain. --write-lammps-data FILE writes the same packing as a
 // LAMMPS data file (atom_style sphere, perimeter grains type 2) and exits: tools/lammps_compare.sh.
 #include <algorithm>
@@ -108,7 +108,7 @@ int main(int argc, char** argv) {
   app.add_option("--rows", rows, "grains in a long column")->check(CLI::Range(2, 1 << 20))->capture_default_str();
   app.add_option("--rolling", rolling, "the paper's rolling case")->check(CLI::IsMember({"none", "A", "B", "C"}))->capture_default_str();
   app.add_option("--compression", compression, "spacing shrink that closes the contacts, -")->check(finite_positive())->capture_default_str();
-  app.add_option("--threads", threads, "OpenMP threads of the force pass")->check(CLI::Range(1, 1024))->capture_default_str();
+  app.add_option("--threads", threads, "threads of the step's loops")->check(CLI::Range(1, 1024))->capture_default_str();
   app.add_option("--dt", dt_given, "time step, s (default: half the estimated spring limit)")->check(finite_positive());
   app.add_option("--write-lammps-data", lammps_data, "write the packing as a LAMMPS data file and exit");
   std::vector<std::string> simd_names{simd_level_name(SimdLevel::best)};
