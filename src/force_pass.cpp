@@ -132,6 +132,29 @@ void build_layout(ForcePassWorkspace& ws, const ContactStore& store, std::size_t
       ws.shared_offsets[s] = ws.shared_offsets[s - 1];
     ws.shared_offsets[0] = 0;
   }
+  // The grains each block clears: runs in grain order, then ordered by block.
+  const auto clearer = [&](std::size_t i) {
+    const std::uint8_t o = blocks > 1 ? ws.owner[i] : 0;
+    return o < blocks ? o : static_cast<std::uint32_t>(i * blocks / n_grains);
+  };
+  ws.clear_ranges.clear();
+  for (std::size_t i = 0; i < n_grains;) {
+    const std::uint32_t k = clearer(i);
+    std::size_t end = i + 1;
+    while (end < n_grains && clearer(end) == k) ++end;
+    ws.clear_ranges.push_back(
+        {k, static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(end)});
+    i = end;
+  }
+  std::sort(ws.clear_ranges.begin(), ws.clear_ranges.end(),
+            [](const auto& p, const auto& q) {
+              return p.block != q.block ? p.block < q.block : p.begin < q.begin;
+            });
+  ws.clear_first.assign(static_cast<std::size_t>(blocks) + 1, ws.clear_ranges.size());
+  for (std::size_t r = ws.clear_ranges.size(); r > 0; --r)
+    ws.clear_first[ws.clear_ranges[r - 1].block] = r - 1;
+  for (int k = blocks; k > 0; --k)  // a block without ranges starts where the next one does
+    ws.clear_first[k - 1] = std::min(ws.clear_first[k - 1], ws.clear_first[k]);
   ws.deferred_loads.resize(ws.deferred.size());
   ws.layout_contacts = n;
   ws.layout_grains = n_grains;
@@ -183,6 +206,14 @@ ForcePassStats force_pass_impl(Grains& g, Walls& walls, ContactStore& store,
     // loads and positions changing core every step). Who computes a block changes no bit.
     {
       const auto block_start = std::chrono::steady_clock::now();
+      if (in.clear_loads) {
+        for (std::size_t r = ws.clear_first[k]; r < ws.clear_first[k + 1]; ++r) {
+          const ForcePassWorkspace::GrainRange range = ws.clear_ranges[r];
+          std::fill(fx + range.begin, fx + range.end, 0.0);
+          std::fill(fy + range.begin, fy + range.end, 0.0);
+          std::fill(moment + range.begin, moment + range.end, 0.0);
+        }
+      }
       const std::size_t c0 = block_first[k];
       const std::size_t c1 = block_first[k + 1];
       const std::uint32_t* next_deferred =

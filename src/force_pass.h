@@ -127,6 +127,15 @@ struct ForcePassWorkspace {
   std::vector<Loads> deferred_loads;
   std::vector<std::uint32_t> shared_grains, shared_offsets, shared_slots;
   std::vector<std::uint8_t> owner;  // per grain, while building: the block writing it
+  // For ForcePassInput::clear_loads, the grains block k's thread zeroes before its contacts:
+  // clear_ranges[clear_first[k] .. clear_first[k + 1]), runs of consecutive grains. The grains
+  // it writes alone, and an even share (by index) of the shared ones (written only after the
+  // barrier) and of those no contact touches.
+  struct GrainRange {
+    std::uint32_t block, begin, end;
+  };
+  std::vector<GrainRange> clear_ranges;
+  std::vector<std::size_t> clear_first;
 };
 
 struct ForcePassInput {
@@ -147,9 +156,13 @@ struct ForcePassInput {
   // Where the blocks are cut, and what records each block's time (thread_balance.h); nullptr,
   // or a balance for another thread count: even cuts, untimed.
   ThreadBalance* balance = nullptr;
+  // Zero grains.fx/fy/moment first, each grain on the thread that writes it (so that its
+  // cache lines stay on that core), rather than add to what they hold.
+  bool clear_loads = false;
 };
 
-// Adds contact loads to grains.fx/fy/moment (which the caller clears) and to walls' force and
+// Adds contact loads to grains.fx/fy/moment (cleared first with `clear_loads`, else by the
+// caller) and to walls' force and
 // moment; updates the histories. Velocities are those of the half step before the positions.
 // Every load and wall reaction is the sum, in the order of the store, of the contacts' shares;
 // the energy terms per batch, the batches per run, then the runs (ForcePassWorkspace).

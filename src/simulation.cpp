@@ -19,7 +19,6 @@ void Simulation::step(std::vector<ContactLoads>* record) {
     previous_fy_ = grains.fy;
     previous_moment_ = grains.moment;
   }
-  grains.clear_loads();
   for (Wall& w : walls) {
     w.force = {};
     w.moment = 0.0;
@@ -27,7 +26,7 @@ void Simulation::step(std::vector<ContactLoads>* record) {
   const ForcePassStats pass =
       force_pass(grains, walls, store_,
                  {&grain_contact, &wall_contact, dt, record, threads, &force_workspace_, simd,
-                  &balance_});
+                  &balance_, /*clear_loads=*/true});
   balance_.adapt();
   const Vec2 body_acceleration = body_force.at(time_);
   PlateFrictionStats plate_stats;

@@ -233,7 +233,15 @@ ForcePassStats expect_pass_equals_serial_scatter(const Grains& grains, const Wal
       Grains g = grains;
       Walls w = walls;
       ContactStore s = initial;
+      // The pass clears the loads itself on odd thread counts and uneven cuts: from NaN, so
+      // that a grain it misses shows.
+      const bool pass_clears = threads % 2 == 1 || uneven;
       g.clear_loads();
+      if (pass_clears) {
+        std::fill(g.fx.begin(), g.fx.end(), std::numeric_limits<double>::quiet_NaN());
+        std::fill(g.fy.begin(), g.fy.end(), std::numeric_limits<double>::quiet_NaN());
+        std::fill(g.moment.begin(), g.moment.end(), std::numeric_limits<double>::quiet_NaN());
+      }
       ForcePassWorkspace workspace;
       ThreadBalance balance(threads);
       std::vector<double> shares;
@@ -244,6 +252,7 @@ ForcePassStats expect_pass_equals_serial_scatter(const Grains& grains, const Wal
       in.workspace = &workspace;
       in.simd = level;
       in.balance = &balance;
+      in.clear_loads = pass_clears;
       const ForcePassStats got = force_pass(g, w, s, in);
       if (uneven && threads < 64) {  // 64 blocks: most of them empty, either way
         EXPECT_LT(workspace.block_first[1] - workspace.block_first[0],
