@@ -46,7 +46,7 @@ TEST(ThreadBalance, SharesFollowTheMeasuredSpeeds) {
 
 TEST(ThreadBalance, SmallDifferencesMoveNothing) {
   ThreadBalance b(2);
-  // 1% apart: the predicted gain (about 0.5%) is below kMinGain.
+  // 1% apart: the predicted gain (about 0.5%) is below kMinGain (1%).
   EXPECT_FALSE(run_window(b, {1.00e-9, 1.01e-9}, 5000));
   EXPECT_EQ(b.version(), 0u);
   EXPECT_EQ(b.begin(1, 1000), 500u);
