@@ -204,6 +204,15 @@ ROLLDEM_BUILD_AVX512 StepWork chunk_avx512(const StepArrays& a, bool kicked, std
   return advance_chunk<M>(a, kicked, begin, end, body, dt);
 }
 
+// First grain of work chunk k of n grains (k = kWorkChunks: n): a multiple of kLanes, so that
+// only the last chunk ends in grains taken one by one. With the cuts at n k / kWorkChunks every
+// chunk of the dense panel (77 grains) had five, 7% of the grains at several times a lane's
+// cost.
+std::size_t work_chunk_begin(int k, std::size_t n) {
+  if (k >= kWorkChunks) return n;
+  return n * static_cast<std::size_t>(k) / kWorkChunks / kLanes * kLanes;
+}
+
 template <Integrator M>
 StepWork integrate(Grains& g, const KickLoads& kick, double dt, int threads, SimdLevel simd,
                    const ThreadBalance* balance) {
@@ -227,8 +236,8 @@ StepWork integrate(Grains& g, const KickLoads& kick, double dt, int threads, Sim
   };
   ThreadTeam::local().run(blocks, [&](int t) {
     for (int k = first_chunk(t); k < first_chunk(t + 1); ++k)
-      chunk_work[k] = advance(arrays, kicked, n * static_cast<std::size_t>(k) / kWorkChunks,
-                              n * static_cast<std::size_t>(k + 1) / kWorkChunks, body, dt);
+      chunk_work[k] = advance(arrays, kicked, work_chunk_begin(k, n), work_chunk_begin(k + 1, n),
+                              body, dt);
   });
   StepWork total;
   for (const StepWork& w : chunk_work) {

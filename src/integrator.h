@@ -64,9 +64,10 @@ struct KickLoads {
   Vec2 body_acceleration;
 };
 
-// Advances every grain by one step of `method`, kicked by `kick`, on `threads` threads (thread_team.h)
-// (1 to 64), eight grains at a time in the build `simd` (simd_level.h). The grains are cut into
-// kWorkChunks ranges that depend on the grain count alone; each range sums its work in eight
+// Advances every grain by one step of `method`, kicked by `kick`, on `threads` threads (1 to 64,
+// thread_team.h), eight grains at a time in the build `simd` (simd_level.h). The grains are cut
+// into kWorkChunks ranges that depend on the grain count alone (each but the last a whole
+// number of groups of eight); each range sums its work in eight
 // lanes (grain k of the range into lane k % 8, in order), the lanes in a fixed tree, and the
 // ranges' sums are added in order, so every number is the same, bit for bit, for any thread
 // count, build and cut of the ranges among the threads (`balance`'s when it is for `threads`

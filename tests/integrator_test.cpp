@@ -380,8 +380,8 @@ TEST(Integrators, EveryThreadCountGivesTheSameBits) {
 }
 
 TEST(Integrators, EveryBuildGivesTheSameBitsAsTheScalarFormula) {
-  // Enough grains that each of the kWorkChunks ranges holds whole groups of eight lanes and a
-  // rest; random loads and held degrees of freedom; kicked and not (Euler's first step).
+  // Enough grains that each of the kWorkChunks ranges holds whole groups of eight lanes, and the
+  // last a rest; random loads and held degrees of freedom; kicked and not (Euler's first step).
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
   Grains initial;
