@@ -404,20 +404,18 @@ ForcePassStats force_pass_impl(Grains& g, Walls& walls, ContactStore& store,
 
     // Phase 2, the shared grains: their slots added in the order of the store.
     const std::size_t n_shared = ws.shared_grains.size();
-    {
-      for (std::size_t s = n_shared * k / blocks; s < n_shared * (k + 1) / blocks; ++s) {
-        const std::uint32_t grain = ws.shared_grains[s];
-        double sum_fx = fx[grain], sum_fy = fy[grain], sum_moment = moment[grain];
-        for (std::uint32_t e = ws.shared_offsets[s]; e < ws.shared_offsets[s + 1]; ++e) {
-          const Loads& l = deferred_loads[ws.shared_slots[e]];
-          sum_fx += l.fx;
-          sum_fy += l.fy;
-          sum_moment += l.moment;
-        }
-        fx[grain] = sum_fx;
-        fy[grain] = sum_fy;
-        moment[grain] = sum_moment;
+    for (std::size_t s = n_shared * k / blocks; s < n_shared * (k + 1) / blocks; ++s) {
+      const std::uint32_t grain = ws.shared_grains[s];
+      double sum_fx = fx[grain], sum_fy = fy[grain], sum_moment = moment[grain];
+      for (std::uint32_t e = ws.shared_offsets[s]; e < ws.shared_offsets[s + 1]; ++e) {
+        const Loads& l = deferred_loads[ws.shared_slots[e]];
+        sum_fx += l.fx;
+        sum_fy += l.fy;
+        sum_moment += l.moment;
       }
+      fx[grain] = sum_fx;
+      fy[grain] = sum_fy;
+      moment[grain] = sum_moment;
     }
   });
 
