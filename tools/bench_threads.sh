@@ -5,9 +5,11 @@
 # digests agree (the results must not depend on the thread count).
 # With taskset and two CPUs, each round also runs `--threads 1` pinned to CPU 0 and to CPU 1: a
 # VM's two vCPUs can run at different speeds for minutes (1.75e7 against 1.33e7 particle-steps/s
-# measured here), and a 2-thread run goes at the pace of the slower. The script then also prints
-# each CPU's 1-thread median and the ratios against the faster one (the strict measure) and the
-# slower one (what an even split of the work can reach at best is 2).
+# measured here); cut evenly, a 2-thread run would go at the pace of the slower. The script then
+# also prints each CPU's 1-thread median and the ratios against the faster one (the strict
+# measure: with vCPUs at s and f > s, two threads reach (s + f) / f < 2 at best), the slower one
+# and their mean (2 at best, whatever the two speeds: the threads' cuts follow them,
+# src/thread_balance.h).
 #
 #   tools/bench_threads.sh [--rounds R] [--steps N] [--repeats K] [--bench PATH]
 set -euo pipefail
@@ -47,7 +49,8 @@ if sys.argv[5]:
     c0 = statistics.median(float(v) for v in sys.argv[5].split())
     c1 = statistics.median(float(v) for v in sys.argv[6].split())
     print(f"1 thread pinned: CPU 0 {c0:.4g}, CPU 1 {c1:.4g} (CPU 1/0 {c1 / c0:.2f}); "
-          f"ratio 2 threads / faster CPU {m2 / max(c0, c1):.2f}, / slower CPU {m2 / min(c0, c1):.2f}")
+          f"ratio 2 threads / faster CPU {m2 / max(c0, c1):.2f}, / slower CPU {m2 / min(c0, c1):.2f}, "
+          f"/ their mean {2 * m2 / (c0 + c1):.2f}")
 d = set(sys.argv[3].split()) | set(sys.argv[4].split()) | set(sys.argv[7].split())
 print("state digests: " + ("identical for 1 and 2 threads" if len(d) == 1 else f"DIFFER: {sorted(d)}"))
 sys.exit(0 if len(d) == 1 else 1)
