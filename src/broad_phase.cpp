@@ -138,8 +138,7 @@ bool BroadPhase::update(const Grains& grains, const Walls& walls, int threads,
   outside_.resize((n + 7) / 8 * 8);
   std::fill(outside_.begin() + static_cast<std::ptrdiff_t>(n), outside_.end(), 0);
   const int blocks = std::clamp(threads, 1, ThreadBalance::kMaxThreads);
-  if (balance && balance->threads() != blocks) balance = nullptr;
-  const auto first_grain = [&](int k) { return balance ? balance->begin(k, n) : n * k / blocks; };
+  const auto first_grain = [&](int k) { return cut_begin(balance, blocks, k, n); };
   ThreadTeam::local().run(blocks, [&](int k) {
     mark_grains_outside(simd, grains, grain_inserted_, scale_, first_grain(k), first_grain(k + 1),
                         outside_.data());

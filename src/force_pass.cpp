@@ -50,9 +50,7 @@ ThreadBalance* balance_for(ThreadBalance* balance, int blocks) {
 // be short).
 std::size_t block_begin(int k, int blocks, std::size_t n_contacts, const ThreadBalance* balance) {
   const std::size_t runs = (n_contacts + kRun - 1) / kRun;
-  const std::size_t first_run =
-      balance ? balance->begin(k, runs) : runs * static_cast<std::size_t>(k) / blocks;
-  return std::min(n_contacts, first_run * kRun);
+  return std::min(n_contacts, cut_begin(balance, blocks, k, runs) * kRun);
 }
 
 // Contacts taken through each stage of phase 1 together (a divisor of kRun).

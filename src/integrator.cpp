@@ -229,10 +229,9 @@ StepWork integrate(Grains& g, const KickLoads& kick, double dt, int threads, Sim
                           kick.contact_fy,   kick.contact_moment, g.held.data()};
   StepWork chunk_work[kWorkChunks];
   const int blocks = std::clamp(threads, 1, ThreadBalance::kMaxThreads);
-  if (balance && balance->threads() != blocks) balance = nullptr;
   // Thread t's chunks: [first_chunk(t), first_chunk(t + 1)).
   const auto first_chunk = [&](int t) {
-    return static_cast<int>(balance ? balance->begin(t, kWorkChunks) : kWorkChunks * t / blocks);
+    return static_cast<int>(cut_begin(balance, blocks, t, kWorkChunks));
   };
   ThreadTeam::local().run(blocks, [&](int t) {
     for (int k = first_chunk(t); k < first_chunk(t + 1); ++k)

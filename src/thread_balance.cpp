@@ -71,4 +71,10 @@ void ThreadBalance::set_shares(const std::vector<double>& shares) {
   ++version_;
 }
 
+std::size_t cut_begin(const ThreadBalance* balance, int threads, int k, std::size_t n) {
+  if (balance && balance->threads() == threads) return balance->begin(k, n);
+  if (k >= threads) return n;
+  return n * static_cast<std::size_t>(k) / static_cast<std::size_t>(threads);
+}
+
 }  // namespace rolldem

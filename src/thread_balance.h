@@ -59,4 +59,8 @@ class ThreadBalance {
   std::uint64_t version_ = 0;
 };
 
+// First of thread k's items among n when `threads` threads share them: `balance`'s cut when it
+// is for that many threads, else the even one, n k / threads.
+std::size_t cut_begin(const ThreadBalance* balance, int threads, int k, std::size_t n);
+
 }  // namespace rolldem

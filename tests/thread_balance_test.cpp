@@ -87,3 +87,12 @@ TEST(ThreadBalance, SetSharesCutsInProportion) {
   EXPECT_THROW(b.set_shares({1.0, 2.0}), std::invalid_argument);
   EXPECT_THROW(b.set_shares({1.0, 0.0, 1.0}), std::invalid_argument);
 }
+
+TEST(ThreadBalance, CutBeginTakesTheBalanceOnlyForItsThreadCount) {
+  ThreadBalance b(2);
+  b.set_shares({3.0, 1.0});
+  EXPECT_EQ(cut_begin(&b, 2, 1, 400), 300u);
+  EXPECT_EQ(cut_begin(&b, 3, 1, 400), 133u) << "a balance for 2 threads: even cuts for 3";
+  EXPECT_EQ(cut_begin(nullptr, 2, 1, 400), 200u);
+  EXPECT_EQ(cut_begin(nullptr, 2, 2, 400), 400u);
+}
