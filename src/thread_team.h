@@ -2,9 +2,9 @@
 // store and joined with one counter. Measured on this machine's two vCPUs, a libgomp parallel
 // region costs 3.1-3.4 us even empty (OMP_WAIT_POLICY=active and OMP_PROC_BIND change nothing)
 // and a barrier 0.9 us, against 0.62 us for a round trip of a cache line between the cores;
-// this team runs a region with 2 x 0.4 us of work in 1.4 us, where libgomp takes 3.5-4 us. A
-// step opens three regions and waits at two barriers: on 2 threads that was ~11 us of a
-// 110 us step.
+// this team runs a fork, 2 x 0.4 us of work and a join in 1.4 us, less than libgomp's empty
+// region. A step opens three regions and waits at two barriers: on 2 threads that was ~11 us of
+// a 110 us step.
 #pragma once
 
 #include <atomic>
