@@ -33,10 +33,10 @@ double rolling_force_excess_work(const ContactFrame& f, const DiskMotion& a, con
 namespace {
 
 constexpr double kUnknown = std::numeric_limits<double>::quiet_NaN();
-constexpr int kMaxThreads = 64;
 constexpr std::size_t kRun = ForcePassWorkspace::kEnergyRun;
-// ForcePassWorkspace::owner, beside block indices 0 .. kMaxThreads - 1.
+// ForcePassWorkspace::owner, beside block indices 0 .. ThreadBalance::kMaxThreads - 1.
 constexpr std::uint8_t kNoBlock = 0xFF, kSharedGrain = 0xFE;
+static_assert(ThreadBalance::kMaxThreads <= kSharedGrain);
 constexpr std::size_t kNoGrain = static_cast<std::size_t>(-1);
 
 // The balance that cuts the blocks: `balance` when it is for `blocks` threads, else none (even
@@ -148,11 +148,13 @@ void build_layout(ForcePassWorkspace& ws, const ContactStore& store, std::size_t
             [](const auto& p, const auto& q) {
               return p.block != q.block ? p.block < q.block : p.begin < q.begin;
             });
-  ws.clear_first.assign(static_cast<std::size_t>(blocks) + 1, ws.clear_ranges.size());
-  for (std::size_t r = ws.clear_ranges.size(); r > 0; --r)
-    ws.clear_first[ws.clear_ranges[r - 1].block] = r - 1;
-  for (int k = blocks; k > 0; --k)  // a block without ranges starts where the next one does
-    ws.clear_first[k - 1] = std::min(ws.clear_first[k - 1], ws.clear_first[k]);
+  ws.clear_first.resize(static_cast<std::size_t>(blocks) + 1);
+  for (int k = 0; k <= blocks; ++k) {
+    const auto before_k = [k](const auto& r) { return r.block < static_cast<std::uint32_t>(k); };
+    ws.clear_first[k] = static_cast<std::size_t>(
+        std::partition_point(ws.clear_ranges.begin(), ws.clear_ranges.end(), before_k) -
+        ws.clear_ranges.begin());
+  }
   ws.deferred_loads.resize(ws.deferred.size());
   ws.layout_contacts = n;
   ws.layout_grains = n_grains;
@@ -203,7 +205,8 @@ ForcePassStats force_pass_impl(Grains& g, Walls& walls, ContactStore& store,
     // blocks to whichever thread is free, 4 a thread, was 12% slower on 2 threads (the grains'
     // loads and positions changing core every step). Who computes a block changes no bit.
     {
-      const auto block_start = std::chrono::steady_clock::now();
+      const auto block_start =  // timed only for a balance
+          balance ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
       if (in.clear_loads) {
         for (std::size_t r = ws.clear_first[k]; r < ws.clear_first[k + 1]; ++r) {
           const ForcePassWorkspace::GrainRange range = ws.clear_ranges[r];
@@ -448,7 +451,7 @@ ForcePassStats force_pass(Grains& grains, Walls& walls, ContactStore& store,
                           const ForcePassInput& input) {
   ForcePassWorkspace local;
   ForcePassWorkspace& ws = input.workspace ? *input.workspace : local;
-  const int threads = std::clamp(input.threads, 1, kMaxThreads);
+  const int threads = std::clamp(input.threads, 1, ThreadBalance::kMaxThreads);
   const int blocks = threads;
   ThreadBalance* const balance = balance_for(input.balance, blocks);
   if (!ws.layout_valid || ws.layout_contacts != store.size() ||

@@ -116,7 +116,8 @@ struct ForcePassWorkspace {
   int layout_blocks = 0;            // block count it was built for (from the thread count)
   std::uint64_t layout_cuts = 0;    // ThreadBalance::version it was built for
   bool layout_valid = false;
-  std::vector<std::size_t> block_first;      // block k: contacts [block_first[k], [k + 1])
+  std::vector<std::size_t> block_first;      // block k: contacts [block_first[k], [k + 1]) of
+                                             // the store (blocks + 1 entries)
   std::vector<std::uint32_t> wall_contacts;  // contacts with a wall, ascending
   std::vector<WallContactLoads> wall_loads;  // one per wall_contacts entry
   std::vector<RunSums> runs;                 // one per run of kEnergyRun contacts
@@ -145,8 +146,8 @@ struct ForcePassInput {
   // When set, receives the law's loads of every candidate pair (zero when open), in the
   // order of the store. For the pair lab and tests; the hot path passes nullptr.
   std::vector<ContactLoads>* record = nullptr;
-  // Threads for the pass (thread_team.h), 1 to 64 (values outside are clamped). Every result, bit for
-  // bit, is the same whatever the number (ForcePassWorkspace says why).
+  // Threads for the pass (thread_team.h), 1 to 64 (values outside are clamped). Every result,
+  // bit for bit, is the same whatever the number (ForcePassWorkspace says why).
   int threads = 1;
   // Buffers kept between calls; nullptr: the pass uses (and allocates) its own.
   ForcePassWorkspace* workspace = nullptr;
@@ -162,10 +163,10 @@ struct ForcePassInput {
 };
 
 // Adds contact loads to grains.fx/fy/moment (cleared first with `clear_loads`, else by the
-// caller) and to walls' force and
-// moment; updates the histories. Velocities are those of the half step before the positions.
-// Every load and wall reaction is the sum, in the order of the store, of the contacts' shares;
-// the energy terms per batch, the batches per run, then the runs (ForcePassWorkspace).
+// caller) and to walls' force and moment; updates the histories. Velocities are those of the
+// half step before the positions. Every load and wall reaction is the sum, in the order of the
+// store, of the contacts' shares; the energy terms per batch, the batches per run, then the runs
+// (ForcePassWorkspace).
 ForcePassStats force_pass(Grains& grains, Walls& walls, ContactStore& store,
                           const ForcePassInput& input);
 

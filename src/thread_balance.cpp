@@ -5,6 +5,16 @@
 
 namespace rolldem {
 
+namespace {
+
+// The even cut: the first of thread k's items among n shared by `threads` threads.
+std::size_t even_begin(int threads, int k, std::size_t n) {
+  if (k >= threads) return n;
+  return n * static_cast<std::size_t>(k) / static_cast<std::size_t>(threads);
+}
+
+}  // namespace
+
 ThreadBalance::ThreadBalance(int threads)
     : cuts_(static_cast<std::size_t>(std::clamp(threads, 1, kMaxThreads)) + 1),
       timings_(cuts_.size() - 1) {
@@ -14,8 +24,7 @@ ThreadBalance::ThreadBalance(int threads)
 
 std::size_t ThreadBalance::begin(int k, std::size_t n) const {
   const int t = threads();
-  if (k >= t) return n;
-  if (even_) return n * static_cast<std::size_t>(k) / static_cast<std::size_t>(t);
+  if (even_ || k >= t) return even_begin(t, k, n);
   return std::min(n, static_cast<std::size_t>(static_cast<double>(n) * cuts_[k] + 0.5));
 }
 
@@ -73,8 +82,7 @@ void ThreadBalance::set_shares(const std::vector<double>& shares) {
 
 std::size_t cut_begin(const ThreadBalance* balance, int threads, int k, std::size_t n) {
   if (balance && balance->threads() == threads) return balance->begin(k, n);
-  if (k >= threads) return n;
-  return n * static_cast<std::size_t>(k) / static_cast<std::size_t>(threads);
+  return even_begin(threads, k, n);
 }
 
 }  // namespace rolldem

@@ -11,11 +11,13 @@
 #include <cstdint>
 #include <vector>
 
+#include "thread_team.h"
+
 namespace rolldem {
 
 class ThreadBalance {
  public:
-  static constexpr int kMaxThreads = 64;
+  static constexpr int kMaxThreads = ThreadTeam::kMaxThreads;
   // Steps whose timings one adaptation weighs.
   static constexpr int kWindow = 128;
   // The cuts move only when the timings predict a step this much shorter (fraction): below it

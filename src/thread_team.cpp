@@ -101,13 +101,13 @@ void ThreadTeam::dispatch(int threads, void (*call)(void*, int), void* work) {
 void ThreadTeam::barrier() {
   if (threads_ <= 1) return;  // outside a run, or in a run on one thread
   const std::uint32_t generation = barrier_generation_.load(std::memory_order_acquire);
-  if (arrived_.fetch_add(1, std::memory_order_acq_rel) + 1 == static_cast<std::uint32_t>(threads_)) {
+  const auto team = static_cast<std::uint32_t>(threads_);
+  if (arrived_.fetch_add(1, std::memory_order_acq_rel) + 1 == team) {
     arrived_.store(0, std::memory_order_relaxed);
     barrier_generation_.fetch_add(1, std::memory_order_release);
     barrier_generation_.notify_all();
   } else {
-    await_change(barrier_generation_, generation,
-                 spins_.load(std::memory_order_relaxed));
+    await_change(barrier_generation_, generation, spins_.load(std::memory_order_relaxed));
   }
 }
 
