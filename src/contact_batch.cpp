@@ -16,7 +16,10 @@ struct LaneCapped {
   std::int64_t capped;  // 0 or 1: lanes' flags as wide as their doubles, so that they vectorize
 };
 
-// detail::capped_spring_dashpot_inv with both branches evaluated and selected.
+// detail::capped_spring_dashpot_inv with both branches evaluated and selected. Without kCapped
+// only the branch within the cap: a lane whose cap binds is flagged `capped`, and its other
+// fields are not the law's.
+template <bool kCapped>
 [[gnu::always_inline]] inline LaneCapped lane_capped(double k, double c, double spring,
                                                      double increment, double cap,
                                                      double inv_dt) {
@@ -24,17 +27,21 @@ struct LaneCapped {
   const double damping = c * increment * inv_dt;
   const double trial = trial_spring - damping;
   const bool within = std::abs(trial) <= cap;
-  const double capped_value = std::copysign(cap, trial);
-  // std::clamp(trial_spring, -cap, cap), comparison for comparison.
-  const double clamped =
-      trial_spring < -cap ? -cap : (cap < trial_spring ? cap : trial_spring);
-  const double spring_energy_change =
-      clamped == trial_spring
-          ? -0.5 * increment * (spring + trial_spring)
-          : spring_energy(clamped, k) - spring_energy(spring, k);
-  const double capped_loss = -capped_value * increment - spring_energy_change;
-  return {within ? trial : capped_value, within ? trial_spring : clamped,
-          within ? damping * increment : capped_loss, within ? 0 : 1};
+  if constexpr (kCapped) {
+    const double capped_value = std::copysign(cap, trial);
+    // std::clamp(trial_spring, -cap, cap), comparison for comparison.
+    const double clamped =
+        trial_spring < -cap ? -cap : (cap < trial_spring ? cap : trial_spring);
+    const double spring_energy_change =
+        clamped == trial_spring
+            ? -0.5 * increment * (spring + trial_spring)
+            : spring_energy(clamped, k) - spring_energy(spring, k);
+    const double capped_loss = -capped_value * increment - spring_energy_change;
+    return {within ? trial : capped_value, within ? trial_spring : clamped,
+            within ? damping * increment : capped_loss, within ? 0 : 1};
+  } else {
+    return {trial, trial_spring, damping * increment, within ? 0 : 1};
+  }
 }
 
 // The A grains' fields, lane by lane, for a batch whose A grains lie within kSpan consecutive
@@ -89,13 +96,19 @@ typedef std::int64_t SpanIndices __attribute__((vector_size(8 * kSpan)));
 
 // One lane: disk_disk_frame, the first-met overlap, contact_law<M>, rolling_force_excess_work
 // and distribute_loads, each step as in the scalar functions (MODEL.md sections 2-4). kStagedA:
-// A's fields from `a_side` (stage_a_side), else from the grains by index.
-template <ContactMechanisms M, bool kPaper, bool kStagedA>
+// A's fields from `a_side` (stage_a_side), else from the grains by index. kSliding: the
+// branches where the sliding cap or the total cap binds too; without (for a batch where no
+// contact slid at the last steps), a lane that slides goes to the scalar law.
+template <ContactMechanisms M, bool kPaper, bool kStagedA, bool kSliding>
 [[gnu::always_inline]] inline void lane(const BatchInput& __restrict in, ContactBatch& __restrict b, std::size_t l,
                                         const LaneParams& p, const ASide& __restrict a_side) {
-  const PairKey key = in.keys[l];
-  const bool wall = (key.b & PairKey::wall_bit) != 0;
-  const std::uint32_t i = key.a, j = wall ? key.a : key.b;
+  // The key as one 8-byte load (A the low half, B the high; stage_a_side's static_assert): when
+  // a lane reads only one half, GCC peels the loop "for gaps" and a 16-lane batch runs scalar.
+  std::uint64_t key;
+  std::memcpy(&key, in.keys + l, sizeof key);
+  const auto key_a = static_cast<std::uint32_t>(key), key_b = static_cast<std::uint32_t>(key >> 32);
+  const bool wall = (key_b & PairKey::wall_bit) != 0;
+  const std::uint32_t i = key_a, j = wall ? key_a : key_b;
   const double h_f_s = in.f_s[l], h_f_r = in.f_r[l], h_m_s = in.m_s[l];
   const double h_u_n_prev = in.u_n_prev[l];
   double a_x, a_y, a_vx, a_vy, a_omega, r_a;
@@ -143,44 +156,49 @@ template <ContactMechanisms M, bool kPaper, bool kStagedA>
   const double damping = p.c_n * du * p.inv_dt;
   const double trial = spring + damping;
   // Bitwise, not short-circuit: no branches in a lane.
-  const bool fast = (u_n > 0.0) & (trial >= 0.0) &
-                    ((p.exponential == 0) | (ratio < detail::kExpLongSeriesEnd)) & !first_met &
-                    !wall;
+  const bool regular = (u_n > 0.0) & (trial >= 0.0) &
+                       ((p.exponential == 0) | (ratio < detail::kExpLongSeriesEnd)) &
+                       !first_met & !wall;
   const double f_n = trial;
   const double normal_dissipated = damping * du;
 
   // Sliding force, eqs. 20-22, then the rolling force and the total cap, eqs. 26-27.
-  const LaneCapped slide = lane_capped(p.k_s, p.c_s, h_f_s, du_s, p.mu_s * f_n, p.inv_dt);
+  const LaneCapped slide =
+      lane_capped<kSliding>(p.k_s, p.c_s, h_f_s, du_s, p.mu_s * f_n, p.inv_dt);
   double f_s = slide.value, f_r = 0.0, spring_s = slide.spring, spring_r = 0.0;
   double tangential_dissipated = slide.dissipated;
   std::int64_t sliding = slide.capped;
   if constexpr (M.rolling_force) {
-    const LaneCapped roll = lane_capped(p.k_r, p.c_r, h_f_r, du_r, p.mu_r * f_n, p.inv_dt);
+    const LaneCapped roll =
+        lane_capped<true>(p.k_r, p.c_r, h_f_r, du_r, p.mu_r * f_n, p.inv_dt);
     f_r = roll.value;
     spring_r = roll.spring;
     tangential_dissipated += roll.dissipated;
     const double cap = p.mu_s * f_n;
     const double total = std::abs(f_s) + std::abs(f_r);
     const bool binds = total > cap;
-    const double factor = total > 0.0 ? cap / total : 0.0;
-    const double capped_f_s = f_s * factor, capped_f_r = f_r * factor;
-    const double capped_spring_s = spring_s * factor, capped_spring_r = spring_r * factor;
-    const double capped_dissipated =
-        detail::capped_loss(capped_f_s, du_s, h_f_s, capped_spring_s, p.k_s) +
-        detail::capped_loss(capped_f_r, du_r, h_f_r, capped_spring_r, p.k_r);
-    f_s = binds ? capped_f_s : f_s;
-    f_r = binds ? capped_f_r : f_r;
-    spring_s = binds ? capped_spring_s : spring_s;
-    spring_r = binds ? capped_spring_r : spring_r;
-    tangential_dissipated = binds ? capped_dissipated : tangential_dissipated;
-    sliding = binds ? 1 : sliding;
+    if constexpr (!kSliding) sliding |= static_cast<std::int64_t>(binds);
+    if constexpr (kSliding) {
+      const double factor = total > 0.0 ? cap / total : 0.0;
+      const double capped_f_s = f_s * factor, capped_f_r = f_r * factor;
+      const double capped_spring_s = spring_s * factor, capped_spring_r = spring_r * factor;
+      const double capped_dissipated =
+          detail::capped_loss(capped_f_s, du_s, h_f_s, capped_spring_s, p.k_s) +
+          detail::capped_loss(capped_f_r, du_r, h_f_r, capped_spring_r, p.k_r);
+      f_s = binds ? capped_f_s : f_s;
+      f_r = binds ? capped_f_r : f_r;
+      spring_s = binds ? capped_spring_s : spring_s;
+      spring_r = binds ? capped_spring_r : spring_r;
+      tangential_dissipated = binds ? capped_dissipated : tangential_dissipated;
+      sliding = binds ? 1 : sliding;
+    }
   }
   double dissipated = normal_dissipated + tangential_dissipated;
   double m_r = 0.0, m_s = 0.0;
   if constexpr (M.rolling_moment) {
     // Rolling resistance moment, eqs. 23-25.
-    const LaneCapped moment = lane_capped(p.k_theta, p.c_theta, h_m_s, dtheta_r,
-                                          p.eccentricity * f_n, p.inv_dt);
+    const LaneCapped moment = lane_capped<true>(p.k_theta, p.c_theta, h_m_s, dtheta_r,
+                                                p.eccentricity * f_n, p.inv_dt);
     m_r = moment.value;
     m_s = moment.spring;
     dissipated += moment.dissipated;
@@ -218,6 +236,7 @@ template <ContactMechanisms M, bool kPaper, bool kStagedA>
     b.moment_b[l] = r_b * f_s - r_eff * f_r - m_r;
   }
 
+  const bool fast = regular & (kSliding || sliding == 0);
   b.status[l] = apart ? ContactBatch::apart : fast ? ContactBatch::fast : ContactBatch::scalar;
   b.sliding[l] = sliding;
   b.dissipated[l] = apart ? 0.0 : dissipated;
@@ -230,57 +249,61 @@ template <ContactMechanisms M, bool kPaper, bool kStagedA>
   in.u_n_prev[l] = apart ? std::numeric_limits<double>::quiet_NaN() : fast ? u_n : h_u_n_prev;
 }
 
-template <ContactMechanisms M, bool kStagedA>
+template <ContactMechanisms M, bool kStagedA, bool kSliding>
 [[gnu::always_inline]] inline void lanes_of(const BatchInput& __restrict in, std::size_t n,
                                             ContactBatch& __restrict b, const LaneParams& p,
                                             const ASide& __restrict a_side) {
   if (p.paper) {
 #pragma omp simd
-    for (std::size_t l = 0; l < n; ++l) lane<M, true, kStagedA>(in, b, l, p, a_side);
+    for (std::size_t l = 0; l < n; ++l) lane<M, true, kStagedA, kSliding>(in, b, l, p, a_side);
   } else {
 #pragma omp simd
-    for (std::size_t l = 0; l < n; ++l) lane<M, false, kStagedA>(in, b, l, p, a_side);
+    for (std::size_t l = 0; l < n; ++l) lane<M, false, kStagedA, kSliding>(in, b, l, p, a_side);
   }
 }
 
 // kPermute (the AVX-512 build, whose permutes take 8 doubles): A's fields staged when the batch
 // allows (stage_a_side).
-template <ContactMechanisms M, bool kPermute>
+template <ContactMechanisms M, bool kPermute, bool kSliding>
 [[gnu::always_inline]] inline void lanes(const BatchInput& __restrict in, std::size_t n,
                                          ContactBatch& __restrict b, const LaneParams& p) {
   ASide a_side;
   if (kPermute && stage_a_side(in, n, a_side))
-    lanes_of<M, true>(in, n, b, p, a_side);
+    lanes_of<M, true, kSliding>(in, n, b, p, a_side);
   else
-    lanes_of<M, false>(in, n, b, p, a_side);
+    lanes_of<M, false, kSliding>(in, n, b, p, a_side);
 }
 
 // One build of the kernel per instruction set; the bodies are the same source.
 using Kernel = ContactKernel::Entry;
 
-template <bool kPermute>
+template <bool kPermute, bool kSliding>
 [[gnu::always_inline]] inline void dispatch_mechanisms(const BatchInput& in, std::size_t n,
                                                        ContactBatch& b, const LaneParams& p,
                                                        ContactMechanisms m) {
   if (m.rolling_force && m.rolling_moment)
-    return lanes<ContactMechanisms{true, true}, kPermute>(in, n, b, p);
-  if (m.rolling_force) return lanes<ContactMechanisms{true, false}, kPermute>(in, n, b, p);
-  if (m.rolling_moment) return lanes<ContactMechanisms{false, true}, kPermute>(in, n, b, p);
-  lanes<ContactMechanisms{false, false}, kPermute>(in, n, b, p);
+    return lanes<ContactMechanisms{true, true}, kPermute, kSliding>(in, n, b, p);
+  if (m.rolling_force) return lanes<ContactMechanisms{true, false}, kPermute, kSliding>(in, n, b, p);
+  if (m.rolling_moment) return lanes<ContactMechanisms{false, true}, kPermute, kSliding>(in, n, b, p);
+  lanes<ContactMechanisms{false, false}, kPermute, kSliding>(in, n, b, p);
 }
 
+// Each build with the sliding branches and without, as functions apart (one function holding
+// both ran the branched one 5% slower).
+template <bool kSliding>
 void kernel_baseline(const BatchInput& in, std::size_t n, ContactBatch& b, const LaneParams& p,
                      ContactMechanisms m) {
-  dispatch_mechanisms<false>(in, n, b, p, m);
+  dispatch_mechanisms<false, kSliding>(in, n, b, p, m);
 }
-
+template <bool kSliding>
 ROLLDEM_BUILD_AVX2 void kernel_avx2(const BatchInput& in, std::size_t n, ContactBatch& b,
                                     const LaneParams& p, ContactMechanisms m) {
-  dispatch_mechanisms<false>(in, n, b, p, m);
+  dispatch_mechanisms<false, kSliding>(in, n, b, p, m);
 }
+template <bool kSliding>
 ROLLDEM_BUILD_AVX512 void kernel_avx512(const BatchInput& in, std::size_t n, ContactBatch& b,
                                         const LaneParams& p, ContactMechanisms m) {
-  dispatch_mechanisms<true>(in, n, b, p, m);
+  dispatch_mechanisms<true, kSliding>(in, n, b, p, m);
 }
 
 }  // namespace
@@ -294,6 +317,9 @@ ContactKernel::ContactKernel(const ContactParams& p, ContactMechanisms m, double
               p.c_r,   p.mu_r,   p.k_theta,
               p.c_theta, p.rolling_eccentricity},
       mechanisms_(m),
-      entry_(build_for<Kernel>(level, kernel_baseline, kernel_avx2, kernel_avx512)) {}
+      with_sliding_(build_for<Kernel>(level, kernel_baseline<true>, kernel_avx2<true>,
+                                      kernel_avx512<true>)),
+      without_sliding_(build_for<Kernel>(level, kernel_baseline<false>, kernel_avx2<false>,
+                                         kernel_avx512<false>)) {}
 
 }  // namespace rolldem

@@ -52,12 +52,14 @@ struct ContactBatch {
   enum Status : std::int64_t {
     fast = 0,    // closed; the outputs below are the contact's results, its history written
     apart = 1,   // apart now and at the previous step: no law, the history cleared, no energy
-    scalar = 2,  // run the scalar law (a wall; opening, clipped, first met; u_N/(r_A+r_B) >= 0.05)
+    scalar = 2,  // run the scalar law (a wall; opening, clipped, first met; u_N/(r_A+r_B) >= 0.05;
+                 // sliding, when the kernel ran without the sliding branches)
   };
 
   alignas(64) std::int64_t status[kLanes];
-  // Fast lanes only: whether a friction cap binds, the energy terms (J; zero in apart lanes
-  // too), the loads on A and on B (N, N m; eq. 36 as distribute_loads splits them).
+  // Fast lanes only: whether the sliding or the total cap binds (the law's `sliding`), the
+  // energy terms (J; zero in apart lanes too), the loads on A and on B (N, N m; eq. 36 as
+  // distribute_loads splits them).
   alignas(64) std::int64_t sliding[kLanes];
   alignas(64) double dissipated[kLanes], rolling_work[kLanes];
   alignas(64) double fa_x[kLanes], fa_y[kLanes], moment_a[kLanes];
@@ -66,7 +68,7 @@ struct ContactBatch {
 
 // The fast path for the grain-grain law `p` with mechanisms `m`, time step dt (s), on the build
 // `level` (not scalar; best is resolved here), prepared once for a pass: the parameters as the
-// lanes read them (1/dt taken once, as the scalar law does) and the build's entry.
+// lanes read them (1/dt taken once, as the scalar law does) and the build's entries.
 class ContactKernel {
  public:
   struct Params {
@@ -79,15 +81,19 @@ class ContactKernel {
                          ContactMechanisms);
 
   ContactKernel(const ContactParams& p, ContactMechanisms m, double dt, SimdLevel level);
-  // Runs the n <= ContactBatch::kLanes contacts of `in`.
-  void operator()(const BatchInput& in, std::size_t n, ContactBatch& out) const {
-    entry_(in, n, out, params_, mechanisms_);
+  // Runs the n <= ContactBatch::kLanes contacts of `in`. `sliding`: the lanes evaluate the
+  // branches where the sliding cap or the total cap binds too; without (for a batch expected
+  // to have no sliding contact: 9% faster on the dense panel, docs/benchmarks.md), a lane that
+  // slides is left to the scalar law. Either way every result is the scalar path's.
+  void operator()(const BatchInput& in, std::size_t n, ContactBatch& out,
+                  bool sliding = true) const {
+    (sliding ? with_sliding_ : without_sliding_)(in, n, out, params_, mechanisms_);
   }
 
  private:
   Params params_;
   ContactMechanisms mechanisms_;
-  Entry entry_;
+  Entry with_sliding_, without_sliding_;
 };
 
 }  // namespace rolldem

@@ -189,6 +189,7 @@ ForcePassStats force_pass_impl(Grains& g, Walls& walls, ContactStore& store,
     const std::uint32_t* const wall_contacts_end = wall_contacts + ws.wall_contacts.size();
     ForcePassWorkspace::WallContactLoads* const wall_loads = ws.wall_loads.data();
     ForcePassWorkspace::RunSums* const runs = ws.runs.data();
+    std::uint8_t* const sliding_guess = ws.sliding_guess.data();
     double* const fx = g.fx.data();
     double* const fy = g.fy.data();
     double* const moment = g.moment.data();
@@ -319,7 +320,8 @@ ForcePassStats force_pass_impl(Grains& g, Walls& walls, ContactStore& store,
         for (std::size_t batch = run_begin; batch < run_end; batch += kBatch) {
           const std::size_t n_batch = std::min(kBatch, run_end - batch);
           // Stage 1, the fast path over the batch.
-          if (fast_path) kernel(batch_input(store, batch, g), n_batch, lanes);
+          std::uint8_t& expect_sliding = sliding_guess[batch / kBatch];
+          if (fast_path) kernel(batch_input(store, batch, g), n_batch, lanes, expect_sliding > 0);
           std::size_t batch_active = 0, batch_sliding = 0;
           // Each slot's energy terms, for energy_batch_sum: the fast lanes' where the kernel left
           // them (added as the vectors it stored), the others' written below, zero where open
@@ -391,6 +393,9 @@ ForcePassStats force_pass_impl(Grains& g, Walls& walls, ContactStore& store,
           if constexpr (M.rolling_force) run_rolling_work += energy_batch_sum(rolling_work);
           run_active += batch_active;
           run_sliding += batch_sliding;
+          expect_sliding = batch_sliding > 0 ? ForcePassWorkspace::kSlidingMemory
+                           : expect_sliding > 0 ? expect_sliding - 1
+                                                : 0;
         }
         runs[run_begin / kRun] = {run_dissipated, run_rolling_work, run_active, run_sliding};
       }
@@ -458,6 +463,9 @@ ForcePassStats force_pass(Grains& grains, Walls& walls, ContactStore& store,
       ws.layout_grains != grains.size() || ws.layout_blocks != blocks ||
       ws.layout_cuts != (balance ? balance->version() : 0))
     build_layout(ws, store, grains.size(), blocks, balance);
+  // New batches start with the sliding branches; kept ones keep their guess.
+  ws.sliding_guess.resize((store.size() + kBatch - 1) / kBatch,
+                          ForcePassWorkspace::kSlidingMemory);
 
   const ContactMechanisms a = mechanisms_used(*input.grain_contact);
   const ContactMechanisms b = mechanisms_used(*input.wall_contact);

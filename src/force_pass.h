@@ -137,6 +137,13 @@ struct ForcePassWorkspace {
   };
   std::vector<GrainRange> clear_ranges;
   std::vector<std::size_t> clear_first;
+  // Per batch of kEnergyBatch contacts (batch c / kEnergyBatch): for how many more steps the
+  // fast path runs it with the sliding branches (ContactKernel's `sliding`): kSlidingMemory
+  // after a step in which a contact there slid, counting down to 0. A guess, kept through new
+  // layouts; a wrong one costs time, no bit (a lane found sliding without the branches goes to
+  // the scalar law).
+  static constexpr std::uint8_t kSlidingMemory = 16;
+  std::vector<std::uint8_t> sliding_guess;
 };
 
 struct ForcePassInput {

@@ -1,6 +1,7 @@
 // The force pass's SIMD fast path (src/contact_batch.h) against the scalar functions it
 // replaces, lane by lane and bit for bit, on random two-disk contacts: every build this CPU
-// runs, every mechanism set, both rolling-force modes and both normal laws.
+// runs, every mechanism set, both rolling-force modes and both normal laws, with the sliding
+// branches and without.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -85,14 +86,17 @@ void add_random_contact(std::mt19937_64& rng, Lanes& lanes, double k_n,
 
 struct Tally {
   int fast = 0, apart = 0, scalar = 0, sliding = 0, total_cap = 0;
+  int sliding_to_scalar = 0;  // lanes that slide, left to the scalar law by a kernel without
+                              // the sliding branches
 };
 
 // Compares lane l of the kernel's output with the scalar path's (force_pass.cpp's scalar_contact
 // for a grain pair) from the history `h` the lane started with, and counts what kind of lane it
-// was. `in` holds the histories as the kernel left them.
+// was. `in` holds the histories as the kernel left them; `sliding_branches`: the kernel ran with
+// them (ContactKernel's `sliding`).
 template <ContactMechanisms M>
 void check_lane(const Lanes& in, const ContactHistory& h, const ContactBatch& out, std::size_t l,
-                const ContactParams& p, double dt, Tally& tally) {
+                const ContactParams& p, double dt, bool sliding_branches, Tally& tally) {
   SCOPED_TRACE("lane " + std::to_string(l));
   const auto motion = [&](std::size_t i) {
     return DiskMotion{{in.x[i], in.y[i]}, {in.vx[i] * dt, in.vy[i] * dt}, in.omega[i] * dt,
@@ -139,12 +143,21 @@ void check_lane(const Lanes& in, const ContactHistory& h, const ContactBatch& ou
     ++tally.scalar;
     return;
   }
-  ASSERT_EQ(status, ContactBatch::fast);
+  if (!sliding_branches && result.loads.sliding) {
+    EXPECT_EQ(status, ContactBatch::scalar) << "a sliding lane without the sliding branches";
+    expect_unchanged();
+    ++tally.sliding_to_scalar;
+    return;
+  }
+  if (status != ContactBatch::fast) {
+    ADD_FAILURE() << "status " << status << ", want fast";
+    return;
+  }
+  EXPECT_EQ(out.sliding[l] != 0, result.loads.sliding);
   ++tally.fast;
   tally.sliding += result.loads.sliding;
   tally.total_cap += std::abs(result.loads.f_s) + std::abs(result.loads.f_r) >=
                      p.mu_s * result.loads.f_n * (1.0 - 1e-12);
-  EXPECT_EQ(out.sliding[l] != 0, result.loads.sliding);
   EXPECT_EQ(bits(after.f_s), bits(result.history.f_s));
   EXPECT_EQ(bits(after.f_r), bits(result.history.f_r));
   EXPECT_EQ(bits(after.m_s), bits(result.history.m_s));
@@ -165,7 +178,7 @@ void check_lane(const Lanes& in, const ContactHistory& h, const ContactBatch& ou
 }
 
 template <ContactMechanisms M>
-void check_level(SimdLevel level, const ContactParams& p) {
+void check_level(SimdLevel level, const ContactParams& p, bool sliding_branches) {
   const double dt = 2e-7;
   std::mt19937_64 rng(17);
   Tally tally;
@@ -184,17 +197,23 @@ void check_level(SimdLevel level, const ContactParams& p) {
         add_random_contact(rng, in, p.k_n, static_cast<std::uint32_t>(l / 3));
     }
     const std::vector<ContactHistory> before = in.history.records();
-    ContactKernel(p, M, dt, level)(in.input(), n, out);
-    for (std::size_t l = 0; l < n; ++l) check_lane<M>(in, before[l], out, l, p, dt, tally);
+    ContactKernel(p, M, dt, level)(in.input(), n, out, sliding_branches);
+    for (std::size_t l = 0; l < n; ++l)
+      check_lane<M>(in, before[l], out, l, p, dt, sliding_branches, tally);
     if (::testing::Test::HasFailure()) return;
   }
   // Each kind of lane occurs, and most are fast: the comparison is not vacuous.
-  EXPECT_GT(tally.fast, 1500);
   EXPECT_GT(tally.apart, 100);
   EXPECT_GT(tally.scalar, 200);
-  EXPECT_GT(tally.sliding, 200);
-  if (M.rolling_force) {
-    EXPECT_GT(tally.total_cap, 50);
+  if (sliding_branches) {
+    EXPECT_GT(tally.fast, 1500);
+    EXPECT_GT(tally.sliding, 200);
+    if (M.rolling_force) {
+      EXPECT_GT(tally.total_cap, 50);
+    }
+  } else {
+    EXPECT_GT(tally.fast, 800);
+    EXPECT_GT(tally.sliding_to_scalar, 200);
   }
 }
 
@@ -217,10 +236,13 @@ TEST(ContactBatch, LanesEqualTheScalarPathBitForBit) {
          {ContactParams{}, torque_linear, paper_linear, torque_exponential}) {
       SCOPED_TRACE(std::string(p.normal_law == NormalLaw::linear ? "linear, " : "exponential, ") +
                    (p.rolling_force == RollingForceMode::paper ? "paper" : "torque"));
-      check_level<ContactMechanisms{true, true}>(level, p);
-      check_level<ContactMechanisms{true, false}>(level, p);
-      check_level<ContactMechanisms{false, true}>(level, p);
-      check_level<ContactMechanisms{false, false}>(level, p);
+      for (const bool sliding_branches : {true, false}) {
+        SCOPED_TRACE(sliding_branches ? "with the sliding branches" : "without them");
+        check_level<ContactMechanisms{true, true}>(level, p, sliding_branches);
+        check_level<ContactMechanisms{true, false}>(level, p, sliding_branches);
+        check_level<ContactMechanisms{false, true}>(level, p, sliding_branches);
+        check_level<ContactMechanisms{false, false}>(level, p, sliding_branches);
+      }
     }
   }
   EXPECT_GE(levels_run, 1);

@@ -203,7 +203,9 @@ ForcePassStats serial_scatter(Grains& g, Walls& walls, ContactStore& store, cons
 // The force pass on every build of its SIMD fast path this CPU runs and none (scalar), on 1 to
 // 64 threads (0 counts as 1; 64 leaves each block one run of contacts or none), each run against
 // the serial scatter bit for bit: the grains' loads, the histories, the walls' reactions, the
-// energy terms and the counts. Returns the serial scatter's stats.
+// energy terms and the counts; with the workspace's first guess that a batch may slide, and with
+// the guess that none does (the kernel without its sliding branches). Returns the serial
+// scatter's stats.
 ForcePassStats expect_pass_equals_serial_scatter(const Grains& grains, const Walls& walls,
                                                  const ContactStore& initial,
                                                  const ContactParams& p) {
@@ -228,8 +230,10 @@ ForcePassStats expect_pass_equals_serial_scatter(const Grains& grains, const Wal
     SCOPED_TRACE(simd_level_name(level));
     // Each thread count cut evenly, and (uneven) by a ThreadBalance's shares of 1, 2, 3, ...
     for (auto [threads, uneven] : {std::pair{0, false}, {1, false}, {2, false}, {2, true},
-                                   {3, false}, {3, true}, {4, false}, {64, false}, {64, true}}) {
+                                   {3, false}, {3, true}, {4, false}, {64, false}, {64, true}})
+    for (const bool guess_sliding : {true, false}) {
       SCOPED_TRACE(uneven ? "uneven cuts" : "even cuts");
+      SCOPED_TRACE(guess_sliding ? "batches may slide" : "guessed not to slide");
       Grains g = grains;
       Walls w = walls;
       ContactStore s = initial;
@@ -243,6 +247,10 @@ ForcePassStats expect_pass_equals_serial_scatter(const Grains& grains, const Wal
         std::fill(g.moment.begin(), g.moment.end(), std::numeric_limits<double>::quiet_NaN());
       }
       ForcePassWorkspace workspace;
+      if (!guess_sliding)
+        workspace.sliding_guess.assign(
+            (s.size() + ForcePassWorkspace::kEnergyBatch - 1) / ForcePassWorkspace::kEnergyBatch,
+            0);
       ThreadBalance balance(threads);
       std::vector<double> shares;
       for (int k = 0; k < balance.threads(); ++k) shares.push_back(k + 1.0);

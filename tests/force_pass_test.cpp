@@ -3,8 +3,10 @@
 // paper mode's momentum defect 2 F_r x, and the walls' reactions.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "force_pass.h"
@@ -350,4 +352,57 @@ TEST(ForcePass, GrainCarriedRigidlyByATurningWallFeelsNoTangentialForce) {
   EXPECT_LE(std::abs(record[0].f_s), allowed)
       << "F_s = " << record[0].f_s << " N; k_s r omega dt = " << p.k_s * r * omega * dt << " N";
   EXPECT_EQ(record[0].m_r, 0.0);
+}
+
+TEST(ForcePass, SlidingGuessFollowsTheContactAndChangesNoBit) {
+  // One closed pair whose tangential spring loads up pass after pass (the grains do not move
+  // between passes) until it slides: the pass runs the kernel with its sliding branches for
+  // kSlidingMemory passes, then without, and again with once the contact slides. Every pass
+  // equals the scalar path's bit for bit.
+  const ContactParams p;  // Table I: mu_s F_N is reached after about 30 passes
+  const auto make_grains = [] {
+    Grains g;
+    g.add({0.0, 0.0}, 0.005, mass_properties(MassModel::sphere, 2000.0, 0.005, 1.0));
+    g.add({0.01 - 1e-6, 0.0}, 0.005, mass_properties(MassModel::sphere, 2000.0, 0.005, 1.0));
+    g.vy = {0.0, 0.04};
+    return g;
+  };
+  Grains g = make_grains(), g_scalar = make_grains();
+  Walls walls;
+  ContactStore store, store_scalar;
+  store.adopt({{0, 1}});
+  store_scalar.adopt({{0, 1}});
+  ForcePassWorkspace workspace;
+  const double dt = 1e-6;
+  ForcePassInput in{&p, &p, dt};
+  in.workspace = &workspace;
+  ForcePassInput in_scalar{&p, &p, dt};
+  in_scalar.simd = SimdLevel::scalar;
+  int passes_without_branches = 0, passes_sliding = 0;
+  int guess = ForcePassWorkspace::kSlidingMemory;  // a new batch's
+  for (int pass = 0; pass < 60; ++pass) {
+    SCOPED_TRACE("pass " + std::to_string(pass));
+    passes_without_branches += guess == 0;
+    g.clear_loads();
+    g_scalar.clear_loads();
+    const ForcePassStats got = force_pass(g, walls, store, in);
+    const ForcePassStats want = force_pass(g_scalar, walls, store_scalar, in_scalar);
+    ASSERT_EQ(workspace.sliding_guess.size(), 1u);
+    EXPECT_EQ(got.sliding, want.sliding);
+    passes_sliding += want.sliding > 0;
+    guess = want.sliding > 0 ? ForcePassWorkspace::kSlidingMemory : std::max(guess - 1, 0);
+    EXPECT_EQ(workspace.sliding_guess[0], guess);
+    for (std::size_t i = 0; i < 2; ++i) {
+      EXPECT_EQ(g.fx[i], g_scalar.fx[i]);
+      EXPECT_EQ(g.fy[i], g_scalar.fy[i]);
+      EXPECT_EQ(g.moment[i], g_scalar.moment[i]);
+    }
+    const ContactHistory h = store.history.get(0), h_scalar = store_scalar.history.get(0);
+    EXPECT_EQ(h.f_s, h_scalar.f_s);
+    EXPECT_EQ(h.f_r, h_scalar.f_r);
+    EXPECT_EQ(h.m_s, h_scalar.m_s);
+    EXPECT_EQ(h.u_n_prev, h_scalar.u_n_prev);
+  }
+  EXPECT_GT(passes_without_branches, 5) << "the guess reached no sliding before it slid";
+  EXPECT_GT(passes_sliding, 10);
 }
