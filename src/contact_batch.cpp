@@ -106,7 +106,8 @@ template <ContactMechanisms M, bool kPaper, bool kStagedA, bool kSliding>
   // a lane reads only one half, GCC peels the loop "for gaps" and a 16-lane batch runs scalar.
   std::uint64_t key;
   std::memcpy(&key, in.keys + l, sizeof key);
-  const auto key_a = static_cast<std::uint32_t>(key), key_b = static_cast<std::uint32_t>(key >> 32);
+  const auto key_a = static_cast<std::uint32_t>(key);
+  const auto key_b = static_cast<std::uint32_t>(key >> 32);
   const bool wall = (key_b & PairKey::wall_bit) != 0;
   const std::uint32_t i = key_a, j = wall ? key_a : key_b;
   const double h_f_s = in.f_s[l], h_f_r = in.f_r[l], h_m_s = in.m_s[l];
@@ -177,7 +178,6 @@ template <ContactMechanisms M, bool kPaper, bool kStagedA, bool kSliding>
     const double cap = p.mu_s * f_n;
     const double total = std::abs(f_s) + std::abs(f_r);
     const bool binds = total > cap;
-    if constexpr (!kSliding) sliding |= static_cast<std::int64_t>(binds);
     if constexpr (kSliding) {
       const double factor = total > 0.0 ? cap / total : 0.0;
       const double capped_f_s = f_s * factor, capped_f_r = f_r * factor;
@@ -191,6 +191,8 @@ template <ContactMechanisms M, bool kPaper, bool kStagedA, bool kSliding>
       spring_r = binds ? capped_spring_r : spring_r;
       tangential_dissipated = binds ? capped_dissipated : tangential_dissipated;
       sliding = binds ? 1 : sliding;
+    } else {
+      sliding |= static_cast<std::int64_t>(binds);  // the lane goes to the scalar law
     }
   }
   double dissipated = normal_dissipated + tangential_dissipated;
@@ -255,10 +257,12 @@ template <ContactMechanisms M, bool kStagedA, bool kSliding>
                                             const ASide& __restrict a_side) {
   if (p.paper) {
 #pragma omp simd
-    for (std::size_t l = 0; l < n; ++l) lane<M, true, kStagedA, kSliding>(in, b, l, p, a_side);
+    for (std::size_t l = 0; l < n; ++l)
+      lane<M, true, kStagedA, kSliding>(in, b, l, p, a_side);
   } else {
 #pragma omp simd
-    for (std::size_t l = 0; l < n; ++l) lane<M, false, kStagedA, kSliding>(in, b, l, p, a_side);
+    for (std::size_t l = 0; l < n; ++l)
+      lane<M, false, kStagedA, kSliding>(in, b, l, p, a_side);
   }
 }
 
@@ -283,8 +287,10 @@ template <bool kPermute, bool kSliding>
                                                        ContactMechanisms m) {
   if (m.rolling_force && m.rolling_moment)
     return lanes<ContactMechanisms{true, true}, kPermute, kSliding>(in, n, b, p);
-  if (m.rolling_force) return lanes<ContactMechanisms{true, false}, kPermute, kSliding>(in, n, b, p);
-  if (m.rolling_moment) return lanes<ContactMechanisms{false, true}, kPermute, kSliding>(in, n, b, p);
+  if (m.rolling_force)
+    return lanes<ContactMechanisms{true, false}, kPermute, kSliding>(in, n, b, p);
+  if (m.rolling_moment)
+    return lanes<ContactMechanisms{false, true}, kPermute, kSliding>(in, n, b, p);
   lanes<ContactMechanisms{false, false}, kPermute, kSliding>(in, n, b, p);
 }
 

@@ -83,7 +83,7 @@ class ContactKernel {
   ContactKernel(const ContactParams& p, ContactMechanisms m, double dt, SimdLevel level);
   // Runs the n <= ContactBatch::kLanes contacts of `in`. `sliding`: the lanes evaluate the
   // branches where the sliding cap or the total cap binds too; without (for a batch expected
-  // to have no sliding contact: 9% faster on the dense panel, docs/benchmarks.md), a lane that
+  // to have no sliding contact: 8% faster on the dense panel, docs/benchmarks.md), a lane that
   // slides is left to the scalar law. Either way every result is the scalar path's.
   void operator()(const BatchInput& in, std::size_t n, ContactBatch& out,
                   bool sliding = true) const {
