@@ -408,9 +408,11 @@ ForcePassStats force_pass_impl(Grains& g, Walls& walls, ContactStore& store,
     }
     team.barrier();
 
-    // Phase 2, the shared grains: their slots added in the order of the store.
+    // Phase 2, the shared grains (an even share a thread): their slots added in the order of
+    // the store.
     const std::size_t n_shared = ws.shared_grains.size();
-    for (std::size_t s = n_shared * k / blocks; s < n_shared * (k + 1) / blocks; ++s) {
+    const std::size_t s_end = cut_begin(nullptr, blocks, k + 1, n_shared);
+    for (std::size_t s = cut_begin(nullptr, blocks, k, n_shared); s < s_end; ++s) {
       const std::uint32_t grain = ws.shared_grains[s];
       double sum_fx = fx[grain], sum_fy = fy[grain], sum_moment = moment[grain];
       for (std::uint32_t e = ws.shared_offsets[s]; e < ws.shared_offsets[s + 1]; ++e) {

@@ -230,66 +230,68 @@ ForcePassStats expect_pass_equals_serial_scatter(const Grains& grains, const Wal
     SCOPED_TRACE(simd_level_name(level));
     // Each thread count cut evenly, and (uneven) by a ThreadBalance's shares of 1, 2, 3, ...
     for (auto [threads, uneven] : {std::pair{0, false}, {1, false}, {2, false}, {2, true},
-                                   {3, false}, {3, true}, {4, false}, {64, false}, {64, true}})
-    for (const bool guess_sliding : {true, false}) {
-      SCOPED_TRACE(uneven ? "uneven cuts" : "even cuts");
-      SCOPED_TRACE(guess_sliding ? "batches may slide" : "guessed not to slide");
-      Grains g = grains;
-      Walls w = walls;
-      ContactStore s = initial;
-      // The pass clears the loads itself on odd thread counts and uneven cuts: from NaN, so
-      // that a grain it misses shows.
-      const bool pass_clears = threads % 2 == 1 || uneven;
-      g.clear_loads();
-      if (pass_clears) {
-        std::fill(g.fx.begin(), g.fx.end(), std::numeric_limits<double>::quiet_NaN());
-        std::fill(g.fy.begin(), g.fy.end(), std::numeric_limits<double>::quiet_NaN());
-        std::fill(g.moment.begin(), g.moment.end(), std::numeric_limits<double>::quiet_NaN());
+                                   {3, false}, {3, true}, {4, false}, {64, false}, {64, true}}) {
+      for (const bool guess_sliding : {true, false}) {
+        SCOPED_TRACE(uneven ? "uneven cuts" : "even cuts");
+        SCOPED_TRACE(guess_sliding ? "batches may slide" : "guessed not to slide");
+        Grains g = grains;
+        Walls w = walls;
+        ContactStore s = initial;
+        // The pass clears the loads itself on odd thread counts and uneven cuts: from NaN, so
+        // that a grain it misses shows.
+        const bool pass_clears = threads % 2 == 1 || uneven;
+        g.clear_loads();
+        if (pass_clears) {
+          std::fill(g.fx.begin(), g.fx.end(), std::numeric_limits<double>::quiet_NaN());
+          std::fill(g.fy.begin(), g.fy.end(), std::numeric_limits<double>::quiet_NaN());
+          std::fill(g.moment.begin(), g.moment.end(), std::numeric_limits<double>::quiet_NaN());
+        }
+        ForcePassWorkspace workspace;
+        if (!guess_sliding)
+          workspace.sliding_guess.assign(
+              (s.size() + ForcePassWorkspace::kEnergyBatch - 1) / ForcePassWorkspace::kEnergyBatch,
+              0);
+        ThreadBalance balance(threads);
+        std::vector<double> shares;
+        for (int k = 0; k < balance.threads(); ++k) shares.push_back(k + 1.0);
+        if (uneven) balance.set_shares(shares);
+        ForcePassInput in{&p, &p, dt};
+        in.threads = threads;
+        in.workspace = &workspace;
+        in.simd = level;
+        in.balance = &balance;
+        in.clear_loads = pass_clears;
+        const ForcePassStats got = force_pass(g, w, s, in);
+        if (uneven && threads < 64) {  // 64 blocks: most of them empty, either way
+          EXPECT_LT(workspace.block_first[1] - workspace.block_first[0],
+                    workspace.block_first[threads] - workspace.block_first[threads - 1])
+              << "the first block smaller than the last";
+        }
+        if (threads > 1) {
+          EXPECT_GT(workspace.shared_grains.size(), 0u) << "grains on both sides of a block cut";
+        }
+        int mismatches = 0;
+        for (std::size_t i = 0; i < g.size(); ++i)
+          mismatches += bits(g.fx[i]) != bits(g_ref.fx[i]) || bits(g.fy[i]) != bits(g_ref.fy[i]) ||
+                        bits(g.moment[i]) != bits(g_ref.moment[i]);
+        for (std::size_t c = 0; c < s.size(); ++c) {
+          const ContactHistory h = s.history.get(c), r = s_ref.history.get(c);
+          mismatches += bits(h.f_s) != bits(r.f_s) || bits(h.f_r) != bits(r.f_r) ||
+                        bits(h.m_s) != bits(r.m_s) || bits(h.u_n_prev) != bits(r.u_n_prev);
+        }
+        for (std::size_t k = 0; k < w.size(); ++k)
+          mismatches += bits(w[k].force.x) != bits(w_ref[k].force.x) ||
+                        bits(w[k].force.y) != bits(w_ref[k].force.y) ||
+                        bits(w[k].moment) != bits(w_ref[k].moment);
+        EXPECT_EQ(mismatches, 0)
+            << "grains, histories or walls differ on " << threads << " threads";
+        EXPECT_EQ(bits(got.dissipated), bits(want.dissipated)) << threads << " threads";
+        EXPECT_EQ(bits(got.rolling_force_work), bits(want.rolling_force_work))
+            << threads << " threads";
+        EXPECT_EQ(bits(got.wall_work), bits(want.wall_work)) << threads << " threads";
+        EXPECT_EQ(got.active, want.active);
+        EXPECT_EQ(got.sliding, want.sliding);
       }
-      ForcePassWorkspace workspace;
-      if (!guess_sliding)
-        workspace.sliding_guess.assign(
-            (s.size() + ForcePassWorkspace::kEnergyBatch - 1) / ForcePassWorkspace::kEnergyBatch,
-            0);
-      ThreadBalance balance(threads);
-      std::vector<double> shares;
-      for (int k = 0; k < balance.threads(); ++k) shares.push_back(k + 1.0);
-      if (uneven) balance.set_shares(shares);
-      ForcePassInput in{&p, &p, dt};
-      in.threads = threads;
-      in.workspace = &workspace;
-      in.simd = level;
-      in.balance = &balance;
-      in.clear_loads = pass_clears;
-      const ForcePassStats got = force_pass(g, w, s, in);
-      if (uneven && threads < 64) {  // 64 blocks: most of them empty, either way
-        EXPECT_LT(workspace.block_first[1] - workspace.block_first[0],
-                  workspace.block_first[threads] - workspace.block_first[threads - 1])
-            << "the first block smaller than the last";
-      }
-      if (threads > 1) {
-        EXPECT_GT(workspace.shared_grains.size(), 0u) << "grains on both sides of a block cut";
-      }
-      int mismatches = 0;
-      for (std::size_t i = 0; i < g.size(); ++i)
-        mismatches += bits(g.fx[i]) != bits(g_ref.fx[i]) || bits(g.fy[i]) != bits(g_ref.fy[i]) ||
-                      bits(g.moment[i]) != bits(g_ref.moment[i]);
-      for (std::size_t c = 0; c < s.size(); ++c) {
-        const ContactHistory h = s.history.get(c), r = s_ref.history.get(c);
-        mismatches += bits(h.f_s) != bits(r.f_s) || bits(h.f_r) != bits(r.f_r) ||
-                      bits(h.m_s) != bits(r.m_s) || bits(h.u_n_prev) != bits(r.u_n_prev);
-      }
-      for (std::size_t k = 0; k < w.size(); ++k)
-        mismatches += bits(w[k].force.x) != bits(w_ref[k].force.x) ||
-                      bits(w[k].force.y) != bits(w_ref[k].force.y) ||
-                      bits(w[k].moment) != bits(w_ref[k].moment);
-      EXPECT_EQ(mismatches, 0) << "grains, histories or walls differ on " << threads << " threads";
-      EXPECT_EQ(bits(got.dissipated), bits(want.dissipated)) << threads << " threads";
-      EXPECT_EQ(bits(got.rolling_force_work), bits(want.rolling_force_work))
-          << threads << " threads";
-      EXPECT_EQ(bits(got.wall_work), bits(want.wall_work)) << threads << " threads";
-      EXPECT_EQ(got.active, want.active);
-      EXPECT_EQ(got.sliding, want.sliding);
     }
   }
   return want;
