@@ -9,6 +9,7 @@
 
 #include <box2d/b2_common.h>
 
+#include "integrator.h"
 #include "thread_team.h"
 
 namespace rolldem {
@@ -44,7 +45,7 @@ b2AABB grain_box_of(double x, double y, double r, double scale) {
                                                 std::uint8_t* __restrict outside,
                                                 std::size_t begin, std::size_t end) {
   for (std::size_t i = begin; i < end; ++i)
-    outside[i] =
+    outside[i - begin] =
         !tree_box_still_valid(tree_box_of(inserted[i]), grain_box_of(x[i], y[i], r[i], scale));
 }
 
@@ -132,30 +133,53 @@ bool BroadPhase::update(const Grains& grains, const Walls& walls, int threads,
   // Most steps move no box: find the few grains that left theirs in parallel, then let Box2D
   // re-insert those (MoveProxy applies the same test again). The tree boxes are computed from
   // the inserted ones, which lie in grain order, rather than read from the tree's nodes.
+  // Each thread marks and counts its grains in its own lines (BoxTestScratch); only a count
+  // crosses to the caller, and a thread's flags only when it found a grain outside.
   const std::size_t n = grains.size();
-  const std::ptrdiff_t n_grains = static_cast<std::ptrdiff_t>(n);
-  // Padded with zeros to whole words of eight flags, for the scan below.
-  outside_.resize((n + 7) / 8 * 8);
-  std::fill(outside_.begin() + static_cast<std::ptrdiff_t>(n), outside_.end(), 0);
   const int blocks = std::clamp(threads, 1, ThreadBalance::kMaxThreads);
-  const auto first_grain = [&](int k) { return cut_begin(balance, blocks, k, n); };
+  box_test_first_.resize(static_cast<std::size_t>(blocks) + 1);
+  bool recut = box_test_.size() != static_cast<std::size_t>(blocks);
+  for (int k = 0; k <= blocks; ++k) {
+    const std::size_t first = first_grain_advanced(balance, blocks, k, n);
+    recut = recut || box_test_first_[k] != first;
+    box_test_first_[k] = first;
+  }
+  if (recut) {  // sized here, not on the workers, which must not allocate (nor throw)
+    box_test_.resize(static_cast<std::size_t>(blocks));
+    for (int k = 0; k < blocks; ++k) {
+      // Padded with zeros to whole words of eight flags, for the scan.
+      const std::size_t count = box_test_first_[k + 1] - box_test_first_[k];
+      box_test_[k].flags.assign((count + 7) / 8 * 8, 0);
+    }
+  }
+  // Flags i - begin of [begin, end): eight a word, nearly all 0. Calls found(i) for each set.
+  const auto scan = [](const BoxTestScratch& t, std::size_t begin, std::size_t end,
+                       const auto& found) {
+    for (std::size_t word = 0; word < end - begin; word += 8) {
+      std::uint64_t flags;
+      std::memcpy(&flags, t.flags.data() + word, sizeof flags);
+      if (flags == 0) continue;
+      for (std::size_t i = word; i < word + 8; ++i)
+        if (t.flags[i]) found(begin + i);
+    }
+  };
   ThreadTeam::local().run(blocks, [&](int k) {
-    mark_grains_outside(simd, grains, grain_inserted_, scale_, first_grain(k), first_grain(k + 1),
-                        outside_.data());
+    BoxTestScratch& mine = box_test_[k];
+    const std::size_t begin = box_test_first_[k], end = box_test_first_[k + 1];
+    mark_grains_outside(simd, grains, grain_inserted_, scale_, begin, end, mine.flags.data());
+    std::size_t outside = 0;
+    scan(mine, begin, end, [&](std::size_t) { ++outside; });
+    mine.outside = outside;
   });
-  // Eight flags a word: nearly all are 0.
-  for (std::ptrdiff_t word = 0; word < n_grains; word += 8) {
-    std::uint64_t flags;
-    std::memcpy(&flags, outside_.data() + word, sizeof flags);
-    if (flags == 0) continue;
-    for (std::ptrdiff_t i = word; i < word + 8; ++i) {
-      if (!outside_[i]) continue;
+  for (int k = 0; k < blocks; ++k) {
+    if (box_test_[k].outside == 0) continue;
+    scan(box_test_[k], box_test_first_[k], box_test_first_[k + 1], [&](std::size_t i) {
       const b2AABB box = grain_box(grains, i);
       if (tree_->MoveProxy(grain_proxy_[i], box, no_displacement)) {
         grain_inserted_[i] = box;
         moved_bodies_.push_back(static_cast<std::uint32_t>(i));
       }
-    }
+    });
   }
   for (std::size_t k = 0; k < walls.size(); ++k) {
     const b2AABB box = wall_box(walls[k]);

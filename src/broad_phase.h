@@ -64,7 +64,7 @@ inline b2AABB tree_box_of(const b2AABB& inserted) {
   return box;
 }
 
-// For the grains [begin, end): outside[i] = 1 where grain i's box (BroadPhase's, in Box2D units
+// For the grains [begin, end): outside[i - begin] = 1 where grain i's box (BroadPhase's, in Box2D units
 // `scale` per metre) has left its tree box, tree_box_of(inserted[i]), by tree_box_still_valid;
 // else 0. One loop in the build `level` (simd_level.h); every build gives the same answers.
 void mark_grains_outside(SimdLevel level, const Grains& g, const std::vector<b2AABB>& inserted,
@@ -92,9 +92,9 @@ class BroadPhase {
   // Brings the tree up to date with the bodies; returns true when the candidate set may have
   // changed (some box was re-inserted), in which case pairs() is rebuilt, sorted. The test of
   // which grains left their boxes (mark_grains_outside, in the build `simd`) runs on `threads`
-  // threads (1 to 64, thread_team.h), the grains cut by `balance` when it is for `threads` threads
-  // (else evenly); the re-insertions and queries that follow are serial, so the result does
-  // not depend on the count.
+  // threads (1 to 64, thread_team.h), each on the grains that integrate_step advanced on it with
+  // `balance` (first_grain_advanced); the re-insertions and queries that follow are serial, so
+  // the result does not depend on the count.
   bool update(const Grains& grains, const Walls& walls, int threads = 1,
               SimdLevel simd = SimdLevel::best);
   const std::vector<PairKey>& pairs() const { return pairs_; }
@@ -132,7 +132,15 @@ class BroadPhase {
   std::vector<std::int32_t> grain_proxy_, wall_proxy_;
   std::vector<b2AABB> grain_inserted_, wall_inserted_;  // box of the last (re)insertion
   std::vector<std::uint8_t> moved_;            // per body code slot: re-inserted this update
-  std::vector<std::uint8_t> outside_;          // per grain: its box left its tree box
+  // The box test's threads' results, each written by its thread only, in lines of its own:
+  // flags i - begin of its grains [begin, end) (its box left its tree box), padded with zeros
+  // to whole words of eight, and how many are set.
+  struct alignas(64) BoxTestScratch {
+    std::vector<std::uint8_t> flags;
+    std::size_t outside = 0;
+  };
+  std::vector<BoxTestScratch> box_test_;
+  std::vector<std::size_t> box_test_first_;    // thread k's grains from box_test_first_[k]
   std::vector<std::uint32_t> moved_bodies_;
   std::vector<PairKey> pairs_, found_, merged_;
   std::uint32_t query_body_ = 0;

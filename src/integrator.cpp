@@ -261,6 +261,11 @@ StepWork integrate_step(Integrator method, Grains& grains, const KickLoads& kick
   return integrate<Integrator::leapfrog>(grains, kick, dt, threads, simd, balance);
 }
 
+std::size_t first_grain_advanced(const ThreadBalance* balance, int threads, int t,
+                                 std::size_t n) {
+  return work_chunk_begin(static_cast<int>(cut_begin(balance, threads, t, kWorkChunks)), n);
+}
+
 StepWork leapfrog_step(Grains& g, Vec2 body_acceleration, double dt, int threads) {
   return integrate_step(Integrator::leapfrog, g,
                         {g.fx.data(), g.fy.data(), g.moment.data(), body_acceleration}, dt, threads);

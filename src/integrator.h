@@ -75,6 +75,12 @@ struct KickLoads {
 StepWork integrate_step(Integrator method, Grains& grains, const KickLoads& kick, double dt,
                         int threads = 1, SimdLevel simd = SimdLevel::best,
                         const ThreadBalance* balance = nullptr);
+// The first grain that thread t (0 .. threads; t = threads: n) of `threads` advances in
+// integrate_step with `balance`: whole work chunks, so a multiple of eight. The box test of the
+// next step cuts the grains the same way (broad_phase.h), so each thread reads the positions
+// that it wrote itself, in its core's cache.
+std::size_t first_grain_advanced(const ThreadBalance* balance, int threads, int t, std::size_t n);
+
 // The leapfrog kicked by grains.fx/fy/moment (the contact loads of the step) and the body force.
 StepWork leapfrog_step(Grains& grains, Vec2 body_acceleration, double dt, int threads = 1);
 inline constexpr int kWorkChunks = 64;

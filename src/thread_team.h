@@ -44,17 +44,20 @@ class ThreadTeam {
   void worker_loop(int t, std::uint32_t seen);  // seen: generation_ when it started
 
   std::vector<std::thread> workers_;  // worker k runs t = k + 1
-  // Set by the caller before it bumps generation_, read by the workers after.
-  void (*call_)(void*, int) = nullptr;
-  void* work_ = nullptr;
-  int threads_ = 1;       // of the present run; 1 between runs
-  bool stopping_ = false;
   bool running_ = false;  // on the caller's side only: a run in progress
   // How long a waiting thread spins before it sleeps (thread_team.cpp): set as workers start,
   // read by idle ones.
   std::atomic<int> spins_{0};
+  // The line the waiting workers watch: the run's fields, set by the caller before it bumps
+  // generation_ and read by the workers after, share it with generation_, so that a woken
+  // worker finds them in the line that woke it. In a line of their own they were a second
+  // transfer from the caller's core (~0.3 us here) before every run could start.
   alignas(64) std::atomic<std::uint32_t> generation_{0};  // one more per run (and at the stop)
-  alignas(64) std::atomic<std::uint32_t> finished_{0};    // workers done with the present run
+  int threads_ = 1;  // of the present run; 1 between runs
+  bool stopping_ = false;
+  void (*call_)(void*, int) = nullptr;
+  void* work_ = nullptr;
+  alignas(64) std::atomic<std::uint32_t> finished_{0};  // workers done with the present run
   alignas(64) std::atomic<std::uint32_t> arrived_{0};     // threads at the present barrier
   alignas(64) std::atomic<std::uint32_t> barrier_generation_{0};
 };

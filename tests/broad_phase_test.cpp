@@ -401,7 +401,7 @@ TEST(BroadPhase, BoxTestSameOnEveryBuild) {
     // In three ranges, the first and last not multiples of a vector.
     for (const auto& [begin, end] : {std::pair<std::size_t, std::size_t>{0, 13}, {13, 990},
                                      {990, g.size()}})
-      mark_grains_outside(level, g, inserted, scale, begin, end, got.data());
+      mark_grains_outside(level, g, inserted, scale, begin, end, got.data() + begin);
     EXPECT_EQ(got, want) << simd_level_name(level);
   }
 }

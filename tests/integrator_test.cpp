@@ -379,6 +379,33 @@ TEST(Integrators, EveryThreadCountGivesTheSameBits) {
   }
 }
 
+// Each thread's grains in integrate_step are whole work chunks of its balance's cut: from 0 to
+// n, nondecreasing, on multiples of eight (the box test reads the same ranges, broad_phase.h).
+TEST(Integrators, FirstGrainAdvancedCutsWholeChunksOfTheBalance) {
+  for (const std::size_t n : {std::size_t{0}, std::size_t{5}, std::size_t{990}, std::size_t{4950}}) {
+    for (int threads : {1, 2, 3, 64}) {
+      ThreadBalance balance(threads);
+      std::vector<double> shares(static_cast<std::size_t>(threads));
+      for (int t = 0; t < threads; ++t) shares[t] = 1.0 + t % 3;
+      balance.set_shares(shares);
+      for (const ThreadBalance* b : {static_cast<const ThreadBalance*>(nullptr),
+                                     static_cast<const ThreadBalance*>(&balance)}) {
+        EXPECT_EQ(first_grain_advanced(b, threads, 0, n), 0u);
+        EXPECT_EQ(first_grain_advanced(b, threads, threads, n), n);
+        for (int t = 0; t < threads; ++t) {
+          const std::size_t first = first_grain_advanced(b, threads, t, n);
+          EXPECT_LE(first, first_grain_advanced(b, threads, t + 1, n));
+          EXPECT_EQ(first % 8, 0u) << "n " << n << ", thread " << t << " of " << threads;
+        }
+      }
+      if (threads == 2 && n == 4950) {  // shares 1 : 2, to a chunk
+        const double cut = static_cast<double>(first_grain_advanced(&balance, 2, 1, n));
+        EXPECT_NEAR(cut / n, 1.0 / 3.0, 1.0 / kWorkChunks);
+      }
+    }
+  }
+}
+
 TEST(Integrators, EveryBuildGivesTheSameBitsAsTheScalarFormula) {
   // Enough grains that each of the kWorkChunks ranges holds whole groups of eight lanes, and the
   // last a rest; random loads and held degrees of freedom; kicked and not (Euler's first step).
