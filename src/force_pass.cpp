@@ -57,6 +57,27 @@ std::size_t block_begin(int k, int blocks, std::size_t n_contacts, const ThreadB
 constexpr std::size_t kBatch = ContactBatch::kLanes;
 static_assert(kRun % kBatch == 0 && kBatch == ForcePassWorkspace::kEnergyBatch);
 
+// Phase 1 reads ~20 arrays at once (the contacts' keys and four histories, A's and B's grains),
+// more streams than the hardware's prefetchers follow: a store too large for the caches asks for
+// the lines of its keys and histories kPrefetchAhead contacts ahead of the batch (4 KiB in each
+// array). On a store that fits them the requests only cost (3.5% on the dense panel's 14552
+// contacts, none on 3e5). Measured (docs/benchmarks.md, session 9).
+constexpr std::size_t kPrefetchAhead = 512;    // contacts
+constexpr std::size_t kPrefetchFrom = 131072;  // contacts in the store
+
+// Asks for the lines of contacts [c, c + kBatch) in the five arrays phase 1 reads: the keys
+// (read only) and the histories (read, then written).
+inline void prefetch_contacts(const PairKey* keys, const ContactHistories& h, std::size_t c) {
+  static_assert(kBatch * sizeof(double) == 2 * 64 && kBatch * sizeof(PairKey) == 2 * 64);
+  for (std::size_t line = 0; line < kBatch; line += 8) {
+    __builtin_prefetch(keys + c + line);
+    __builtin_prefetch(h.f_s.data() + c + line, 1);
+    __builtin_prefetch(h.f_r.data() + c + line, 1);
+    __builtin_prefetch(h.m_s.data() + c + line, 1);
+    __builtin_prefetch(h.u_n_prev.data() + c + line, 1);
+  }
+}
+
 // What the scalar path finds for one contact: its energy terms, counts and loads.
 struct ScalarOutcome {
   double dissipated = 0.0, rolling_work = 0.0;  // J
@@ -180,6 +201,8 @@ ForcePassStats force_pass_impl(Grains& g, Walls& walls, ContactStore& store,
     const ContactParams pg = *in.grain_contact;
     const ContactParams pw = *in.wall_contact;
     const PairKey* const keys = store.keys.data();
+    const std::size_t n_contacts = store.size();
+    const bool prefetch = n_contacts >= kPrefetchFrom;
     const std::size_t* const block_first = ws.block_first.data();
     ContactHistories& history = store.history;
     const std::uint32_t* const deferred = ws.deferred.data();
@@ -319,6 +342,8 @@ ForcePassStats force_pass_impl(Grains& g, Walls& walls, ContactStore& store,
         std::size_t run_active = 0, run_sliding = 0;
         for (std::size_t batch = run_begin; batch < run_end; batch += kBatch) {
           const std::size_t n_batch = std::min(kBatch, run_end - batch);
+          if (prefetch && batch + kPrefetchAhead + kBatch <= n_contacts)
+            prefetch_contacts(keys, history, batch + kPrefetchAhead);
           // Stage 1, the fast path over the batch.
           std::uint8_t& expect_sliding = sliding_guess[batch / kBatch];
           if (fast_path) kernel(batch_input(store, batch, g), n_batch, lanes, expect_sliding > 0);

@@ -167,6 +167,25 @@ template <Integrator M, bool kKicked, class T>
   add_terms(work.boundary, l, on_x.boundary, on_y.boundary, on_theta.boundary);
 }
 
+// A step reads up to 15 arrays at once, more streams than the hardware's prefetchers follow:
+// a chunk of many grains (a panel of 1e6 has 15600) asks for their lines kPrefetchAhead grains
+// ahead (1 KiB in each array of doubles); in a chunk that fits the caches the requests would only
+// cost. Measured (docs/benchmarks.md, session 9).
+constexpr std::size_t kPrefetchAhead = 128;        // grains
+constexpr std::size_t kPrefetchFromChunk = 4096;   // grains
+
+[[gnu::always_inline]] inline void prefetch_grains(const StepArrays& a, bool kicked,
+                                                   std::size_t i) {
+  for (double* const written : {a.x, a.y, a.theta, a.vx, a.vy, a.omega})
+    __builtin_prefetch(written + i, 1);
+  for (const double* const read : {a.m, a.I, a.fx_ext, a.fy_ext, a.moment_ext})
+    __builtin_prefetch(read + i);
+  if (kicked)
+    for (const double* const read : {a.contact_fx, a.contact_fy, a.contact_moment})
+      __builtin_prefetch(read + i);
+  if (i % 64 == 0) __builtin_prefetch(a.held + i);  // a byte a grain: a line per 64
+}
+
 // Grains [begin, end): whole groups of kLanes as vectors, then the rest one by one into the same
 // lanes.
 template <Integrator M>
@@ -175,9 +194,12 @@ template <Integrator M>
                                                      double dt) {
   LaneWork work;
   std::size_t i = begin;
-  for (; i + kLanes <= end; i += kLanes)
+  const bool prefetch = end - begin >= kPrefetchFromChunk;
+  for (; i + kLanes <= end; i += kLanes) {
+    if (prefetch && i + kPrefetchAhead < end) prefetch_grains(a, kicked, i + kPrefetchAhead);
     kicked ? advance_grains<M, true, Lanes>(a, i, 0, body, dt, work)
            : advance_grains<M, false, Lanes>(a, i, 0, body, dt, work);
+  }
   for (std::size_t l = 0; i < end; ++i, ++l)
     kicked ? advance_grains<M, true, double>(a, i, l, body, dt, work)
            : advance_grains<M, false, double>(a, i, l, body, dt, work);
