@@ -60,10 +60,12 @@ static_assert(kRun % kBatch == 0 && kBatch == ForcePassWorkspace::kEnergyBatch);
 // Phase 1 reads ~20 arrays at once (the contacts' keys and four histories, A's and B's grains),
 // more streams than the hardware's prefetchers follow: a store too large for the caches asks for
 // the lines of its keys and histories kPrefetchAhead contacts ahead of the batch (4 KiB in each
-// array). On a store that fits them the requests only cost (3.5% on the dense panel's 14552
+// array), and for the grains of the contact kPrefetchGrainsAhead ahead (its key is in by then).
+// On a store that fits the caches the requests only cost (3.5% on the dense panel's 14552
 // contacts, none on 3e5). Measured (docs/benchmarks.md, session 9).
-constexpr std::size_t kPrefetchAhead = 512;    // contacts
-constexpr std::size_t kPrefetchFrom = 131072;  // contacts in the store
+constexpr std::size_t kPrefetchAhead = 512;        // contacts
+constexpr std::size_t kPrefetchGrainsAhead = 256;  // contacts
+constexpr std::size_t kPrefetchFrom = 131072;      // contacts in the store
 
 // Asks for the lines of contacts [c, c + kBatch) in the five arrays phase 1 reads: the keys
 // (read only) and the histories (read, then written).
@@ -75,6 +77,22 @@ inline void prefetch_contacts(const PairKey* keys, const ContactHistories& h, st
     __builtin_prefetch(h.f_r.data() + c + line, 1);
     __builtin_prefetch(h.m_s.data() + c + line, 1);
     __builtin_prefetch(h.u_n_prev.data() + c + line, 1);
+  }
+}
+
+// Asks for the lines of `key`'s grains in the arrays phase 1 reads (positions, velocities, radii)
+// and writes (loads). A batch's 16 contacts have about five A grains, and B grains a row on: a
+// line of each array, one contact a batch.
+inline void prefetch_grains(const Grains& g, double* fx, double* fy, double* moment, PairKey key) {
+  const bool wall = key.is_wall();
+  for (const double* const read : {g.x.data(), g.y.data(), g.vx.data(), g.vy.data(),
+                                   g.omega.data(), g.r.data()}) {
+    __builtin_prefetch(read + key.a);
+    if (!wall) __builtin_prefetch(read + key.b);
+  }
+  for (double* const written : {fx, fy, moment}) {
+    __builtin_prefetch(written + key.a, 1);
+    if (!wall) __builtin_prefetch(written + key.b, 1);
   }
 }
 
@@ -344,6 +362,8 @@ ForcePassStats force_pass_impl(Grains& g, Walls& walls, ContactStore& store,
           const std::size_t n_batch = std::min(kBatch, run_end - batch);
           if (prefetch && batch + kPrefetchAhead + kBatch <= n_contacts)
             prefetch_contacts(keys, history, batch + kPrefetchAhead);
+          if (prefetch && batch + kPrefetchGrainsAhead < n_contacts)
+            prefetch_grains(g, fx, fy, moment, keys[batch + kPrefetchGrainsAhead]);
           // Stage 1, the fast path over the batch.
           std::uint8_t& expect_sliding = sliding_guess[batch / kBatch];
           if (fast_path) kernel(batch_input(store, batch, g), n_batch, lanes, expect_sliding > 0);
