@@ -61,8 +61,9 @@ static_assert(kRun % kBatch == 0 && kBatch == ForcePassWorkspace::kEnergyBatch);
 // more streams than the hardware's prefetchers follow: a store too large for the caches asks for
 // the lines of its keys and histories kPrefetchAhead contacts ahead of the batch (4 KiB in each
 // array), and for the grains of the contact kPrefetchGrainsAhead ahead (its key is in by then).
-// On a store that fits the caches the requests only cost (3.5% on the dense panel's 14552
-// contacts, none on 3e5). Measured (docs/benchmarks.md, session 9).
+// On a store that fits the caches the requests only cost (asked for always, they cost the dense
+// panel's 14552 contacts 3.5%); from 3e5 contacts on they gain, the more the slower the host's
+// memory is at the time. Measured (docs/benchmarks.md, session 9).
 constexpr std::size_t kPrefetchAhead = 512;        // contacts
 constexpr std::size_t kPrefetchGrainsAhead = 256;  // contacts
 constexpr std::size_t kPrefetchFrom = 131072;      // contacts in the store

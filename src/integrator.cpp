@@ -168,14 +168,14 @@ template <Integrator M, bool kKicked, class T>
 }
 
 // A step reads up to 15 arrays at once, more streams than the hardware's prefetchers follow:
-// a chunk of many grains (a panel of 1e6 has 15600) asks for their lines kPrefetchAhead grains
-// ahead (1 KiB in each array of doubles); in a chunk that fits the caches the requests would only
-// cost. Measured (docs/benchmarks.md, session 9).
+// a chunk of many grains (a panel of 1e6 has ~15600 a chunk) asks for their lines
+// kPrefetchAhead grains ahead (1 KiB in each array of doubles); in a chunk that fits the caches
+// the requests would only cost. Measured (docs/benchmarks.md, session 9).
 constexpr std::size_t kPrefetchAhead = 128;        // grains
 constexpr std::size_t kPrefetchFromChunk = 4096;   // grains
 
-[[gnu::always_inline]] inline void prefetch_grains(const StepArrays& a, bool kicked,
-                                                   std::size_t i) {
+[[gnu::always_inline]] inline void prefetch_step_arrays(const StepArrays& a, bool kicked,
+                                                        std::size_t i) {
   for (double* const written : {a.x, a.y, a.theta, a.vx, a.vy, a.omega})
     __builtin_prefetch(written + i, 1);
   for (const double* const read : {a.m, a.I, a.fx_ext, a.fy_ext, a.moment_ext})
@@ -196,7 +196,7 @@ template <Integrator M>
   std::size_t i = begin;
   const bool prefetch = end - begin >= kPrefetchFromChunk;
   for (; i + kLanes <= end; i += kLanes) {
-    if (prefetch && i + kPrefetchAhead < end) prefetch_grains(a, kicked, i + kPrefetchAhead);
+    if (prefetch && i + kPrefetchAhead < end) prefetch_step_arrays(a, kicked, i + kPrefetchAhead);
     kicked ? advance_grains<M, true, Lanes>(a, i, 0, body, dt, work)
            : advance_grains<M, false, Lanes>(a, i, 0, body, dt, work);
   }
@@ -235,6 +235,11 @@ std::size_t work_chunk_begin(int k, std::size_t n) {
   return n * static_cast<std::size_t>(k) / kWorkChunks / kLanes * kLanes;
 }
 
+// The first work chunk thread t of `threads` advances (t = threads: kWorkChunks).
+int first_chunk_advanced(const ThreadBalance* balance, int threads, int t) {
+  return static_cast<int>(cut_begin(balance, threads, t, kWorkChunks));
+}
+
 template <Integrator M>
 StepWork integrate(Grains& g, const KickLoads& kick, double dt, int threads, SimdLevel simd,
                    const ThreadBalance* balance) {
@@ -252,9 +257,7 @@ StepWork integrate(Grains& g, const KickLoads& kick, double dt, int threads, Sim
   StepWork chunk_work[kWorkChunks];
   const int blocks = std::clamp(threads, 1, ThreadBalance::kMaxThreads);
   // Thread t's chunks: [first_chunk(t), first_chunk(t + 1)).
-  const auto first_chunk = [&](int t) {
-    return static_cast<int>(cut_begin(balance, blocks, t, kWorkChunks));
-  };
+  const auto first_chunk = [&](int t) { return first_chunk_advanced(balance, blocks, t); };
   ThreadTeam::local().run(blocks, [&](int t) {
     for (int k = first_chunk(t); k < first_chunk(t + 1); ++k)
       chunk_work[k] = advance(arrays, kicked, work_chunk_begin(k, n), work_chunk_begin(k + 1, n),
@@ -285,7 +288,7 @@ StepWork integrate_step(Integrator method, Grains& grains, const KickLoads& kick
 
 std::size_t first_grain_advanced(const ThreadBalance* balance, int threads, int t,
                                  std::size_t n) {
-  return work_chunk_begin(static_cast<int>(cut_begin(balance, threads, t, kWorkChunks)), n);
+  return work_chunk_begin(first_chunk_advanced(balance, threads, t), n);
 }
 
 StepWork leapfrog_step(Grains& g, Vec2 body_acceleration, double dt, int threads) {

@@ -58,7 +58,7 @@ class ThreadTeam {
   void (*call_)(void*, int) = nullptr;
   void* work_ = nullptr;
   alignas(64) std::atomic<std::uint32_t> finished_{0};  // workers done with the present run
-  alignas(64) std::atomic<std::uint32_t> arrived_{0};     // threads at the present barrier
+  alignas(64) std::atomic<std::uint32_t> arrived_{0};   // threads at the present barrier
   alignas(64) std::atomic<std::uint32_t> barrier_generation_{0};
 };
 
