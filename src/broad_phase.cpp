@@ -140,9 +140,11 @@ bool BroadPhase::update(const Grains& grains, const Walls& walls, int threads,
   box_test_first_.resize(static_cast<std::size_t>(blocks) + 1);
   bool recut = box_test_.size() != static_cast<std::size_t>(blocks);
   for (int k = 0; k <= blocks; ++k) {
+    // Written only when it moves: the workers read it, from the caller's core if written.
     const std::size_t first = first_grain_advanced(balance, blocks, k, n);
-    recut = recut || box_test_first_[k] != first;
+    if (box_test_first_[k] == first) continue;
     box_test_first_[k] = first;
+    recut = true;
   }
   if (recut) {  // sized here, not on the workers, which must not allocate (nor throw)
     box_test_.resize(static_cast<std::size_t>(blocks));

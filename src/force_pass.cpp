@@ -220,8 +220,7 @@ ForcePassStats force_pass_impl(Grains& g, Walls& walls, ContactStore& store,
     const ContactParams pg = *in.grain_contact;
     const ContactParams pw = *in.wall_contact;
     const PairKey* const keys = store.keys.data();
-    const std::size_t n_contacts = store.size();
-    const bool prefetch = n_contacts >= kPrefetchFrom;
+    const bool prefetch = store.size() >= kPrefetchFrom;
     const std::size_t* const block_first = ws.block_first.data();
     ContactHistories& history = store.history;
     const std::uint32_t* const deferred = ws.deferred.data();
@@ -361,10 +360,13 @@ ForcePassStats force_pass_impl(Grains& g, Walls& walls, ContactStore& store,
         std::size_t run_active = 0, run_sliding = 0;
         for (std::size_t batch = run_begin; batch < run_end; batch += kBatch) {
           const std::size_t n_batch = std::min(kBatch, run_end - batch);
-          if (prefetch && batch + kPrefetchAhead + kBatch <= n_contacts)
-            prefetch_contacts(keys, history, batch + kPrefetchAhead);
-          if (prefetch && batch + kPrefetchGrainsAhead < n_contacts)
-            prefetch_grains(g, fx, fy, moment, keys[batch + kPrefetchGrainsAhead]);
+          // Only within the block: another block's histories are written by another core.
+          if (prefetch) {
+            if (batch + kPrefetchAhead + kBatch <= c1)
+              prefetch_contacts(keys, history, batch + kPrefetchAhead);
+            if (batch + kPrefetchGrainsAhead < c1)
+              prefetch_grains(g, fx, fy, moment, keys[batch + kPrefetchGrainsAhead]);
+          }
           // Stage 1, the fast path over the batch.
           std::uint8_t& expect_sliding = sliding_guess[batch / kBatch];
           if (fast_path) kernel(batch_input(store, batch, g), n_batch, lanes, expect_sliding > 0);
