@@ -9,9 +9,8 @@ Simulation::Simulation(double skin) : broad_phase_(skin) {}
 
 void Simulation::step(std::vector<ContactLoads>* record) {
   if (!(dt > 0.0)) throw std::logic_error("Simulation::dt must be > 0 before stepping");
-  if (balance_.threads() != std::clamp(threads, 1, ThreadBalance::kMaxThreads))
-    balance_ = ThreadBalance(threads);
   last_.pairs_rebuilt = update_pairs();
+  ThreadBalance& balance = balance_for_threads();
 
   const bool euler = integrator == Integrator::euler;
   if (euler) {
@@ -26,8 +25,8 @@ void Simulation::step(std::vector<ContactLoads>* record) {
   const ForcePassStats pass =
       force_pass(grains, walls, store_,
                  {&grain_contact, &wall_contact, dt, record, threads, &force_workspace_, simd,
-                  &balance_, /*clear_loads=*/true});
-  balance_.adapt();
+                  &balance, /*clear_loads=*/true});
+  balance.adapt();
   const Vec2 body_acceleration = body_force.at(time_);
   PlateFrictionStats plate_stats;
   if (!plates.contacts.empty())
@@ -37,7 +36,7 @@ void Simulation::step(std::vector<ContactLoads>* record) {
     kick = steps_ == 0 ? KickLoads{}
                        : KickLoads{previous_fx_.data(), previous_fy_.data(), previous_moment_.data(),
                                    body_force.at(time_ - dt)};
-  const StepWork work = integrate_step(integrator, grains, kick, dt, threads, simd, &balance_);
+  const StepWork work = integrate_step(integrator, grains, kick, dt, threads, simd, &balance);
   for (const Footing& f : footings) advance_footing_rotation(f, walls[f.wall], dt);
   for (Wall& w : walls) advance_wall(w, dt);
 
@@ -54,10 +53,25 @@ void Simulation::step(std::vector<ContactLoads>* record) {
   ++steps_;
 }
 
+ThreadBalance& Simulation::balance_for_threads() {
+  const int count = std::clamp(threads, 1, ThreadBalance::kMaxThreads);
+  for (ThreadBalance& b : balances_)
+    if (b.threads() == count) return b;
+  return balances_.emplace_back(count);
+}
+
+ThreadBalance Simulation::thread_balance() const {
+  const int count = std::clamp(threads, 1, ThreadBalance::kMaxThreads);
+  for (const ThreadBalance& b : balances_)
+    if (b.threads() == count) return b;
+  return ThreadBalance(count);
+}
+
 bool Simulation::update_pairs() {
   // The candidate pairs are kept once, as the store's keys: the broad phase updates them in
   // place, and the histories follow from the list they replaced.
-  if (!broad_phase_.update(grains, walls, threads, store_.keys, simd, &balance_)) return false;
+  if (!broad_phase_.update(grains, walls, threads, store_.keys, simd, &balance_for_threads()))
+    return false;
   store_.follow_keys(broad_phase_.previous_pairs());
   force_workspace_.invalidate();
   return true;

@@ -73,8 +73,9 @@ class Simulation {
   // The candidate pairs are contacts().keys: the broad phase updates them in place, and its own
   // pairs() stays empty.
   const BroadPhase& broad_phase() const { return broad_phase_; }
-  // How the threaded loops are cut among the threads now (thread_balance.h).
-  const ThreadBalance& thread_balance() const { return balance_; }
+  // How the threaded loops are cut among `threads` threads now (thread_balance.h): even until a
+  // step has run on that many.
+  ThreadBalance thread_balance() const;
   // Energy ledger at the current step (stored energy computed on demand).
   EnergyLedger energy() const;
   // Starts the cumulative terms of the ledger (dissipated, works) from zero again, e.g. when
@@ -93,9 +94,13 @@ class Simulation {
   BroadPhase broad_phase_;
   ContactStore store_;
   ForcePassWorkspace force_workspace_;  // invalidated whenever store_ adopts new pairs
-  // How the threaded loops are cut among `threads` threads, from the force pass's timings
-  // (thread_balance.h); started afresh, even, when `threads` changes.
-  ThreadBalance balance_;
+  // How the threaded loops are cut, from the force pass's timings (thread_balance.h): one
+  // balance for each thread count stepped with, so that a run whose `threads` changes back and
+  // forth (rolldem-bench --threads 1,2) does not learn the cuts again at each change.
+  std::vector<ThreadBalance> balances_;
+  // The balance for `threads` (clamped to 1 .. ThreadBalance::kMaxThreads), made even on first
+  // use (a reference that a balance made for another count may invalidate).
+  ThreadBalance& balance_for_threads();
   // Forward Euler's kick: the contact loads of the step before (N, N, N m), copied from grains
   // before the force pass overwrites them (grains, and so checkpoints, hold them between steps).
   std::vector<double> previous_fx_, previous_fy_, previous_moment_;

@@ -1,4 +1,5 @@
-// Simulation-level properties: no heap allocation per step in the hot path.
+// Simulation-level properties: no heap allocation per step in the hot path; each thread count
+// keeps its own cuts.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -67,4 +68,25 @@ TEST(Simulation, NoHeapAllocationPerStep) {
   sim.run(500);
   EXPECT_EQ(g_allocations.load() - before, 0) << "steps allocated on the heap";
   EXPECT_GT(sim.last_step().active_contacts, 600u);
+}
+
+TEST(Simulation, EachThreadCountKeepsItsOwnCuts) {
+  Simulation sim = compressed_lattice(ContactParams{});
+  sim.threads = 2;
+  EXPECT_EQ(sim.thread_balance().threads(), 2);
+  EXPECT_EQ(sim.thread_balance().version(), 0u) << "cuts other than even before a step on 2";
+  // The cuts move once a window's timings predict a step 1% shorter (thread_balance.h): on two
+  // threads of a shared machine, within a few windows.
+  for (int window = 0; window < 40 && sim.thread_balance().version() == 0; ++window)
+    sim.run(ThreadBalance::kWindow);
+  if (sim.thread_balance().version() == 0)
+    GTEST_SKIP() << "the two threads' timings never moved the cuts";
+  const ThreadBalance two = sim.thread_balance();
+  sim.threads = 1;
+  sim.run(3);
+  EXPECT_EQ(sim.thread_balance().threads(), 1);
+  sim.threads = 2;
+  const ThreadBalance again = sim.thread_balance();
+  EXPECT_EQ(again.version(), two.version()) << "2 threads' cuts started afresh after 1 thread";
+  for (int k = 0; k < 2; ++k) EXPECT_EQ(again.share(k), two.share(k));
 }

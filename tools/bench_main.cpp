@@ -1,7 +1,11 @@
 // rolldem-bench: force pass + broad phase + integration on the panel's dense hexagonal
 // packing (4950 grains, pre-compressed, perimeter held so every contact stays closed).
 // Prints the median over repeats of ns per particle-step and per contact-step. --threads N runs
-// the step's loops on N threads (the results do not depend on N). It also prints the peak
+// the step's loops on N threads (the results do not depend on N); --threads 1,2 takes turns
+// repeat by repeat on the same run and prints the ratios of the rates (in separate runs minutes
+// apart, a VM's host moves them by more than any change: tools/bench_threads.sh), and with
+// --one-thread-cpus 0,1 the 1-thread repeats take turns pinned to each CPU named (a VM's vCPUs
+// can differ in speed; 2 threads reach at best the sum of the two). It also prints the peak
 // resident memory (VmHWM) per grain. --write-lammps-data FILE writes the same packing as a
 // LAMMPS data file (atom_style sphere, perimeter grains type 2) and exits: tools/lammps_compare.sh.
 #include <algorithm>
@@ -13,6 +17,7 @@
 #include <ctime>
 #include <fstream>
 #include <numbers>
+#include <sched.h>
 #include <string>
 #include <vector>
 
@@ -98,7 +103,8 @@ bool write_lammps_data(const std::string& path, const Grains& g, const std::vect
 
 int main(int argc, char** argv) {
   CLI::App app{"rolldem-bench: speed of one step on the dense S.G. panel packing", "rolldem-bench"};
-  int steps = 2000, repeats = 7, columns = 100, rows = 50, threads = 1;
+  int steps = 2000, repeats = 7, columns = 100, rows = 50;
+  std::vector<int> thread_counts{1}, one_thread_cpus;
   std::string rolling = "C";
   double compression = 1e-4, dt_given = 0.0;
   std::string lammps_data;
@@ -108,7 +114,18 @@ int main(int argc, char** argv) {
   app.add_option("--rows", rows, "grains in a long column")->check(CLI::Range(2, 1 << 20))->capture_default_str();
   app.add_option("--rolling", rolling, "the paper's rolling case")->check(CLI::IsMember({"none", "A", "B", "C"}))->capture_default_str();
   app.add_option("--compression", compression, "spacing shrink that closes the contacts, -")->check(finite_positive())->capture_default_str();
-  app.add_option("--threads", threads, "threads of the step's loops")->check(CLI::Range(1, 1024))->capture_default_str();
+  app.add_option("--threads", thread_counts,
+                 "threads of the step's loops; several (comma-separated) take turns, repeat by "
+                 "repeat, on the same run, each with its own median, and their rates' ratios to "
+                 "the first")
+      ->delimiter(',')
+      ->check(CLI::Range(1, 1024))
+      ->capture_default_str();
+  app.add_option("--one-thread-cpus", one_thread_cpus,
+                 "CPUs (comma-separated) the 1-thread repeats take turns on, pinned, each with "
+                 "its own median (default: not pinned)")
+      ->delimiter(',')
+      ->check(CLI::Range(0, CPU_SETSIZE - 1));
   app.add_option("--dt", dt_given, "time step, s (default: half the estimated spring limit)")->check(finite_positive());
   app.add_option("--write-lammps-data", lammps_data, "write the packing as a LAMMPS data file and exit");
   std::vector<std::string> simd_names{simd_level_name(SimdLevel::best)};
@@ -135,12 +152,29 @@ int main(int argc, char** argv) {
       return report(input_error("rolldem-bench", "--simd " + name + ": this CPU lacks it"));
   }
 
+  // The CPUs this process may run on: the 2-thread repeats (and the team's threads, made then)
+  // get them all back after a pinned 1-thread repeat.
+  cpu_set_t allowed;
+  if (sched_getaffinity(0, sizeof allowed, &allowed) != 0) CPU_ZERO(&allowed);
+  for (int cpu : one_thread_cpus)
+    if (!CPU_ISSET(cpu, &allowed))
+      return report(input_error("rolldem-bench", "--one-thread-cpus " + std::to_string(cpu) +
+                                                     ": not a CPU this process may run on"));
+  const auto pin_to = [&](int cpu) {
+    cpu_set_t set = allowed;
+    if (cpu >= 0) {
+      CPU_ZERO(&set);
+      CPU_SET(cpu, &set);
+    }
+    sched_setaffinity(0, sizeof set, &set);
+  };
+
   Simulation sim(5e-4);
   const RollingCase rc = rolling == "none" ? RollingCase::none
                          : rolling == "A"  ? RollingCase::A
                          : rolling == "B"  ? RollingCase::B
                                            : RollingCase::C;
-  sim.threads = threads;
+  sim.threads = thread_counts.front();
   sim.grain_contact = sim.wall_contact = panel_contact(rc);  // Table I with the rolling case
   HexLatticeDef def;
   def.columns = columns;
@@ -169,13 +203,30 @@ int main(int argc, char** argv) {
     return 0;
   }
   sim.run(100);  // warm-up
-  // Repeat r runs simd_levels[r % L]: the builds take turns on the same state (they give the
-  // same bits, so the digest is that of any one of them).
-  const std::size_t n_levels = simd_levels.size();
-  std::vector<std::vector<double>> ns_particle(n_levels), ns_contact(n_levels), cpu_particle(n_levels);
-  for (int r = 0; r < repeats * static_cast<int>(n_levels); ++r) {
-    const std::size_t k = static_cast<std::size_t>(r) % n_levels;
-    sim.simd = simd_levels[k];
+  // Repeat r runs variant r % V, a build and a thread count (simd_levels x thread_counts): they
+  // take turns on the same state (they give the same bits, so the digest is that of any one).
+  // A 1-thread count becomes one variant a CPU of --one-thread-cpus.
+  struct Variant {
+    SimdLevel simd;
+    int threads;
+    int cpu;  // -1: not pinned
+  };
+  std::vector<Variant> variants;
+  for (SimdLevel level : simd_levels)
+    for (int threads : thread_counts) {
+      if (threads > 1 || one_thread_cpus.empty()) variants.push_back({level, threads, -1});
+      else
+        for (int cpu : one_thread_cpus) variants.push_back({level, 1, cpu});
+    }
+  const std::size_t per_level = variants.size() / simd_levels.size();
+  const std::size_t n_variants = variants.size();
+  std::vector<std::vector<double>> ns_particle(n_variants), ns_contact(n_variants),
+      cpu_particle(n_variants);
+  for (int r = 0; r < repeats * static_cast<int>(n_variants); ++r) {
+    const std::size_t k = static_cast<std::size_t>(r) % n_variants;
+    sim.simd = variants[k].simd;
+    sim.threads = variants[k].threads;
+    if (!one_thread_cpus.empty()) pin_to(variants[k].cpu);
     const double cpu0 = process_cpu_ns();
     const auto t0 = std::chrono::steady_clock::now();
     sim.run(steps);
@@ -184,32 +235,80 @@ int main(int argc, char** argv) {
     ns_particle[k].push_back(ns / (double(steps) * double(n)));
     ns_contact[k].push_back(ns / (double(steps) * double(sim.last_step().active_contacts)));
   }
+  if (!one_thread_cpus.empty()) pin_to(-1);
   auto median = [](std::vector<double> v) {
     std::sort(v.begin(), v.end());
     return v[v.size() / 2];
   };
-  std::printf("grains %zu, closed contacts %zu, candidate pairs %zu, rolling %s, dt %.4g s, threads %d\n",
-              n, sim.last_step().active_contacts, sim.contacts().size(), rolling.c_str(), sim.dt,
-              threads);
-  if (threads > 1) {
-    const ThreadBalance& balance = sim.thread_balance();
-    std::printf("thread shares at the end:");
+  std::printf("grains %zu, closed contacts %zu, candidate pairs %zu, rolling %s, dt %.4g s, threads",
+              n, sim.last_step().active_contacts, sim.contacts().size(), rolling.c_str(), sim.dt);
+  for (std::size_t t = 0; t < thread_counts.size(); ++t)
+    std::printf("%s%d", t ? "," : " ", thread_counts[t]);
+  std::printf("\n");
+  for (int threads : thread_counts) {
+    if (threads == 1) continue;
+    sim.threads = threads;
+    const ThreadBalance balance = sim.thread_balance();
+    std::printf("%d threads' shares at the end:", threads);
     for (int k = 0; k < balance.threads(); ++k) std::printf(" %.3f", balance.share(k));
     std::printf(" (the cuts moved %llu times)\n",
                 static_cast<unsigned long long>(balance.version()));
   }
   std::printf("state digest after %lld steps: %016llx\n", static_cast<long long>(sim.step_count()),
               static_cast<unsigned long long>(state_digest(sim)));
-  for (std::size_t k = 0; k < n_levels; ++k) {
+  for (std::size_t k = 0; k < n_variants; ++k) {
     const double np = median(ns_particle[k]), nc = median(ns_contact[k]);
-    const std::string simd = n_levels > 1 || simd_levels[k] != SimdLevel::best
-                                 ? std::string("simd ") + simd_level_name(simd_levels[k]) + ": "
-                                 : std::string();
+    std::string label;
+    if (simd_levels.size() > 1 || variants[k].simd != SimdLevel::best)
+      label += std::string("simd ") + simd_level_name(variants[k].simd) + ", ";
+    if (per_level > 1)
+      label += std::to_string(variants[k].threads) + (variants[k].threads > 1 ? " threads, " : " thread, ");
+    if (variants[k].cpu >= 0) label += "on CPU " + std::to_string(variants[k].cpu) + ", ";
+    if (!label.empty()) label.replace(label.size() - 2, 2, ": ");
     std::printf("%smedian of %d x %d steps: %.2f ns/particle-step, %.2f ns/contact-step, %.3g particle-steps/s\n",
-                simd.c_str(), repeats, steps, np, nc, 1e9 / np);
+                label.c_str(), repeats, steps, np, nc, 1e9 / np);
     const double cpu = median(cpu_particle[k]);
     std::printf("%sprocess CPU time: median %.2f ns/particle-step (all threads), %.3g particle-steps per CPU-second; CPU/wall %.0f%%\n",
-                simd.c_str(), cpu, 1e9 / cpu, 100.0 * cpu / np);
+                label.c_str(), cpu, 1e9 / cpu, 100.0 * cpu / np);
+  }
+  // Each variant after a build's first against the first: the ratio of the median rates, and
+  // the median of the rounds' ratios (the repeats of a round ran one after the other, under the
+  // same host). With pinned 1-thread variants, each later variant also against their mean.
+  for (std::size_t first = 0; first < n_variants; first += per_level) {
+    const std::size_t pinned = variants[first].cpu >= 0 ? one_thread_cpus.size() : 1;
+    const auto ratios = [&](const char* against, const std::vector<std::size_t>& base,
+                            std::size_t k) {
+      // Rate of k over the mean rate of `base`, per round and of the medians.
+      const auto over = [&](const auto& rate_of) {
+        double mean = 0.0;
+        for (std::size_t b : base) mean += rate_of(b) / double(base.size());
+        return rate_of(k) / mean;
+      };
+      std::vector<double> rounds;
+      for (int i = 0; i < repeats; ++i)
+        rounds.push_back(over([&](std::size_t v) { return 1.0 / ns_particle[v][i]; }));
+      std::printf("  %s: %.3f (ratio of the medians), %.3f (median of %d rounds, %.3f-%.3f)\n",
+                  against, over([&](std::size_t v) { return 1.0 / median(ns_particle[v]); }),
+                  median(rounds), repeats, *std::min_element(rounds.begin(), rounds.end()),
+                  *std::max_element(rounds.begin(), rounds.end()));
+    };
+    for (std::size_t k = first + 1; k < first + per_level; ++k) {
+      if (variants[k].threads == variants[first].threads) continue;  // another pinned CPU
+      std::printf("rate of %d threads%s:\n", variants[k].threads,
+                  simd_levels.size() > 1
+                      ? (std::string(", simd ") + simd_level_name(variants[k].simd)).c_str()
+                      : "");
+      std::vector<std::size_t> mean_of;
+      for (std::size_t p = 0; p < pinned; ++p) {
+        const Variant& base = variants[first + p];
+        const std::string against =
+            "against " + std::to_string(base.threads) + " thread" + (base.threads > 1 ? "s" : "") +
+            (base.cpu >= 0 ? " on CPU " + std::to_string(base.cpu) : std::string());
+        ratios(against.c_str(), {first + p}, k);
+        mean_of.push_back(first + p);
+      }
+      if (pinned > 1) ratios("against the mean of those CPUs", mean_of, k);
+    }
   }
   // Peak resident memory of the whole process (the stability estimate's temporaries included,
   // unless --dt skipped it) and the resident memory once the first step had built everything.

@@ -10,6 +10,10 @@
 # measure: with vCPUs at s and f > s, two threads reach (s + f) / f < 2 at best), the slower one
 # and their mean (2 at best, whatever the two speeds: the threads' cuts follow them,
 # src/thread_balance.h).
+# Last, the same ratios measured inside one run (`rolldem-bench --threads 1,2`, with
+# `--one-thread-cpus 0,1` where it pins): the counts take turns every 500 steps, tens of
+# milliseconds, so both see the same host, which separate runs minutes apart do not (the same
+# binary's 2-thread rate moved from 4.2e7 to 6.1e7 within ten minutes, docs/benchmarks.md).
 #
 #   tools/bench_threads.sh [--rounds R] [--steps N] [--repeats K] [--bench PATH]
 set -euo pipefail
@@ -38,6 +42,11 @@ one() {
   printf "  threads %s: %s particle-steps/s, CPU/wall %s%% (digest %s)\n" "$t" "$r" "$share" "$d"
 }
 alternate_rounds "$rounds" 1 2
+turns=(--threads 1,2)
+((pin)) && turns+=(--one-thread-cpus 0,1)
+echo "in one run, taking turns every 500 steps (${turns[*]}):"
+"$bench" --rolling C "${turns[@]}" --steps 500 --repeats $((4 * rounds + 1)) |
+  sed -nE '/particle-steps\/s$|^rate of|^  against/s/^/  /p'
 python3 - "${rates[1]}" "${rates[2]}" "${digests[1]}" "${digests[2]}" "${rates[cpu0]:-}" "${rates[cpu1]:-}" "${digests[cpu0]:-} ${digests[cpu1]:-}" <<'EOF'
 import statistics, sys
 r1 = [float(v) for v in sys.argv[1].split()]
