@@ -121,6 +121,13 @@ void build_layout(ForcePassWorkspace& ws, const ContactStore& store, std::size_t
     if (store.keys[c].is_wall()) ws.wall_contacts.push_back(static_cast<std::uint32_t>(c));
   ws.wall_loads.resize(ws.wall_contacts.size());
   ws.runs.resize((n + kRun - 1) / kRun);
+  ws.run_reach.resize(ws.runs.size());
+  std::uint32_t reach = 0;
+  for (std::size_t c = 0; c < n; ++c) {
+    const PairKey key = store.keys[c];
+    reach = std::max(reach, (key.is_wall() ? key.a : key.b) + 1);  // a grain pair's B > A
+    if (c % kRun == kRun - 1 || c + 1 == n) ws.run_reach[c / kRun] = reach;
+  }
   ws.deferred.clear();
   ws.shared_grains.clear();
   ws.shared_offsets.assign(1, 0);
@@ -249,14 +256,30 @@ ForcePassStats force_pass_impl(Grains& g, Walls& walls, ContactStore& store,
     {
       const auto block_start =  // timed only for a balance
           balance ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
-      if (in.clear_loads) {
-        for (std::size_t r = ws.clear_first[k]; r < ws.clear_first[k + 1]; ++r) {
-          const ForcePassWorkspace::GrainRange range = ws.clear_ranges[r];
-          std::fill(fx + range.begin, fx + range.end, 0.0);
-          std::fill(fy + range.begin, fy + range.end, 0.0);
-          std::fill(moment + range.begin, moment + range.end, 0.0);
+      // The block's grains zeroed as its contacts reach them, a run ahead, not all before the
+      // first contact: on a large problem a grain zeroed a block ahead has left the caches by
+      // the time its loads land (the 1e6 panel's 24 MB of loads went to memory and back once
+      // more a step).
+      const ForcePassWorkspace::GrainRange* next_clear = ws.clear_ranges.data() + ws.clear_first[k];
+      const ForcePassWorkspace::GrainRange* const clear_end =
+          ws.clear_ranges.data() + ws.clear_first[k + 1];
+      std::uint32_t cleared_to = 0;  // the block's grains below it in *next_clear are zero
+      // Zeroes those of the block's grains below `grain_end` not zeroed yet.
+      const auto clear_below = [&](std::uint32_t grain_end) {
+        if (!in.clear_loads) return;
+        for (; next_clear != clear_end; ++next_clear) {
+          const std::uint32_t begin = std::max(cleared_to, next_clear->begin);
+          const std::uint32_t end = std::min(grain_end, next_clear->end);
+          if (begin < end) {
+            std::fill(fx + begin, fx + end, 0.0);
+            std::fill(fy + begin, fy + end, 0.0);
+            std::fill(moment + begin, moment + end, 0.0);
+            cleared_to = end;
+          }
+          if (next_clear->end > grain_end) return;
         }
-      }
+      };
+      const std::uint32_t* const run_reach = ws.run_reach.data();
       const std::size_t c0 = block_first[k];
       const std::size_t c1 = block_first[k + 1];
       const std::uint32_t* next_deferred =
@@ -356,6 +379,7 @@ ForcePassStats force_pass_impl(Grains& g, Walls& walls, ContactStore& store,
       };
       for (std::size_t run_begin = c0; run_begin < c1; run_begin += kRun) {
         const std::size_t run_end = std::min(run_begin + kRun, c1);
+        clear_below(run_reach[run_begin / kRun]);
         double run_dissipated = 0.0, run_rolling_work = 0.0;
         std::size_t run_active = 0, run_sliding = 0;
         for (std::size_t batch = run_begin; batch < run_end; batch += kBatch) {
@@ -447,6 +471,7 @@ ForcePassStats force_pass_impl(Grains& g, Walls& walls, ContactStore& store,
         }
         runs[run_begin / kRun] = {run_dissipated, run_rolling_work, run_active, run_sliding};
       }
+      clear_below(std::numeric_limits<std::uint32_t>::max());  // those no contact of it reached
       store_held();
       if (balance)
         balance->record(k,

@@ -128,15 +128,18 @@ struct ForcePassWorkspace {
   std::vector<Loads> deferred_loads;
   std::vector<std::uint32_t> shared_grains, shared_offsets, shared_slots;
   std::vector<std::uint8_t> owner;  // per grain, while building: the block writing it
-  // For ForcePassInput::clear_loads, the grains block k's thread zeroes before its contacts:
-  // clear_ranges[clear_first[k] .. clear_first[k + 1]), runs of consecutive grains. The grains
-  // it writes alone, and an even share (by index) of the shared ones (written only after the
-  // barrier) and of those no contact touches.
+  // For ForcePassInput::clear_loads, the grains block k's thread zeroes:
+  // clear_ranges[clear_first[k] .. clear_first[k + 1]), runs of consecutive grains, ascending.
+  // The grains it writes alone, and an even share (by index) of the shared ones (written only
+  // after the barrier) and of those no contact touches. It zeroes them as its contacts reach
+  // them: before run r, those below run_reach[r], 1 + the highest grain that run or any before
+  // it touches.
   struct GrainRange {
     std::uint32_t block, begin, end;
   };
   std::vector<GrainRange> clear_ranges;
   std::vector<std::size_t> clear_first;
+  std::vector<std::uint32_t> run_reach;  // one per run of kEnergyRun contacts
   // Per batch of kEnergyBatch contacts (batch c / kEnergyBatch): for how many more steps the
   // fast path runs it with the sliding branches (ContactKernel's `sliding`): kSlidingMemory
   // after a step in which a contact there slid, counting down to 0. A guess, kept through new
