@@ -211,24 +211,28 @@ bool BroadPhase::update(const Grains& grains, const Walls& walls, int threads,
   std::sort(found_.begin(), found_.end());
   found_.erase(std::unique(found_.begin(), found_.end()), found_.end());
 
-  merged_.clear();
-  merged_.reserve(pairs.size() + found_.size());
+  // The kept pairs, in order, compacted without a branch (each written, then kept or
+  // overwritten); then found_ merged in from the back, each run of kept pairs moved once. No
+  // found pair equals a kept one: each found pair has a moved body, no kept pair has.
+  merged_.resize(pairs.size() + found_.size());
   const std::size_t grain_count = grains.size();
-  auto kept = [&](PairKey p) {
-    return !moved_[slot_of(p.a, grain_count)] && !moved_[slot_of(p.b, grain_count)];
-  };
-  auto old_it = pairs.begin();
-  auto new_it = found_.begin();
-  while (old_it != pairs.end() || new_it != found_.end()) {
-    if (old_it != pairs.end() && !kept(*old_it)) {
-      ++old_it;
-    } else if (new_it == found_.end() || (old_it != pairs.end() && *old_it < *new_it)) {
-      merged_.push_back(*old_it++);
-    } else {
-      if (old_it != pairs.end() && *old_it == *new_it) ++old_it;
-      merged_.push_back(*new_it++);
-    }
+  std::size_t kept = 0;
+  for (const PairKey p : pairs) {
+    merged_[kept] = p;
+    kept += (moved_[slot_of(p.a, grain_count)] | moved_[slot_of(p.b, grain_count)]) == 0;
   }
+  std::size_t unplaced = kept;             // merged_[0, unplaced): kept pairs not yet moved
+  std::size_t end = kept + found_.size();  // merged_[end, ...): final
+  for (std::size_t f = found_.size(); f-- > 0;) {
+    const std::size_t after = static_cast<std::size_t>(
+        std::upper_bound(merged_.begin(), merged_.begin() + unplaced, found_[f]) -
+        merged_.begin());
+    std::copy_backward(merged_.begin() + after, merged_.begin() + unplaced, merged_.begin() + end);
+    end -= unplaced - after;
+    merged_[--end] = found_[f];
+    unplaced = after;
+  }
+  merged_.resize(kept + found_.size());
   pairs.swap(merged_);
   // A full rebuild (the first one, or one where every body moved) queries every body and finds
   // each pair twice: found_ then has room for twice the pairs, 16 bytes a pair kept for nothing.

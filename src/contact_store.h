@@ -32,6 +32,10 @@ struct ContactHistories {
   void push_back(const ContactHistory& h);
   void clear();
   void reserve(std::size_t n);
+  void resize(std::size_t n);  // new records zero
+  // Records [first, first + count) of `from` onto [to, to + count) of these.
+  void copy_from(const ContactHistories& from, std::size_t first, std::size_t count,
+                 std::size_t to);
   void swap(ContactHistories& other) noexcept;
   // As records, in the store's order (checkpoints keep this form), and back.
   std::vector<ContactHistory> records() const;

@@ -260,9 +260,9 @@ ForcePassStats force_pass_impl(Grains& g, Walls& walls, ContactStore& store,
       // first contact: on a large problem a grain zeroed a block ahead has left the caches by
       // the time its loads land (the 1e6 panel's 24 MB of loads went to memory and back once
       // more a step).
-      const ForcePassWorkspace::GrainRange* next_clear = ws.clear_ranges.data() + ws.clear_first[k];
-      const ForcePassWorkspace::GrainRange* const clear_end =
-          ws.clear_ranges.data() + ws.clear_first[k + 1];
+      using GrainRange = ForcePassWorkspace::GrainRange;
+      const GrainRange* next_clear = ws.clear_ranges.data() + ws.clear_first[k];
+      const GrainRange* const clear_end = ws.clear_ranges.data() + ws.clear_first[k + 1];
       std::uint32_t cleared_to = 0;  // the block's grains below it in *next_clear are zero
       // Zeroes those of the block's grains below `grain_end` not zeroed yet.
       const auto clear_below = [&](std::uint32_t grain_end) {
