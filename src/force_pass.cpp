@@ -116,18 +116,17 @@ void build_layout(ForcePassWorkspace& ws, const ContactStore& store, std::size_t
   const std::size_t n = store.size();
   ws.block_first.resize(static_cast<std::size_t>(blocks) + 1);
   for (int k = 0; k <= blocks; ++k) ws.block_first[k] = block_begin(k, blocks, n, balance);
-  ws.wall_contacts.clear();
-  for (std::size_t c = 0; c < n; ++c)
-    if (store.keys[c].is_wall()) ws.wall_contacts.push_back(static_cast<std::uint32_t>(c));
-  ws.wall_loads.resize(ws.wall_contacts.size());
   ws.runs.resize((n + kRun - 1) / kRun);
   ws.run_reach.resize(ws.runs.size());
+  ws.wall_contacts.clear();
   std::uint32_t reach = 0;
   for (std::size_t c = 0; c < n; ++c) {
     const PairKey key = store.keys[c];
+    if (key.is_wall()) ws.wall_contacts.push_back(static_cast<std::uint32_t>(c));
     reach = std::max(reach, (key.is_wall() ? key.a : key.b) + 1);  // a grain pair's B > A
     if (c % kRun == kRun - 1 || c + 1 == n) ws.run_reach[c / kRun] = reach;
   }
+  ws.wall_loads.resize(ws.wall_contacts.size());
   ws.deferred.clear();
   ws.shared_grains.clear();
   ws.shared_offsets.assign(1, 0);
