@@ -160,13 +160,13 @@ int main(int argc, char** argv) {
     if (!CPU_ISSET(cpu, &allowed))
       return report(input_error("rolldem-bench", "--one-thread-cpus " + std::to_string(cpu) +
                                                      ": not a CPU this process may run on"));
-  const auto pin_to = [&](int cpu) {
+  const auto pin_to = [&](int cpu) {  // to `cpu`, or (-1) back to all allowed
     cpu_set_t set = allowed;
     if (cpu >= 0) {
       CPU_ZERO(&set);
       CPU_SET(cpu, &set);
     }
-    sched_setaffinity(0, sizeof set, &set);
+    return sched_setaffinity(0, sizeof set, &set) == 0;
   };
 
   Simulation sim(5e-4);
@@ -226,7 +226,11 @@ int main(int argc, char** argv) {
     const std::size_t k = static_cast<std::size_t>(r) % n_variants;
     sim.simd = variants[k].simd;
     sim.threads = variants[k].threads;
-    if (!one_thread_cpus.empty()) pin_to(variants[k].cpu);
+    if (!one_thread_cpus.empty() && !pin_to(variants[k].cpu)) {
+      std::fprintf(stderr, "rolldem-bench: --one-thread-cpus: cannot run on CPU %d\n",
+                   variants[k].cpu);
+      return 1;
+    }
     const double cpu0 = process_cpu_ns();
     const auto t0 = std::chrono::steady_clock::now();
     sim.run(steps);
@@ -262,7 +266,8 @@ int main(int argc, char** argv) {
     if (simd_levels.size() > 1 || variants[k].simd != SimdLevel::best)
       label += std::string("simd ") + simd_level_name(variants[k].simd) + ", ";
     if (per_level > 1)
-      label += std::to_string(variants[k].threads) + (variants[k].threads > 1 ? " threads, " : " thread, ");
+      label += std::to_string(variants[k].threads) +
+               (variants[k].threads > 1 ? " threads, " : " thread, ");
     if (variants[k].cpu >= 0) label += "on CPU " + std::to_string(variants[k].cpu) + ", ";
     if (!label.empty()) label.replace(label.size() - 2, 2, ": ");
     std::printf("%smedian of %d x %d steps: %.2f ns/particle-step, %.2f ns/contact-step, %.3g particle-steps/s\n",
