@@ -66,7 +66,8 @@ inline b2AABB tree_box_of(const b2AABB& inserted) {
 
 // For the grains [begin, end): outside[i - begin] = 1 where grain i's box (BroadPhase's, in Box2D
 // units `scale` per metre) has left its tree box, tree_box_of(inserted[i]), by
-// tree_box_still_valid; else 0. One loop in the build `level` (simd_level.h); every build gives the same answers.
+// tree_box_still_valid; else 0. One loop in the build `level` (simd_level.h); every build gives
+// the same answers.
 void mark_grains_outside(SimdLevel level, const Grains& g, const std::vector<b2AABB>& inserted,
                          double scale, std::size_t begin, std::size_t end, std::uint8_t* outside);
 

@@ -259,13 +259,14 @@ ForcePassStats force_pass_impl(Grains& g, Walls& walls, ContactStore& store,
       // first contact: on a large problem a grain zeroed a block ahead has left the caches by
       // the time its loads land (the 1e6 panel's 24 MB of loads went to memory and back once
       // more a step).
+      // Without clear_loads, no range to zero.
       using GrainRange = ForcePassWorkspace::GrainRange;
-      const GrainRange* next_clear = ws.clear_ranges.data() + ws.clear_first[k];
       const GrainRange* const clear_end = ws.clear_ranges.data() + ws.clear_first[k + 1];
+      const GrainRange* next_clear =
+          in.clear_loads ? ws.clear_ranges.data() + ws.clear_first[k] : clear_end;
       std::uint32_t cleared_to = 0;  // the block's grains below it in *next_clear are zero
       // Zeroes those of the block's grains below `grain_end` not zeroed yet.
       const auto clear_below = [&](std::uint32_t grain_end) {
-        if (!in.clear_loads) return;
         for (; next_clear != clear_end; ++next_clear) {
           const std::uint32_t begin = std::max(cleared_to, next_clear->begin);
           const std::uint32_t end = std::min(grain_end, next_clear->end);
