@@ -133,7 +133,29 @@ void build_layout(ForcePassWorkspace& ws, const ContactStore& store, std::size_t
   ws.shared_slots.clear();
   if (blocks > 1) {
     // Which block writes each grain: the one all its contributions come from, else none alone.
-    ws.owner.assign(n_grains, kNoBlock);
+    // Only grains near a cut can have two: the store is sorted by A and a pair's B > A, so
+    // block k touches grains from its first A, lo(k), up to below reach(k), 1 + the highest any
+    // block up to k touches. A grain in [lo(k), lo(k + 1)) is touched by no other block unless
+    // it lies below reach(k - 1): the window [lo(k), reach(k - 1)). Outside the windows a grain
+    // gets the block of its A range (whether or not a contact touches it); inside, the blocks
+    // that touch it are marked, from the contacts of the runs that reach the window up to the
+    // first A beyond it. (Marking every contact took 24-38 us a layout of the main job's 15200
+    // pairs on 2 blocks, the windows' 500 or so contacts about 1.)
+    const auto lo = [&](int k) -> std::size_t {  // the first A of blocks k and on (n_grains: none)
+      for (; k < blocks; ++k)
+        if (ws.block_first[k] < ws.block_first[k + 1]) return store.keys[ws.block_first[k]].a;
+      return n_grains;
+    };
+    const auto reach_before = [&](int k) -> std::size_t {  // 1 + highest grain of blocks < k
+      const std::size_t first = ws.block_first[k];
+      return first == 0 ? 0 : ws.run_reach[(first - 1) / kRun];
+    };
+    ws.owner.resize(n_grains);
+    for (int k = 0; k < blocks; ++k) {
+      const std::size_t begin = k == 0 ? 0 : lo(k), end = lo(k + 1);
+      if (begin < end)
+        std::fill(ws.owner.begin() + begin, ws.owner.begin() + end, static_cast<std::uint8_t>(k));
+    }
     const auto mark = [&](std::uint32_t grain, int block) {
       std::uint8_t& o = ws.owner[grain];
       if (o == kNoBlock)
@@ -141,20 +163,53 @@ void build_layout(ForcePassWorkspace& ws, const ContactStore& store, std::size_t
       else if (o != block)
         o = kSharedGrain;
     };
-    int k = 0;
-    for (std::size_t c = 0; c < n; ++c) {
-      while (c >= ws.block_first[k + 1]) ++k;
-      const PairKey key = store.keys[c];
-      mark(key.a, k);
-      if (!key.is_wall()) mark(key.b, k);
+    // The windows, merged where they meet, each with the contacts that may touch it.
+    ws.windows.clear();
+    for (int k = 1; k < blocks; ++k) {
+      const std::size_t begin = lo(k), end = std::min(reach_before(k), n_grains);
+      if (begin >= end) continue;
+      const auto reaches = [begin](std::uint32_t reach) { return reach <= begin; };
+      const std::size_t first_contact =
+          static_cast<std::size_t>(
+              std::partition_point(ws.run_reach.begin(), ws.run_reach.end(), reaches) -
+              ws.run_reach.begin()) * kRun;
+      const auto below_end = [end](PairKey key) { return key.a < end; };
+      const std::size_t end_contact = static_cast<std::size_t>(
+          std::partition_point(store.keys.begin(), store.keys.end(), below_end) -
+          store.keys.begin());
+      if (!ws.windows.empty() && ws.windows.back().grain_end >= begin) {
+        ws.windows.back().grain_end = end;
+        ws.windows.back().contact_end = end_contact;
+      } else {
+        ws.windows.push_back({begin, end, first_contact, end_contact});
+      }
     }
-    for (std::size_t i = 0; i < n_grains; ++i)
-      if (ws.owner[i] == kSharedGrain) ws.shared_grains.push_back(static_cast<std::uint32_t>(i));
-    for (std::size_t c = 0; c < n; ++c) {
-      const PairKey key = store.keys[c];
-      const auto entry = static_cast<std::uint32_t>(2 * c);
-      if (ws.owner[key.a] == kSharedGrain) ws.deferred.push_back(entry);
-      if (!key.is_wall() && ws.owner[key.b] == kSharedGrain) ws.deferred.push_back(entry + 1);
+    for (const ForcePassWorkspace::Window& w : ws.windows) {
+      std::fill(ws.owner.begin() + w.grain_begin, ws.owner.begin() + w.grain_end, kNoBlock);
+      const auto inside = [&w](std::uint32_t grain) {
+        return grain >= w.grain_begin && grain < w.grain_end;
+      };
+      int k = 0;
+      for (std::size_t c = w.contact_begin; c < w.contact_end; ++c) {
+        while (c >= ws.block_first[k + 1]) ++k;
+        const PairKey key = store.keys[c];
+        if (inside(key.a)) mark(key.a, k);
+        if (!key.is_wall() && inside(key.b)) mark(key.b, k);
+      }
+      for (std::size_t i = w.grain_begin; i < w.grain_end; ++i)
+        if (ws.owner[i] == kSharedGrain) ws.shared_grains.push_back(static_cast<std::uint32_t>(i));
+    }
+    // Only the windows' contacts can touch a shared grain (each taken once: two windows'
+    // contacts may overlap).
+    std::size_t next_contact = 0;
+    for (const ForcePassWorkspace::Window& w : ws.windows) {
+      for (std::size_t c = std::max(w.contact_begin, next_contact); c < w.contact_end; ++c) {
+        const PairKey key = store.keys[c];
+        const auto entry = static_cast<std::uint32_t>(2 * c);
+        if (ws.owner[key.a] == kSharedGrain) ws.deferred.push_back(entry);
+        if (!key.is_wall() && ws.owner[key.b] == kSharedGrain) ws.deferred.push_back(entry + 1);
+      }
+      next_contact = std::max(next_contact, w.contact_end);
     }
     // The slots of each shared grain, ascending (a counting sort over the ascending entries).
     const auto shared_index = [&](std::uint32_t entry) {

@@ -127,7 +127,15 @@ struct ForcePassWorkspace {
   std::vector<std::uint32_t> deferred;
   std::vector<Loads> deferred_loads;
   std::vector<std::uint32_t> shared_grains, shared_offsets, shared_slots;
-  std::vector<std::uint8_t> owner;  // per grain, while building: the block writing it
+  // Per grain, while building: the block writing it (or, for a grain no contact touches, one
+  // beside it), kSharedGrain if several do. Set from the blocks' ranges of A, marked only in the
+  // windows near the cuts: grains [grain_begin, grain_end), which only contacts
+  // [contact_begin, contact_end) of the store may touch (force_pass.cpp).
+  std::vector<std::uint8_t> owner;
+  struct Window {
+    std::size_t grain_begin, grain_end, contact_begin, contact_end;
+  };
+  std::vector<Window> windows;
   // For ForcePassInput::clear_loads, the grains block k's thread zeroes:
   // clear_ranges[clear_first[k] .. clear_first[k + 1]), runs of consecutive grains, ascending.
   // The grains it writes alone, and an even share (by index) of the shared ones (written only

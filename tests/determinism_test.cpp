@@ -10,6 +10,7 @@
 #include <cstring>
 #include <limits>
 #include <random>
+#include <set>
 #include <string>
 #include <utility>
 #include <vector>
@@ -200,6 +201,32 @@ ForcePassStats serial_scatter(Grains& g, Walls& walls, ContactStore& store, cons
   return stats;
 }
 
+// The layout's shared grains (touched by contacts of two blocks or more) and the contributions
+// deferred to them, against every contact marked: the layout marks only those near the cuts.
+void expect_shared_grains_as_marked_by_every_contact(const ForcePassWorkspace& ws,
+                                                     const ContactStore& store,
+                                                     std::size_t n_grains) {
+  const int blocks = static_cast<int>(ws.block_first.size()) - 1;
+  std::vector<std::set<int>> touched_by(n_grains);
+  int k = 0;
+  for (std::size_t c = 0; c < store.size(); ++c) {
+    while (c >= ws.block_first[k + 1]) ++k;
+    touched_by[store.keys[c].a].insert(k);
+    if (!store.keys[c].is_wall()) touched_by[store.keys[c].b].insert(k);
+  }
+  std::vector<std::uint32_t> shared, deferred;
+  for (std::size_t i = 0; i < n_grains; ++i)
+    if (touched_by[i].size() > 1) shared.push_back(static_cast<std::uint32_t>(i));
+  for (std::size_t c = 0; c < store.size(); ++c) {
+    const PairKey key = store.keys[c];
+    if (touched_by[key.a].size() > 1) deferred.push_back(static_cast<std::uint32_t>(2 * c));
+    if (!key.is_wall() && touched_by[key.b].size() > 1)
+      deferred.push_back(static_cast<std::uint32_t>(2 * c + 1));
+  }
+  EXPECT_EQ(ws.shared_grains, shared) << blocks << " blocks";
+  EXPECT_EQ(ws.deferred, deferred) << blocks << " blocks";
+}
+
 // The force pass on every build of its SIMD fast path this CPU runs and none (scalar), on 1 to
 // 64 threads (0 counts as 1; 64 leaves each block one run of contacts or none), each run against
 // the serial scatter bit for bit: the grains' loads, the histories, the walls' reactions, the
@@ -269,6 +296,7 @@ ForcePassStats expect_pass_equals_serial_scatter(const Grains& grains, const Wal
         }
         if (threads > 1) {
           EXPECT_GT(workspace.shared_grains.size(), 0u) << "grains on both sides of a block cut";
+          expect_shared_grains_as_marked_by_every_contact(workspace, s, g.size());
         }
         int mismatches = 0;
         for (std::size_t i = 0; i < g.size(); ++i)
