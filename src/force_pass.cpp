@@ -139,8 +139,8 @@ void build_layout(ForcePassWorkspace& ws, const ContactStore& store, std::size_t
     // it lies below reach(k - 1): the window [lo(k), reach(k - 1)). Outside the windows a grain
     // gets the block of its A range (whether or not a contact touches it); inside, the blocks
     // that touch it are marked, from the contacts of the runs that reach the window up to the
-    // first A beyond it. (Marking every contact took 24-38 us a layout of the main job's 15200
-    // pairs on 2 blocks, the windows' 500 or so contacts about 1.)
+    // first A beyond it. (Marking every contact took 24-38 us of a 58-93 us layout of the main
+    // job's 15200 pairs on 2 blocks; marking the windows, the layout takes 20 us.)
     const auto lo = [&](int k) -> std::size_t {  // the first A of blocks k and on (n_grains: none)
       for (; k < blocks; ++k)
         if (ws.block_first[k] < ws.block_first[k + 1]) return store.keys[ws.block_first[k]].a;

@@ -138,10 +138,10 @@ struct ForcePassWorkspace {
   std::vector<Window> windows;
   // For ForcePassInput::clear_loads, the grains block k's thread zeroes:
   // clear_ranges[clear_first[k] .. clear_first[k + 1]), runs of consecutive grains, ascending.
-  // The grains it writes alone, and an even share (by index) of the shared ones (written only
-  // after the barrier) and of those no contact touches. It zeroes them as its contacts reach
-  // them: before run r, those below run_reach[r], 1 + the highest grain that run or any before
-  // it touches.
+  // The grains it writes alone, those no contact touches in its range of A, and an even share
+  // (by index) of the shared ones (written only after the barrier) and of those no contact
+  // touches in a window. It zeroes them as its contacts reach them: before run r, those below
+  // run_reach[r], 1 + the highest grain that run or any before it touches.
   struct GrainRange {
     std::uint32_t block, begin, end;
   };
