@@ -86,7 +86,17 @@ void mark_grains_outside(SimdLevel level, const Grains& g, const std::vector<b2A
 }
 
 b2AABB BroadPhase::grain_box(const Grains& g, std::size_t i) const {
-  return grain_box_of(g.x[i], g.y[i], g.r[i], scale_);
+  if (sweep_time_ == 0.0) return grain_box_of(g.x[i], g.y[i], g.r[i], scale_);
+  // The sweep along each axis, m: at most kMaxSweepSkins skins, none for a non-finite velocity
+  // (the run's stability check reports that).
+  const double reach = kMaxSweepSkins * skin_;
+  const auto sweep = [&](double v) {
+    const double s = v * sweep_time_;
+    return std::isnan(s) ? 0.0 : std::clamp(s, -reach, reach);
+  };
+  const double sx = sweep(g.vx[i]), sy = sweep(g.vy[i]), r = g.r[i];
+  return scaled_box(g.x[i] - r + std::min(sx, 0.0), g.y[i] - r + std::min(sy, 0.0),
+                    g.x[i] + r + std::max(sx, 0.0), g.y[i] + r + std::max(sy, 0.0), scale_);
 }
 
 b2AABB BroadPhase::wall_box(const Wall& w) const {

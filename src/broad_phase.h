@@ -116,6 +116,14 @@ class BroadPhase {
   void restore(const BroadPhaseState& state, std::size_t grain_count, std::size_t wall_count);
 
   double skin() const { return skin_; }
+  // A grain moving at v is (re)inserted with its box swept along v over `seconds` (s, >= 0),
+  // at most kMaxSweepSkins skins ahead on each axis, so that a fast grain stays inside its fat
+  // box for up to 4 skins of travel instead of 1 and is re-inserted up to 4 times less often
+  // (more would not help: Box2D re-inserts a box whose tree box reaches over 4 skins beyond
+  // it). 0, the default: the plain box. Either way every pair that touches has overlapping fat
+  // boxes; only the candidates beyond them differ.
+  static constexpr double kMaxSweepSkins = 3.0;
+  void set_sweep_time(double seconds) { sweep_time_ = seconds; }
   std::int64_t reinsertions() const { return reinsertions_; }  // boxes moved so far
 
   // Called back by b2DynamicTree::Query.
@@ -129,6 +137,7 @@ class BroadPhase {
 
   double skin_;
   double scale_;  // Box2D length units per metre
+  double sweep_time_ = 0.0;  // s
   std::unique_ptr<b2DynamicTree> tree_;
   std::vector<std::int32_t> grain_proxy_, wall_proxy_;
   std::vector<b2AABB> grain_inserted_, wall_inserted_;  // box of the last (re)insertion

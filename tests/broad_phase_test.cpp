@@ -66,9 +66,10 @@ struct CheckStats {
 // is a tight box of some earlier step grown by the skin and still holding today's tight box
 // (Box2D re-inserts it when it is more than 4 skins too big), so it reaches beyond today's tight
 // box by at most 2 skins for a grain (a box of fixed size) and 5 for a wall (a turning segment's
-// box changes size). `slack` covers the float rounding of the boxes.
+// box changes size); a grain's box swept ahead (BroadPhase::set_sweep_time) changes size too: 5
+// skins then, `grain_reach`. `slack` covers the float rounding of the boxes.
 CheckStats check_candidates(const BroadPhase& bp, const Grains& g, const Walls& walls,
-                            double slack, const std::string& where) {
+                            double slack, const std::string& where, double grain_reach = 2.0) {
   const std::vector<PairKey>& pairs = bp.pairs();
   for (std::size_t c = 1; c < pairs.size(); ++c)
     EXPECT_TRUE(pairs[c - 1] < pairs[c]) << where << ": candidates not sorted and unique at " << c;
@@ -80,7 +81,7 @@ CheckStats check_candidates(const BroadPhase& bp, const Grains& g, const Walls& 
       EXPECT_LT(p.a, p.b) << where;
       EXPECT_LT(p.b, g.size()) << where;
     }
-    const double reach = (2.0 + (p.is_wall() ? 5.0 : 2.0)) * bp.skin();
+    const double reach = (grain_reach + (p.is_wall() ? 5.0 : grain_reach)) * bp.skin();
     EXPECT_LE(box_gap(box_of(g, walls, p.a), box_of(g, walls, p.b)), reach + slack)
         << where << ": far candidate " << p.a << "," << (p.b & ~PairKey::wall_bit)
         << (p.is_wall() ? " (wall)" : "");
@@ -99,7 +100,9 @@ MassProperties unit_mass() { return {1.0, 1.0}; }
 
 // A box of segment walls, a few more segments inside, and grains with a spread of radii
 // moving at random, some fast (many skins per step), reflected at the box.
-void run_random_motion(std::uint64_t seed, double skin, int steps) {
+// sweep_time: BroadPhase::set_sweep_time, in steps (the step is dt = 1; the grains' velocities,
+// in m per step, are kept in Grains for it).
+void run_random_motion(std::uint64_t seed, double skin, int steps, double sweep_time = 0.0) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   const double side = 0.15;
@@ -138,9 +141,11 @@ void run_random_motion(std::uint64_t seed, double skin, int steps) {
   add_grains(300);
 
   BroadPhase bp(skin);
+  bp.set_sweep_time(sweep_time);
   // One more, on a pair list kept outside it (as Simulation keeps it in its contact store),
   // its box test on three threads cut unevenly.
   BroadPhase external(skin);
+  external.set_sweep_time(sweep_time);
   std::vector<PairKey> external_pairs;
   ThreadBalance uneven(3);
   uneven.set_shares({1.0, 4.0, 2.0});
@@ -152,6 +157,7 @@ void run_random_motion(std::uint64_t seed, double skin, int steps) {
     if (step == steps / 3) add_grains(30);  // bodies added mid-run
     if (step == 2 * steps / 3) {
       restored = std::make_unique<BroadPhase>(skin);
+      restored->set_sweep_time(sweep_time);
       restored->restore(bp.state(), g.size(), walls.size());
     }
     const bool rebuilt = bp.update(g, walls);
@@ -169,8 +175,10 @@ void run_random_motion(std::uint64_t seed, double skin, int steps) {
       ASSERT_EQ(restored->pairs(), bp.pairs()) << "step " << step;
       ASSERT_EQ(restored->reinsertions(), bp.reinsertions()) << "step " << step;
     }
-    const CheckStats s = check_candidates(bp, g, walls, 8 * 0x1p-22 * side,
-                                          "seed " + std::to_string(seed) + " step " + std::to_string(step));
+    const CheckStats s = check_candidates(
+        bp, g, walls, 8 * 0x1p-22 * side,
+        "seed " + std::to_string(seed) + " step " + std::to_string(step),
+        sweep_time > 0.0 ? 5.0 : 2.0);
     touching += s.touching;
     if (testing::Test::HasFailure()) return;
     for (std::size_t i = 0; i < g.size(); ++i) {
@@ -183,6 +191,8 @@ void run_random_motion(std::uint64_t seed, double skin, int steps) {
       g.y[i] += vy[i];
       if (g.x[i] < g.r[i] || g.x[i] > side - g.r[i]) vx[i] = -vx[i];
       if (g.y[i] < g.r[i] || g.y[i] > side - g.r[i]) vy[i] = -vy[i];
+      g.vx[i] = vx[i];
+      g.vy[i] = vy[i];
     }
     for (std::size_t k = 4; k < walls.size(); ++k) {
       advance_wall(walls[k], 1.0);
@@ -202,6 +212,39 @@ void run_random_motion(std::uint64_t seed, double skin, int steps) {
 TEST(BroadPhase, RandomMotionNeverMissesATouchingPair) {
   run_random_motion(1, 1e-3, 400);
   run_random_motion(2, 2e-4, 300);
+}
+
+// With the boxes swept along the velocities (which the grains keep, or reverse at the walls, or
+// turn at random): the candidates are still a superset of the touching pairs.
+TEST(BroadPhase, SweptBoxesNeverMissATouchingPair) {
+  run_random_motion(3, 1e-3, 400, 64.0);
+  run_random_motion(4, 2e-4, 300, 1e4);  // every fast grain's sweep at its cap
+}
+
+// A grain in straight flight: swept 3 skins ahead, its box is re-inserted once every ~4 skins of
+// travel (the huge-box test ends each box there), against once a skin or so unswept.
+TEST(BroadPhase, SweptBoxOfAFlyingGrainIsReinsertedFourTimesLessOften) {
+  const double skin = 1e-3, speed = 0.05 * skin;  // m per step (dt = 1)
+  const auto reinsertions = [&](double sweep_time) {
+    Grains g;
+    g.add({0.0, 0.0}, 0.005, unit_mass());
+    g.vx[0] = speed;
+    g.vy[0] = 0.5 * speed;
+    BroadPhase bp(skin);
+    bp.set_sweep_time(sweep_time);
+    bp.update(g, {});
+    const std::int64_t first = bp.reinsertions();
+    for (int step = 0; step < 8000; ++step) {  // 400 skins along x
+      g.x[0] += g.vx[0];
+      g.y[0] += g.vy[0];
+      bp.update(g, {});
+    }
+    return static_cast<double>(bp.reinsertions() - first);
+  };
+  const double plain = reinsertions(0.0), swept = reinsertions(1e5);
+  EXPECT_GT(plain, 300.0);  // a skin of travel and a little more each, on x
+  EXPECT_GT(plain / swept, 3.5) << plain << " against " << swept;
+  EXPECT_LT(plain / swept, 4.5) << plain << " against " << swept;
 }
 
 TEST(BroadPhase, RestoreRefusesAStateForOtherBodies) {

@@ -125,7 +125,9 @@ TEST(ContactStore, HistorySurvivesARebuildCausedElsewhere) {
     sim.grains.vx[1] = 0.01;  // prescribed shear: f_s grows every step
     if (with_far_grain) {
       sim.grains.add({1.0, 1.0}, 0.005, m);
-      sim.grains.vx[2] = 200.0;  // 2e-4 m a step: two skins, a re-insertion every step
+      // 5e-4 m a step: five skins, beyond the 4 its swept box covers (BroadPhase::
+      // set_sweep_time), so a re-insertion every step.
+      sim.grains.vx[2] = 500.0;
     }
     sim.dt = 1e-6;
   };
