@@ -92,8 +92,8 @@ class Simulation {
 
   // Steps of motion a re-inserted grain's broad-phase box is swept over (BroadPhase::
   // set_sweep_time). The grains thrown off the main job's failing panel, at 10-100 m/s, left
-  // their boxes every ~20 steps: 71 re-insertions a step on 80% of its steps, 40 us of Box2D
-  // moves and 40 of queries each time. Swept over 64 steps: 22 (over 32: 31; 256 and more add
+  // their boxes every ~20 steps: 71 re-insertions a step on 80% of its steps, 42-47 us of Box2D
+  // moves and 41-48 of queries each time. Swept over 64 steps: 22 (over 32: 31; 256 and more add
   // candidate pairs: +6% at 256, +36% at 1024), the main job's steps 11% shorter on 1 thread
   // and 16% on 2 (docs/benchmarks.md, session 11).
   static constexpr int kSweepSteps = 64;
