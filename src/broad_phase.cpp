@@ -86,9 +86,9 @@ void mark_grains_outside(SimdLevel level, const Grains& g, const std::vector<b2A
 }
 
 b2AABB BroadPhase::grain_box(const Grains& g, std::size_t i) const {
-  if (sweep_time_ == 0.0) return grain_box_of(g.x[i], g.y[i], g.r[i], scale_);
   // The sweep along each axis, m: at most kMaxSweepSkins skins, none for a non-finite velocity
-  // (the run's stability check reports that).
+  // (the run's stability check reports that). Without a sweep time it adds +-0: the plain box,
+  // bit for bit.
   const double reach = kMaxSweepSkins * skin_;
   const auto sweep = [&](double v) {
     const double s = v * sweep_time_;

@@ -1,6 +1,7 @@
 #include "force_pass.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstddef>
@@ -141,18 +142,19 @@ void build_layout(ForcePassWorkspace& ws, const ContactStore& store, std::size_t
     // that touch it are marked, from the contacts of the runs that reach the window up to the
     // first A beyond it. (Marking every contact took 24-38 us of a 58-93 us layout of the main
     // job's 15200 pairs on 2 blocks; marking the windows, the layout takes 20 us.)
-    const auto lo = [&](int k) -> std::size_t {  // the first A of blocks k and on (n_grains: none)
-      for (; k < blocks; ++k)
-        if (ws.block_first[k] < ws.block_first[k + 1]) return store.keys[ws.block_first[k]].a;
-      return n_grains;
-    };
+    // lo[k]: the first A of blocks k and on (n_grains: none).
+    std::array<std::size_t, ThreadBalance::kMaxThreads + 1> lo;
+    lo[blocks] = n_grains;
+    for (int k = blocks - 1; k >= 0; --k)
+      lo[k] = ws.block_first[k] < ws.block_first[k + 1] ? store.keys[ws.block_first[k]].a
+                                                         : lo[k + 1];
     const auto reach_before = [&](int k) -> std::size_t {  // 1 + highest grain of blocks < k
       const std::size_t first = ws.block_first[k];
       return first == 0 ? 0 : ws.run_reach[(first - 1) / kRun];
     };
     ws.owner.resize(n_grains);
     for (int k = 0; k < blocks; ++k) {
-      const std::size_t begin = k == 0 ? 0 : lo(k), end = lo(k + 1);
+      const std::size_t begin = k == 0 ? 0 : lo[k], end = lo[k + 1];
       if (begin < end)
         std::fill(ws.owner.begin() + begin, ws.owner.begin() + end, static_cast<std::uint8_t>(k));
     }
@@ -166,7 +168,7 @@ void build_layout(ForcePassWorkspace& ws, const ContactStore& store, std::size_t
     // The windows, merged where they meet, each with the contacts that may touch it.
     ws.windows.clear();
     for (int k = 1; k < blocks; ++k) {
-      const std::size_t begin = lo(k), end = std::min(reach_before(k), n_grains);
+      const std::size_t begin = lo[k], end = std::min(reach_before(k), n_grains);
       if (begin >= end) continue;
       const auto reaches = [begin](std::uint32_t reach) { return reach <= begin; };
       const std::size_t first_contact =
