@@ -36,6 +36,7 @@ add_library(rolldem_core
   src/footing.cpp
   src/plate_friction.cpp
   src/broad_phase.cpp
+  src/pair_edits.cpp
   src/contact_store.cpp
   src/force_pass.cpp
   src/contact_batch.cpp

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <iterator>
 #include <stdexcept>
 #include <string>
 
@@ -183,75 +184,94 @@ bool BroadPhase::update(const Grains& grains, const Walls& walls, int threads,
     scan(mine, begin, end, [&](std::size_t) { ++outside; });
     mine.outside = outside;
   });
+  // The bodies whose boxes leave: the grains found outside, and the walls by the same test.
+  // On a full rebuild every body is queried (moved_bodies_ names all), else only these.
+  const std::size_t first_leaving = moved_bodies_.size();
   for (int k = 0; k < blocks; ++k) {
     if (box_test_[k].outside == 0) continue;
     scan(box_test_[k], box_test_first_[k], box_test_first_[k + 1], [&](std::size_t i) {
-      const b2AABB box = grain_box(grains, i);
-      if (tree_->MoveProxy(grain_proxy_[i], box, no_displacement)) {
-        grain_inserted_[i] = box;
-        moved_bodies_.push_back(static_cast<std::uint32_t>(i));
-      }
+      moved_bodies_.push_back(static_cast<std::uint32_t>(i));
     });
   }
-  for (std::size_t k = 0; k < walls.size(); ++k) {
-    const b2AABB box = wall_box(walls[k]);
-    if (tree_->MoveProxy(wall_proxy_[k], box, no_displacement)) {
-      wall_inserted_[k] = box;
+  for (std::size_t k = 0; k < walls.size(); ++k)
+    if (!tree_box_still_valid(tree_box_of(wall_inserted_[k]), wall_box(walls[k])))
       moved_bodies_.push_back(PairKey::wall_bit | static_cast<std::uint32_t>(k));
-    }
-  }
   if (moved_bodies_.empty()) return false;
-  std::sort(moved_bodies_.begin(), moved_bodies_.end());
-  moved_bodies_.erase(std::unique(moved_bodies_.begin(), moved_bodies_.end()),
-                      moved_bodies_.end());
-  reinsertions_ += static_cast<std::int64_t>(moved_bodies_.size());
-
-  moved_.assign(grains.size() + walls.size(), 0);
-  for (std::uint32_t body : moved_bodies_) moved_[slot_of(body, grains.size())] = 1;
-
-  // Pairs between unmoved bodies keep overlapping fat boxes; pairs touching a moved body are
-  // found again by querying the tree with its new fat box.
-  found_.clear();
-  for (std::uint32_t body : moved_bodies_) {
+  const std::size_t grain_count = grains.size();
+  const auto proxy_of = [&](std::uint32_t body) {
+    return (body & PairKey::wall_bit) ? wall_proxy_[body & ~PairKey::wall_bit] : grain_proxy_[body];
+  };
+  const auto query = [&](std::uint32_t body, std::vector<PairKey>& into) {
     query_body_ = body;
-    tree_->Query(this, tree_->GetFatAABB((body & PairKey::wall_bit)
-                                           ? wall_proxy_[body & ~PairKey::wall_bit]
-                                           : grain_proxy_[body]));
+    query_into_ = &into;
+    tree_->Query(this, tree_->GetFatAABB(proxy_of(body)));
+  };
+  // Their pairs before: those the tree gives for their present fat boxes, which are the
+  // list's (the list holds exactly the pairs whose fat boxes overlap: a pair between bodies
+  // that stay keeps its boxes, and a leaving body's pairs are found again below). Only for a
+  // body in some pair (most leaving grains are in none), and not on a full rebuild (the whole
+  // list is replaced).
+  before_.clear();
+  if (!grown)
+    for (std::size_t m = first_leaving; m < moved_bodies_.size(); ++m)
+      if (pair_count_[slot_of(moved_bodies_[m], grain_count)] > 0)
+        query(moved_bodies_[m], before_);
+  // Re-inserted (MoveProxy applies the box test again).
+  std::int64_t reinserted = 0;
+  for (std::size_t m = first_leaving; m < moved_bodies_.size(); ++m) {
+    const std::uint32_t body = moved_bodies_[m];
+    const bool wall = (body & PairKey::wall_bit) != 0;
+    const b2AABB box = wall ? wall_box(walls[body & ~PairKey::wall_bit]) : grain_box(grains, body);
+    if (!tree_->MoveProxy(proxy_of(body), box, no_displacement)) continue;
+    (wall ? wall_inserted_[body & ~PairKey::wall_bit] : grain_inserted_[body]) = box;
+    ++reinserted;
   }
+  if (grown) {
+    moved_bodies_.resize(first_leaving);  // they are among all the bodies already
+    reinserted = static_cast<std::int64_t>(moved_bodies_.size());
+  }
+  reinsertions_ += reinserted;
+  // Their pairs after, from their new fat boxes.
+  found_.clear();
+  for (std::size_t m = grown ? 0 : first_leaving; m < moved_bodies_.size(); ++m)
+    query(moved_bodies_[m], found_);
   std::sort(found_.begin(), found_.end());
   found_.erase(std::unique(found_.begin(), found_.end()), found_.end());
-
-  // The kept pairs, in order, compacted without a branch (each written, then kept or
-  // overwritten); then found_ merged in from the back, each run of kept pairs moved once. No
-  // found pair equals a kept one: each found pair has a moved body, no kept pair has.
-  merged_.resize(pairs.size() + found_.size());
-  const std::size_t grain_count = grains.size();
-  std::size_t kept = 0;
-  for (const PairKey p : pairs) {
-    merged_[kept] = p;
-    kept += (moved_[slot_of(p.a, grain_count)] | moved_[slot_of(p.b, grain_count)]) == 0;
+  edits_.clear();
+  const auto count = [&](PairKey p, std::uint32_t change) {
+    pair_count_[p.a] += change;
+    pair_count_[slot_of(p.b, grain_count)] += change;
+  };
+  if (grown) {
+    // Every body queried: found_ is the new list; the pair counts (their slots renumbered)
+    // counted afresh.
+    edits_.plan_between(pairs, found_);
+    pairs = found_;
+    pair_count_.assign(grains.size() + walls.size(), 0);
+    for (const PairKey p : pairs) count(p, 1);
+  } else {
+    std::sort(before_.begin(), before_.end());
+    before_.erase(std::unique(before_.begin(), before_.end()), before_.end());
+    lost_.clear();
+    added_.clear();
+    std::set_difference(before_.begin(), before_.end(), found_.begin(), found_.end(),
+                        std::back_inserter(lost_));
+    std::set_difference(found_.begin(), found_.end(), before_.begin(), before_.end(),
+                        std::back_inserter(added_));
+    if (!lost_.empty() || !added_.empty()) {
+      edits_.plan(pairs, lost_, added_);
+      edits_.move_kept(pairs);
+      for (std::size_t j = 0; j < added_.size(); ++j) pairs[edits_.inserted()[j]] = added_[j];
+    }
+    for (const PairKey p : lost_) count(p, static_cast<std::uint32_t>(-1));
+    for (const PairKey p : added_) count(p, 1);
   }
-  std::size_t unplaced = kept;             // merged_[0, unplaced): kept pairs not yet moved
-  std::size_t end = kept + found_.size();  // merged_[end, ...): final
-  for (std::size_t f = found_.size(); f-- > 0;) {
-    const std::size_t after = static_cast<std::size_t>(
-        std::upper_bound(merged_.begin(), merged_.begin() + unplaced, found_[f]) -
-        merged_.begin());
-    std::copy_backward(merged_.begin() + after, merged_.begin() + unplaced, merged_.begin() + end);
-    end -= unplaced - after;
-    merged_[--end] = found_[f];
-    unplaced = after;
-  }
-  merged_.resize(kept + found_.size());
-  pairs.swap(merged_);
-  // A full rebuild (the first one, or one where every body moved) queries every body and finds
-  // each pair twice: found_ then has room for twice the pairs, 16 bytes a pair kept for nothing.
-  // Give it back; other rebuilds, the usual ones, keep their buffer and allocate nothing.
-  if (found_.capacity() > pairs.size() + pairs.size() / 2 + 1024)
-    std::vector<PairKey>().swap(found_);
-  // Likewise the list of moved bodies, which then named every body (4 bytes a grain).
-  if (moved_bodies_.size() == grains.size() + walls.size() && moved_bodies_.size() > 1024)
-    std::vector<std::uint32_t>().swap(moved_bodies_);
+  // A full rebuild (the first one, or one where bodies were added) finds each pair twice:
+  // found_ then has room for twice the pairs, 16 bytes a pair kept for nothing. Give it back,
+  // and likewise the list of moved bodies, which then named every body (4 bytes a grain);
+  // other rebuilds, the usual ones, keep their buffers and allocate nothing.
+  if (grown && found_.capacity() > 1024) std::vector<PairKey>().swap(found_);
+  if (grown && moved_bodies_.capacity() > 1024) std::vector<std::uint32_t>().swap(moved_bodies_);
   return true;
 }
 
@@ -285,6 +305,12 @@ void BroadPhase::restore(const BroadPhaseState& state, std::size_t grain_count,
   grain_inserted_ = state.grain_boxes;
   wall_inserted_ = state.wall_boxes;
   pairs_ = state.pairs;
+  pair_count_.assign(grain_count + wall_count, 0);
+  for (const PairKey& p : pairs_) {
+    ++pair_count_[p.a];
+    ++pair_count_[slot_of(p.b, grain_count)];
+  }
+  edits_.clear();
   reinsertions_ = state.reinsertions;
 }
 
@@ -299,7 +325,7 @@ bool BroadPhase::QueryCallback(std::int32_t proxy_id) {
   if (self_wall) key = {other, query_body_};
   else if (other_wall) key = {query_body_, other};
   else key = {std::min(other, query_body_), std::max(other, query_body_)};
-  found_.push_back(key);
+  query_into_->push_back(key);
   return true;
 }
 

@@ -18,23 +18,13 @@
 #include <box2d/b2_dynamic_tree.h>
 
 #include "grains.h"
+#include "pair_edits.h"
+#include "pair_key.h"
 #include "simd_level.h"
 #include "thread_balance.h"
 #include "walls.h"
 
 namespace rolldem {
-
-// A candidate pair: a grain index, and either a larger grain index or a wall.
-struct PairKey {
-  std::uint32_t a = 0;
-  std::uint32_t b = 0;  // grain index, or wall_bit | wall index
-  static constexpr std::uint32_t wall_bit = 0x80000000u;
-  bool is_wall() const { return (b & wall_bit) != 0; }
-  std::uint32_t wall_index() const { return b & ~wall_bit; }
-  std::uint64_t packed() const { return (std::uint64_t{a} << 32) | b; }
-  friend bool operator==(PairKey l, PairKey r) { return l.a == r.a && l.b == r.b; }
-  friend bool operator<(PairKey l, PairKey r) { return l.packed() < r.packed(); }
-};
 
 // Box2D's own test in b2DynamicTree::MoveProxy (2.4.1, no displacement hint) of whether a proxy
 // whose tree box is `tree_box` and whose tight box is now `tight` stays where it is: the tree box
@@ -90,23 +80,25 @@ class BroadPhase {
   BroadPhase(BroadPhase&&) noexcept = default;
   BroadPhase& operator=(BroadPhase&&) noexcept = default;
 
-  // Brings the tree up to date with the bodies; returns true when the candidate set may have
-  // changed (some box was re-inserted), in which case pairs() is rebuilt, sorted. The test of
-  // which grains left their boxes (mark_grains_outside, in the build `simd`) runs on `threads`
-  // threads (1 to 64, thread_team.h), each on the grains that integrate_step advanced on it with
-  // `balance` (first_grain_advanced); the re-insertions and queries that follow are serial, so
-  // the result does not depend on the count.
+  // Brings the tree up to date with the bodies; returns true when some box was re-inserted,
+  // in which case the candidate pairs are brought up to date, sorted, and edits() says how
+  // they changed (empty when they did not). The test of which grains left their boxes
+  // (mark_grains_outside, in the build `simd`) runs on `threads` threads (1 to 64,
+  // thread_team.h), each on the grains that integrate_step advanced on it with `balance`
+  // (first_grain_advanced); the re-insertions and queries that follow are serial, so the
+  // result does not depend on the count.
   bool update(const Grains& grains, const Walls& walls, int threads = 1,
               SimdLevel simd = SimdLevel::best);
   const std::vector<PairKey>& pairs() const { return pairs_; }
 
   // The same, on a pair list kept by the caller (the contact store's keys, so that the pairs
-  // are stored once): `pairs` holds the present candidates, and after a rebuild the new ones;
-  // previous_pairs() then holds the list they replaced, until the next update. Once used so,
-  // pairs() is not kept up to date: hand it over first with take_pairs().
+  // are stored once): `pairs` holds the candidates this broad phase last gave, and is edited in
+  // place into the new ones; edits() then turns any array kept in its order (the histories)
+  // likewise, until the next update. Once used so, pairs() is not kept up to date: hand it
+  // over first with take_pairs().
   bool update(const Grains& grains, const Walls& walls, int threads, std::vector<PairKey>& pairs,
               SimdLevel simd = SimdLevel::best, const ThreadBalance* balance = nullptr);
-  const std::vector<PairKey>& previous_pairs() const { return merged_; }
+  const PairEdits& edits() const { return edits_; }
   // Moves the pair list out (after restore(), to an owner that passes it to update()).
   std::vector<PairKey> take_pairs() { return std::move(pairs_); }
 
@@ -141,7 +133,9 @@ class BroadPhase {
   std::unique_ptr<b2DynamicTree> tree_;
   std::vector<std::int32_t> grain_proxy_, wall_proxy_;
   std::vector<b2AABB> grain_inserted_, wall_inserted_;  // box of the last (re)insertion
-  std::vector<std::uint8_t> moved_;            // per body code slot: re-inserted this update
+  // Per body slot (slot_of in broad_phase.cpp): how many candidate pairs it is in. A body in
+  // none, as most re-inserted grains are (thrown clear of the panel), has no pairs to look up.
+  std::vector<std::uint32_t> pair_count_;
   // The box test's threads' results, each written by its thread only, in lines of its own:
   // flags i - begin of its grains [begin, end) (its box left its tree box), padded with zeros
   // to whole words of eight, and how many are set.
@@ -152,8 +146,13 @@ class BroadPhase {
   std::vector<BoxTestScratch> box_test_;
   std::vector<std::size_t> box_test_first_;    // thread k's grains from box_test_first_[k]
   std::vector<std::uint32_t> moved_bodies_;
-  std::vector<PairKey> pairs_, found_, merged_;
+  std::vector<PairKey> pairs_;
+  // An update's pairs of the moved bodies: before (`before_`) and after (`found_`) their
+  // re-insertion; of these, the ones that went and the ones that came.
+  std::vector<PairKey> before_, found_, lost_, added_;
+  PairEdits edits_;
   std::uint32_t query_body_ = 0;
+  std::vector<PairKey>* query_into_ = &found_;  // where QueryCallback writes
   std::int64_t reinsertions_ = 0;
 };
 

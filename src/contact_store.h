@@ -6,8 +6,9 @@
 #include <cstddef>
 #include <vector>
 
-#include "broad_phase.h"
 #include "contact_law.h"
+#include "pair_edits.h"
+#include "pair_key.h"
 
 namespace rolldem {
 
@@ -33,10 +34,9 @@ struct ContactHistories {
   void clear();
   void reserve(std::size_t n);
   void resize(std::size_t n);  // new records zero
-  // Records [first, first + count) of `from` onto [to, to + count) of these.
-  void copy_from(const ContactHistories& from, std::size_t first, std::size_t count,
-                 std::size_t to);
-  void swap(ContactHistories& other) noexcept;
+  // Follows the pair list through `edits`: kept records moved with their pairs, fresh ones
+  // (ContactStore::fresh) for the pairs inserted.
+  void follow(const PairEdits& edits);
   // As records, in the store's order (checkpoints keep this form), and back.
   std::vector<ContactHistory> records() const;
   void assign(const std::vector<ContactHistory>& records);
@@ -46,16 +46,12 @@ struct ContactStore {
   std::vector<PairKey> keys;
   ContactHistories history;
 
+  // A new pair's history: no spring force, and a previous overlap unknown (NaN), which the
+  // force pass fills from the motion.
+  static ContactHistory fresh();
   // Replaces the candidate set by `sorted_keys`, keeping the histories of pairs in both.
-  // A new pair's previous overlap is unknown (NaN): the force pass fills it from the motion.
   void adopt(const std::vector<PairKey>& sorted_keys);
-  // The same when `keys` already holds the new candidates (sorted) and `previous_keys` the set
-  // the histories belong to (Simulation: the broad phase updates `keys` in place).
-  void follow_keys(const std::vector<PairKey>& previous_keys);
   std::size_t size() const { return keys.size(); }
-
- private:
-  ContactHistories scratch_;
 };
 
 }  // namespace rolldem

@@ -68,14 +68,17 @@ ThreadBalance Simulation::thread_balance() const {
 }
 
 bool Simulation::update_pairs() {
-  // The candidate pairs are kept once, as the store's keys: the broad phase updates them in
-  // place, and the histories follow from the list they replaced. A moving grain's box is swept
-  // along its velocity over kSweepSteps steps.
+  // The candidate pairs are kept once, as the store's keys: the broad phase edits them in
+  // place, and the histories follow its edits. A re-insertion that changes no pair changes
+  // nothing here either. A moving grain's box is swept along its velocity over kSweepSteps
+  // steps.
   broad_phase_.set_sweep_time(kSweepSteps * dt);
   if (!broad_phase_.update(grains, walls, threads, store_.keys, simd, &balance_for_threads()))
     return false;
-  store_.follow_keys(broad_phase_.previous_pairs());
-  force_workspace_.invalidate();
+  if (!broad_phase_.edits().empty()) {
+    store_.history.follow(broad_phase_.edits());
+    force_workspace_.invalidate();
+  }
   return true;
 }
 

@@ -17,6 +17,7 @@
 
 #include <unistd.h>
 
+#include <box2d/b2_collision.h>
 #include <box2d/b2_common.h>
 
 #include "broad_phase.h"
@@ -96,6 +97,40 @@ CheckStats check_candidates(const BroadPhase& bp, const Grains& g, const Walls& 
   return {touching.size(), pairs.size()};
 }
 
+// The list holds exactly the pairs whose tree boxes (tree_box_of the inserted boxes) overlap,
+// which the broad phase relies on to find a moving body's pairs by querying its box.
+void expect_pairs_are_the_overlapping_tree_boxes(const BroadPhase& bp, const std::string& where) {
+  const BroadPhaseState s = bp.state();
+  std::vector<PairKey> overlapping;
+  for (std::uint32_t i = 0; i < s.grain_boxes.size(); ++i) {
+    const b2AABB box = tree_box_of(s.grain_boxes[i]);
+    for (std::uint32_t j = i + 1; j < s.grain_boxes.size(); ++j)
+      if (b2TestOverlap(box, tree_box_of(s.grain_boxes[j]))) overlapping.push_back({i, j});
+    for (std::uint32_t k = 0; k < s.wall_boxes.size(); ++k)
+      if (b2TestOverlap(box, tree_box_of(s.wall_boxes[k])))
+        overlapping.push_back({i, PairKey::wall_bit | k});
+  }
+  std::sort(overlapping.begin(), overlapping.end());
+  EXPECT_EQ(s.pairs, overlapping) << where;
+}
+
+// `edits` turn the list `before` into `after`: the kept pairs moved in place, the removed ones
+// not in `after`, the inserted ones not in `before`.
+void expect_edits_turn(const PairEdits& edits, const std::vector<PairKey>& before,
+                       const std::vector<PairKey>& after, const std::string& where) {
+  ASSERT_EQ(edits.old_size(), before.size()) << where;
+  ASSERT_EQ(edits.new_size(), after.size()) << where;
+  std::vector<PairKey> edited = before;
+  edits.move_kept(edited);
+  for (const std::uint32_t c : edits.inserted()) {
+    EXPECT_FALSE(std::binary_search(before.begin(), before.end(), after[c])) << where;
+    edited[c] = after[c];
+  }
+  for (const std::uint32_t c : edits.removed())
+    EXPECT_FALSE(std::binary_search(after.begin(), after.end(), before[c])) << where;
+  EXPECT_EQ(edited, after) << where;
+}
+
 MassProperties unit_mass() { return {1.0, 1.0}; }
 
 // A box of segment walls, a few more segments inside, and grains with a spread of radii
@@ -167,8 +202,12 @@ void run_random_motion(std::uint64_t seed, double skin, int steps, double sweep_
         << "step " << step;
     ASSERT_EQ(external_pairs, bp.pairs()) << "step " << step;
     if (rebuilt) {
-      ASSERT_EQ(external.previous_pairs(), before) << "step " << step;
+      expect_edits_turn(external.edits(), before, external_pairs, "step " + std::to_string(step));
+      expect_edits_turn(bp.edits(), before, bp.pairs(), "step " + std::to_string(step));
+    } else {
+      ASSERT_EQ(external_pairs, before) << "step " << step;
     }
+    expect_pairs_are_the_overlapping_tree_boxes(bp, "step " + std::to_string(step));
     ASSERT_TRUE(external.pairs().empty());
     if (restored) {
       ASSERT_EQ(restored->update(g, walls), rebuilt) << "step " << step;

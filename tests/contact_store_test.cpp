@@ -1,7 +1,9 @@
 // The contact store: histories carried across a change of the candidate set.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <map>
 #include <random>
 
@@ -52,7 +54,8 @@ TEST(ContactStore, RandomAdoptionsAgainstAMap) {
   std::uniform_int_distribution<std::uint32_t> body(0, 40);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   ContactStore store;
-  // The same adoptions as Simulation makes them: the keys replaced in place, then follow_keys.
+  // The same changes as Simulation makes them: the broad phase's edits (PairEdits::plan, from
+  // the pairs lost and added) applied to the keys and followed by the histories.
   ContactStore followed;
   std::map<std::uint64_t, ContactHistory> reference;
   double tag = 1.0;
@@ -74,9 +77,17 @@ TEST(ContactStore, RandomAdoptionsAgainstAMap) {
     store.adopt(next);
     ASSERT_EQ(store.keys, next);
     ASSERT_EQ(store.history.size(), next.size());
-    const std::vector<PairKey> previous = followed.keys;
-    followed.keys = next;
-    followed.follow_keys(previous);
+    std::vector<PairKey> lost, added;
+    std::set_difference(followed.keys.begin(), followed.keys.end(), next.begin(), next.end(),
+                        std::back_inserter(lost));
+    std::set_difference(next.begin(), next.end(), followed.keys.begin(), followed.keys.end(),
+                        std::back_inserter(added));
+    PairEdits edits;
+    edits.plan(followed.keys, lost, added);
+    edits.move_kept(followed.keys);
+    for (std::size_t j = 0; j < added.size(); ++j) followed.keys[edits.inserted()[j]] = added[j];
+    ASSERT_EQ(followed.keys, next);
+    followed.history.follow(edits);
     ASSERT_EQ(followed.history.size(), next.size());
     for (std::size_t c = 0; c < next.size(); ++c) {
       const ContactHistory f = followed.history.get(c), h = store.history.get(c);

@@ -1,0 +1,90 @@
+#include "pair_edits.h"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace rolldem {
+
+void PairEdits::plan(const std::vector<PairKey>& list, const std::vector<PairKey>& lost,
+                     const std::vector<PairKey>& added) {
+  old_size_ = list.size();
+  new_size_ = old_size_ - lost.size() + added.size();
+  // Both searches go forwards: the keys looked for ascend.
+  removed_.clear();
+  auto from = list.begin();
+  for (const PairKey& p : lost) {
+    from = std::lower_bound(from, list.end(), p);
+    if (from == list.end() || !(*from == p))
+      throw std::logic_error("PairEdits::plan: a pair to remove is not in the list");
+    removed_.push_back(static_cast<std::uint32_t>(from - list.begin()));
+  }
+  // An added pair's place after: the kept pairs below it, plus the added pairs before it.
+  inserted_.clear();
+  from = list.begin();
+  std::size_t removed_below = 0;
+  for (std::size_t j = 0; j < added.size(); ++j) {
+    from = std::lower_bound(from, list.end(), added[j]);
+    if (from != list.end() && *from == added[j])
+      throw std::logic_error("PairEdits::plan: a pair to add is in the list already");
+    const auto below = static_cast<std::size_t>(from - list.begin());
+    while (removed_below < removed_.size() && removed_[removed_below] < below) ++removed_below;
+    inserted_.push_back(static_cast<std::uint32_t>(below - removed_below + j));
+  }
+  plan_moves();
+}
+
+void PairEdits::plan_between(const std::vector<PairKey>& before,
+                             const std::vector<PairKey>& after) {
+  old_size_ = before.size();
+  new_size_ = after.size();
+  removed_.clear();
+  inserted_.clear();
+  std::size_t i = 0, j = 0;
+  while (i < before.size() || j < after.size()) {
+    if (j == after.size() || (i < before.size() && before[i] < after[j])) {
+      removed_.push_back(static_cast<std::uint32_t>(i++));
+    } else if (i == before.size() || after[j] < before[i]) {
+      inserted_.push_back(static_cast<std::uint32_t>(j++));
+    } else {
+      ++i;
+      ++j;
+    }
+  }
+  plan_moves();
+}
+
+void PairEdits::clear() {
+  old_size_ = new_size_ = 0;
+  removed_.clear();
+  inserted_.clear();
+  moves_.clear();
+}
+
+void PairEdits::plan_moves() {
+  // The runs of kept entries between the edits, and where each goes.
+  moves_.clear();
+  towards_back_.clear();
+  std::size_t old = 0, now = 0, r = 0, s = 0;
+  while (old < old_size_) {
+    if (r < removed_.size() && removed_[r] == old) {
+      ++old;
+      ++r;
+      continue;
+    }
+    if (s < inserted_.size() && inserted_[s] == now) {
+      ++now;
+      ++s;
+      continue;
+    }
+    std::size_t count = old_size_ - old;
+    if (r < removed_.size()) count = std::min<std::size_t>(count, removed_[r] - old);
+    if (s < inserted_.size()) count = std::min<std::size_t>(count, inserted_[s] - now);
+    if (now < old) moves_.push_back({old, now, count});
+    if (now > old) towards_back_.push_back({old, now, count});
+    old += count;
+    now += count;
+  }
+  moves_.insert(moves_.end(), towards_back_.rbegin(), towards_back_.rend());
+}
+
+}  // namespace rolldem

@@ -1,0 +1,106 @@
+// PairEdits: the in-place edits of a sorted pair list (and of the arrays kept in its order)
+// against their definition, on random lists whose runs shift both ways.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <iterator>
+#include <random>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "pair_edits.h"
+
+using namespace rolldem;
+
+namespace {
+
+std::vector<PairKey> difference(const std::vector<PairKey>& l, const std::vector<PairKey>& r) {
+  std::vector<PairKey> out;
+  std::set_difference(l.begin(), l.end(), r.begin(), r.end(), std::back_inserter(out));
+  return out;
+}
+
+// Both plans of before -> after give the same edits, and those edits carry an array of tags
+// (one per pair, in the list's order) into the order of `after`.
+void expect_edits(const std::vector<PairKey>& before, const std::vector<PairKey>& after,
+                  const std::string& where) {
+  PairEdits between, planned;
+  between.plan_between(before, after);
+  planned.plan(before, difference(before, after), difference(after, before));
+  ASSERT_EQ(between.removed(), planned.removed()) << where;
+  ASSERT_EQ(between.inserted(), planned.inserted()) << where;
+  ASSERT_EQ(between.new_size(), after.size()) << where;
+  EXPECT_EQ(between.empty(), before == after) << where;
+  std::vector<std::uint64_t> tags;
+  for (const PairKey& p : before) tags.push_back(p.packed());
+  planned.move_kept(tags);
+  ASSERT_EQ(tags.size(), after.size()) << where;
+  std::size_t inserted = 0;
+  for (std::size_t c = 0; c < after.size(); ++c) {
+    const bool is_new = !std::binary_search(before.begin(), before.end(), after[c]);
+    if (is_new) {
+      ASSERT_LT(inserted, planned.inserted().size()) << where;
+      EXPECT_EQ(planned.inserted()[inserted++], c) << where;
+    } else {
+      EXPECT_EQ(tags[c], after[c].packed()) << where << ": kept pair at " << c;
+    }
+  }
+  EXPECT_EQ(inserted, planned.inserted().size()) << where;
+  for (const std::uint32_t c : planned.removed())
+    EXPECT_FALSE(std::binary_search(after.begin(), after.end(), before[c])) << where;
+}
+
+std::vector<PairKey> random_list(std::mt19937_64& rng, std::size_t universe, double keep) {
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::vector<PairKey> out;
+  for (std::uint32_t a = 0; a < universe; ++a)
+    for (std::uint32_t b = a + 1; b < a + 4; ++b)
+      if (unit(rng) < keep) out.push_back({a, b});
+  return out;
+}
+
+}  // namespace
+
+TEST(PairEdits, RandomEditsAgainstTheirDefinition) {
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (int round = 0; round < 400; ++round) {
+    const std::vector<PairKey> before = random_list(rng, 60, unit(rng));
+    // A few changes (as a rebuild makes them) or many (as a full one does).
+    const double change = round % 2 == 0 ? 0.05 : unit(rng);
+    std::vector<PairKey> after;
+    for (const PairKey& p : before)
+      if (unit(rng) >= change) after.push_back(p);
+    const std::vector<PairKey> extra = random_list(rng, 60, change);
+    after.insert(after.end(), extra.begin(), extra.end());
+    std::sort(after.begin(), after.end());
+    after.erase(std::unique(after.begin(), after.end()), after.end());
+    expect_edits(before, after, "round " + std::to_string(round));
+    if (testing::Test::HasFailure()) return;
+  }
+}
+
+TEST(PairEdits, EmptyAndWholeLists) {
+  const std::vector<PairKey> some{{0, 1}, {0, 2}, {1, PairKey::wall_bit}, {3, 4}};
+  expect_edits({}, {}, "empty to empty");
+  expect_edits({}, some, "empty to some");
+  expect_edits(some, {}, "some to empty");
+  expect_edits(some, some, "unchanged");
+  expect_edits(some, {{0, 0}, {9, 9}}, "all replaced");
+  // Runs shifting both ways: one pair out near the front, two in at the back, then the reverse.
+  expect_edits({{0, 1}, {1, 2}, {2, 3}, {3, 4}, {4, 5}, {5, 6}},
+               {{1, 2}, {2, 3}, {3, 4}, {3, 5}, {4, 5}, {4, 6}, {5, 6}}, "front out, back in");
+  expect_edits({{1, 2}, {2, 3}, {3, 4}, {3, 5}, {4, 5}, {4, 6}, {5, 6}},
+               {{0, 1}, {1, 2}, {2, 3}, {3, 4}, {4, 5}, {5, 6}}, "front in, back out");
+}
+
+TEST(PairEdits, PlanRefusesEditsThatDoNotFitTheList) {
+  const std::vector<PairKey> list{{0, 1}, {0, 2}, {3, 4}};
+  PairEdits edits;
+  EXPECT_THROW(edits.plan(list, {{1, 2}}, {}), std::logic_error);  // not there to remove
+  EXPECT_THROW(edits.plan(list, {}, {{0, 2}}), std::logic_error);  // there already
+  EXPECT_NO_THROW(edits.plan(list, {{0, 2}}, {{1, 2}}));           // one out, one in
+  EXPECT_EQ(edits.removed(), std::vector<std::uint32_t>{1});
+  EXPECT_EQ(edits.inserted(), std::vector<std::uint32_t>{1});
+}
