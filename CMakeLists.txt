@@ -37,6 +37,7 @@ add_library(rolldem_core
   src/plate_friction.cpp
   src/broad_phase.cpp
   src/pair_edits.cpp
+  src/pair_scan.cpp
   src/contact_store.cpp
   src/force_pass.cpp
   src/contact_batch.cpp

@@ -5,8 +5,10 @@
 #include <chrono>
 #include <cmath>
 #include <cstddef>
+#include <cstring>
 #include <limits>
 
+#include "pair_scan.h"
 #include "thread_team.h"
 
 namespace rolldem {
@@ -113,20 +115,12 @@ DiskMotion motion_of(const Grains& g, std::size_t i, double dt) {
 // The wall contacts, the energy runs and, on several blocks, the shared grains with their
 // contributions (ForcePassWorkspace). Allocates only when the store outgrows the buffers.
 void build_layout(ForcePassWorkspace& ws, const ContactStore& store, std::size_t n_grains,
-                  int blocks, const ThreadBalance* balance) {
+                  int blocks, const ThreadBalance* balance, SimdLevel level) {
   const std::size_t n = store.size();
   ws.block_first.resize(static_cast<std::size_t>(blocks) + 1);
   for (int k = 0; k <= blocks; ++k) ws.block_first[k] = block_begin(k, blocks, n, balance);
   ws.runs.resize((n + kRun - 1) / kRun);
-  ws.run_reach.resize(ws.runs.size());
-  ws.wall_contacts.clear();
-  std::uint32_t reach = 0;
-  for (std::size_t c = 0; c < n; ++c) {
-    const PairKey key = store.keys[c];
-    if (key.is_wall()) ws.wall_contacts.push_back(static_cast<std::uint32_t>(c));
-    reach = std::max(reach, (key.is_wall() ? key.a : key.b) + 1);  // a grain pair's B > A
-    if (c % kRun == kRun - 1 || c + 1 == n) ws.run_reach[c / kRun] = reach;
-  }
+  scan_pair_runs(level, store.keys, kRun, ws.run_reach, ws.wall_contacts);
   ws.wall_loads.resize(ws.wall_contacts.size());
   ws.deferred.clear();
   ws.shared_grains.clear();
@@ -233,16 +227,32 @@ void build_layout(ForcePassWorkspace& ws, const ContactStore& store, std::size_t
       ws.shared_offsets[s] = ws.shared_offsets[s - 1];
     ws.shared_offsets[0] = 0;
   }
-  // The grains each block clears: runs in grain order, then ordered by block.
+  // The grains each block clears: runs in grain order, then ordered by block. On one block,
+  // all of them; on several, a grain's owner, or for a grain that has none alone, a block by
+  // its index. The owners lie in long runs (a block's range of A), skipped eight at a time.
   const auto clearer = [&](std::size_t i) {
-    const std::uint8_t o = blocks > 1 ? ws.owner[i] : 0;
+    const std::uint8_t o = ws.owner[i];
     return o < blocks ? o : static_cast<std::uint32_t>(i * blocks / n_grains);
   };
-  ws.clear_ranges.clear();
-  for (std::size_t i = 0; i < n_grains;) {
-    const std::uint32_t k = clearer(i);
+  const auto same_owner_end = [&](std::size_t i) {  // the end of the run of ws.owner[i]
+    const std::uint8_t o = ws.owner[i];
+    const std::uint64_t all_o = 0x0101010101010101ull * o;
     std::size_t end = i + 1;
-    while (end < n_grains && clearer(end) == k) ++end;
+    for (std::uint64_t word; end + 8 <= n_grains; end += 8) {
+      std::memcpy(&word, ws.owner.data() + end, sizeof word);
+      if (word != all_o) break;
+    }
+    while (end < n_grains && ws.owner[end] == o) ++end;
+    return end;
+  };
+  ws.clear_ranges.clear();
+  if (blocks == 1 && n_grains > 0)
+    ws.clear_ranges.push_back({0, 0, static_cast<std::uint32_t>(n_grains)});
+  for (std::size_t i = 0; blocks > 1 && i < n_grains;) {
+    const std::uint32_t k = clearer(i);
+    std::size_t end = ws.owner[i] < blocks ? same_owner_end(i) : i + 1;
+    while (end < n_grains && clearer(end) == k)
+      end = ws.owner[end] < blocks ? same_owner_end(end) : end + 1;
     ws.clear_ranges.push_back(
         {k, static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(end)});
     i = end;
@@ -594,7 +604,7 @@ ForcePassStats force_pass(Grains& grains, Walls& walls, ContactStore& store,
   if (!ws.layout_valid || ws.layout_contacts != store.size() ||
       ws.layout_grains != grains.size() || ws.layout_blocks != blocks ||
       ws.layout_cuts != (balance ? balance->version() : 0))
-    build_layout(ws, store, grains.size(), blocks, balance);
+    build_layout(ws, store, grains.size(), blocks, balance, input.simd);
   // New batches start with the sliding branches; kept ones keep their guess.
   ws.sliding_guess.resize((store.size() + kBatch - 1) / kBatch,
                           ForcePassWorkspace::kSlidingMemory);
