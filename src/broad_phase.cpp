@@ -261,7 +261,8 @@ bool BroadPhase::update(const Grains& grains, const Walls& walls, int threads,
     if (!lost_.empty() || !added_.empty()) {
       edits_.plan(pairs, lost_, added_);
       edits_.move_kept(pairs);
-      for (std::size_t j = 0; j < added_.size(); ++j) pairs[edits_.inserted()[j]] = added_[j];
+      std::size_t j = 0;
+      edits_.for_each_inserted([&](std::uint32_t c) { pairs[c] = added_[j++]; });
     }
     for (const PairKey p : lost_) count(p, static_cast<std::uint32_t>(-1));
     for (const PairKey p : added_) count(p, 1);

@@ -38,7 +38,7 @@ void ContactHistories::follow(const PairEdits& edits) {
   edits.move_kept(m_s);
   edits.move_kept(u_n_prev);
   const ContactHistory h = ContactStore::fresh();
-  for (const std::uint32_t c : edits.inserted()) set(c, h);
+  edits.for_each_inserted([&](std::uint32_t c) { set(c, h); });
 }
 
 std::vector<ContactHistory> ContactHistories::records() const {

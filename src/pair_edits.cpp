@@ -16,19 +16,24 @@ void PairEdits::plan(const std::vector<PairKey>& list, const std::vector<PairKey
     from = std::lower_bound(from, list.end(), p);
     if (from == list.end() || !(*from == p))
       throw std::logic_error("PairEdits::plan: a pair to remove is not in the list");
-    removed_.push_back(static_cast<std::uint32_t>(from - list.begin()));
+    append(removed_, static_cast<std::size_t>(from - list.begin()));
   }
   // An added pair's place after: the kept pairs below it, plus the added pairs before it.
   inserted_.clear();
   from = list.begin();
-  std::size_t removed_below = 0;
+  std::size_t run = 0, removed_in_runs_before = 0;  // removed_[0, run) lie below
   for (std::size_t j = 0; j < added.size(); ++j) {
     from = std::lower_bound(from, list.end(), added[j]);
     if (from != list.end() && *from == added[j])
       throw std::logic_error("PairEdits::plan: a pair to add is in the list already");
     const auto below = static_cast<std::size_t>(from - list.begin());
-    while (removed_below < removed_.size() && removed_[removed_below] < below) ++removed_below;
-    inserted_.push_back(static_cast<std::uint32_t>(below - removed_below + j));
+    for (; run < removed_.size() && removed_[run].end <= below; ++run)
+      removed_in_runs_before += removed_[run].end - removed_[run].begin;
+    const std::size_t removed_below =
+        removed_in_runs_before + (run < removed_.size() && removed_[run].begin < below
+                                      ? below - removed_[run].begin
+                                      : 0);
+    append(inserted_, below - removed_below + j);
   }
   plan_moves();
 }
@@ -42,9 +47,9 @@ void PairEdits::plan_between(const std::vector<PairKey>& before,
   std::size_t i = 0, j = 0;
   while (i < before.size() || j < after.size()) {
     if (j == after.size() || (i < before.size() && before[i] < after[j])) {
-      removed_.push_back(static_cast<std::uint32_t>(i++));
+      append(removed_, i++);
     } else if (i == before.size() || after[j] < before[i]) {
-      inserted_.push_back(static_cast<std::uint32_t>(j++));
+      append(inserted_, j++);
     } else {
       ++i;
       ++j;
@@ -60,25 +65,31 @@ void PairEdits::clear() {
   moves_.clear();
 }
 
+void PairEdits::append(std::vector<Range>& ranges, std::size_t position) {
+  const auto p = static_cast<std::uint32_t>(position);
+  if (!ranges.empty() && ranges.back().end == p)
+    ++ranges.back().end;
+  else
+    ranges.push_back({p, p + 1});
+}
+
 void PairEdits::plan_moves() {
   // The runs of kept entries between the edits, and where each goes.
   moves_.clear();
   towards_back_.clear();
   std::size_t old = 0, now = 0, r = 0, s = 0;
   while (old < old_size_) {
-    if (r < removed_.size() && removed_[r] == old) {
-      ++old;
-      ++r;
+    if (r < removed_.size() && removed_[r].begin == old) {
+      old = removed_[r++].end;
       continue;
     }
-    if (s < inserted_.size() && inserted_[s] == now) {
-      ++now;
-      ++s;
+    if (s < inserted_.size() && inserted_[s].begin == now) {
+      now = inserted_[s++].end;
       continue;
     }
     std::size_t count = old_size_ - old;
-    if (r < removed_.size()) count = std::min<std::size_t>(count, removed_[r] - old);
-    if (s < inserted_.size()) count = std::min<std::size_t>(count, inserted_[s] - now);
+    if (r < removed_.size()) count = std::min<std::size_t>(count, removed_[r].begin - old);
+    if (s < inserted_.size()) count = std::min<std::size_t>(count, inserted_[s].begin - now);
     if (now < old) moves_.push_back({old, now, count});
     if (now > old) towards_back_.push_back({old, now, count});
     old += count;

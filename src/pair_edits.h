@@ -30,14 +30,26 @@ class PairEdits {
   bool empty() const { return removed_.empty() && inserted_.empty(); }
   std::size_t old_size() const { return old_size_; }
   std::size_t new_size() const { return new_size_; }
-  // Positions of the removed pairs in the list before, and of the inserted ones in the list
-  // after, ascending (plan's added[j] goes to inserted()[j]).
-  const std::vector<std::uint32_t>& removed() const { return removed_; }
-  const std::vector<std::uint32_t>& inserted() const { return inserted_; }
+  // Positions [begin, end), ascending and apart.
+  struct Range {
+    std::uint32_t begin, end;
+    friend bool operator==(Range l, Range r) { return l.begin == r.begin && l.end == r.end; }
+  };
+  // The removed pairs' positions in the list before, and the inserted ones' in the list
+  // after, as runs of consecutive positions: a full rebuild's edit of an empty list is one
+  // run (a position each would be 4 bytes a pair, beside the 32 of its history).
+  const std::vector<Range>& removed() const { return removed_; }
+  const std::vector<Range>& inserted() const { return inserted_; }
+  // Calls f(position) for each inserted position, ascending (plan's added[j] is the j-th).
+  template <class F>
+  void for_each_inserted(F&& f) const {
+    for (const Range& r : inserted_)
+      for (std::uint32_t c = r.begin; c < r.end; ++c) f(c);
+  }
 
   // Brings `v`, in the order of the list before (old_size() entries), into the order of the
   // list after: every kept entry moved to its new position, resized to new_size(). The entries
-  // at inserted() are left as they were found, for the caller to fill.
+  // at the inserted positions are left as they were found, for the caller to fill.
   template <class T>
   void move_kept(std::vector<T>& v) const {
     static_assert(std::is_trivially_copyable_v<T>);
@@ -55,7 +67,9 @@ class PairEdits {
   void plan_moves();
 
   std::size_t old_size_ = 0, new_size_ = 0;
-  std::vector<std::uint32_t> removed_, inserted_;
+  static void append(std::vector<Range>& ranges, std::size_t position);
+
+  std::vector<Range> removed_, inserted_;
   // In an order that lets each run move in place: first the runs that move towards the front,
   // front first, then those that move towards the back, back first. The destinations are
   // disjoint and in the order of the sources, so a run's destination overlaps only its own

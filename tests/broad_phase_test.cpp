@@ -122,12 +122,13 @@ void expect_edits_turn(const PairEdits& edits, const std::vector<PairKey>& befor
   ASSERT_EQ(edits.new_size(), after.size()) << where;
   std::vector<PairKey> edited = before;
   edits.move_kept(edited);
-  for (const std::uint32_t c : edits.inserted()) {
+  edits.for_each_inserted([&](std::uint32_t c) {
     EXPECT_FALSE(std::binary_search(before.begin(), before.end(), after[c])) << where;
     edited[c] = after[c];
-  }
-  for (const std::uint32_t c : edits.removed())
-    EXPECT_FALSE(std::binary_search(after.begin(), after.end(), before[c])) << where;
+  });
+  for (const PairEdits::Range& r : edits.removed())
+    for (std::uint32_t c = r.begin; c < r.end; ++c)
+      EXPECT_FALSE(std::binary_search(after.begin(), after.end(), before[c])) << where;
   EXPECT_EQ(edited, after) << where;
 }
 

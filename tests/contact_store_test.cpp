@@ -85,7 +85,8 @@ TEST(ContactStore, RandomAdoptionsAgainstAMap) {
     PairEdits edits;
     edits.plan(followed.keys, lost, added);
     edits.move_kept(followed.keys);
-    for (std::size_t j = 0; j < added.size(); ++j) followed.keys[edits.inserted()[j]] = added[j];
+    std::size_t j = 0;
+    edits.for_each_inserted([&](std::uint32_t c) { followed.keys[c] = added[j++]; });
     ASSERT_EQ(followed.keys, next);
     followed.history.follow(edits);
     ASSERT_EQ(followed.history.size(), next.size());

@@ -36,19 +36,24 @@ void expect_edits(const std::vector<PairKey>& before, const std::vector<PairKey>
   for (const PairKey& p : before) tags.push_back(p.packed());
   planned.move_kept(tags);
   ASSERT_EQ(tags.size(), after.size()) << where;
-  std::size_t inserted = 0;
-  for (std::size_t c = 0; c < after.size(); ++c) {
-    const bool is_new = !std::binary_search(before.begin(), before.end(), after[c]);
-    if (is_new) {
-      ASSERT_LT(inserted, planned.inserted().size()) << where;
-      EXPECT_EQ(planned.inserted()[inserted++], c) << where;
-    } else {
+  std::vector<std::uint32_t> inserted, want_inserted, removed, want_removed;
+  planned.for_each_inserted([&](std::uint32_t c) { inserted.push_back(c); });
+  for (std::uint32_t c = 0; c < after.size(); ++c) {
+    if (!std::binary_search(before.begin(), before.end(), after[c]))
+      want_inserted.push_back(c);
+    else
       EXPECT_EQ(tags[c], after[c].packed()) << where << ": kept pair at " << c;
-    }
   }
-  EXPECT_EQ(inserted, planned.inserted().size()) << where;
-  for (const std::uint32_t c : planned.removed())
-    EXPECT_FALSE(std::binary_search(after.begin(), after.end(), before[c])) << where;
+  EXPECT_EQ(inserted, want_inserted) << where;
+  for (std::uint32_t c = 0; c < before.size(); ++c)
+    if (!std::binary_search(after.begin(), after.end(), before[c])) want_removed.push_back(c);
+  for (const PairEdits::Range& r : planned.removed())
+    for (std::uint32_t c = r.begin; c < r.end; ++c) removed.push_back(c);
+  EXPECT_EQ(removed, want_removed) << where;
+  // The runs are maximal: apart from each other.
+  for (const auto* runs : {&planned.removed(), &planned.inserted()})
+    for (std::size_t k = 1; k < runs->size(); ++k)
+      EXPECT_LT((*runs)[k - 1].end, (*runs)[k].begin) << where;
 }
 
 std::vector<PairKey> random_list(std::mt19937_64& rng, std::size_t universe, double keep) {
@@ -101,6 +106,10 @@ TEST(PairEdits, PlanRefusesEditsThatDoNotFitTheList) {
   EXPECT_THROW(edits.plan(list, {{1, 2}}, {}), std::logic_error);  // not there to remove
   EXPECT_THROW(edits.plan(list, {}, {{0, 2}}), std::logic_error);  // there already
   EXPECT_NO_THROW(edits.plan(list, {{0, 2}}, {{1, 2}}));           // one out, one in
-  EXPECT_EQ(edits.removed(), std::vector<std::uint32_t>{1});
-  EXPECT_EQ(edits.inserted(), std::vector<std::uint32_t>{1});
+  using Runs = std::vector<PairEdits::Range>;
+  EXPECT_EQ(edits.removed(), (Runs{{1, 2}}));
+  EXPECT_EQ(edits.inserted(), (Runs{{1, 2}}));
+  // An empty list filled: one run, whatever its length.
+  edits.plan_between({}, list);
+  EXPECT_EQ(edits.inserted(), (Runs{{0, 3}}));
 }
