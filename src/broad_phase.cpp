@@ -267,11 +267,12 @@ bool BroadPhase::update(const Grains& grains, const Walls& walls, int threads,
     for (const PairKey p : lost_) count(p, static_cast<std::uint32_t>(-1));
     for (const PairKey p : added_) count(p, 1);
   }
-  // A full rebuild (the first one, or one where bodies were added) finds each pair twice:
-  // found_ then has room for twice the pairs, 16 bytes a pair kept for nothing. Give it back,
-  // and likewise the list of moved bodies, which then named every body (4 bytes a grain);
-  // other rebuilds, the usual ones, keep their buffers and allocate nothing.
-  if (grown && found_.capacity() > 1024) std::vector<PairKey>().swap(found_);
+  // A full rebuild (the first one, or one where bodies were added, or most moved) finds each
+  // pair twice: its buffers then have room for up to twice the pairs, 16 bytes a pair kept for
+  // nothing. Give them back, and likewise the list of moved bodies when it named every body
+  // (4 bytes a grain); other rebuilds, the usual ones, keep their buffers and allocate nothing.
+  for (std::vector<PairKey>* v : {&before_, &found_, &lost_, &added_})
+    if (v->capacity() > pairs.size() + pairs.size() / 2 + 1024) std::vector<PairKey>().swap(*v);
   if (grown && moved_bodies_.capacity() > 1024) std::vector<std::uint32_t>().swap(moved_bodies_);
   return true;
 }

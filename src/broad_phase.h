@@ -152,7 +152,7 @@ class BroadPhase {
   std::vector<PairKey> before_, found_, lost_, added_;
   PairEdits edits_;
   std::uint32_t query_body_ = 0;
-  std::vector<PairKey>* query_into_ = &found_;  // where QueryCallback writes
+  std::vector<PairKey>* query_into_ = nullptr;  // where QueryCallback writes (set a query)
   std::int64_t reinsertions_ = 0;
 };
 

@@ -25,13 +25,6 @@ void ContactHistories::reserve(std::size_t n) {
   u_n_prev.reserve(n);
 }
 
-void ContactHistories::resize(std::size_t n) {
-  f_s.resize(n);
-  f_r.resize(n);
-  m_s.resize(n);
-  u_n_prev.resize(n);
-}
-
 void ContactHistories::follow(const PairEdits& edits) {
   edits.move_kept(f_s);
   edits.move_kept(f_r);

@@ -33,7 +33,6 @@ struct ContactHistories {
   void push_back(const ContactHistory& h);
   void clear();
   void reserve(std::size_t n);
-  void resize(std::size_t n);  // new records zero
   // Follows the pair list through `edits`: kept records moved with their pairs, fresh ones
   // (ContactStore::fresh) for the pairs inserted.
   void follow(const PairEdits& edits);

@@ -65,10 +65,10 @@ class PairEdits {
     std::size_t from, to, count;
   };
   void plan_moves();
-
-  std::size_t old_size_ = 0, new_size_ = 0;
+  // Adds `position` to the runs, extending the last one where it follows it.
   static void append(std::vector<Range>& ranges, std::size_t position);
 
+  std::size_t old_size_ = 0, new_size_ = 0;
   std::vector<Range> removed_, inserted_;
   // In an order that lets each run move in place: first the runs that move towards the front,
   // front first, then those that move towards the back, back first. The destinations are
