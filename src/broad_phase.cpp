@@ -212,10 +212,13 @@ bool BroadPhase::update(const Grains& grains, const Walls& walls, int threads,
   // body in some pair (most leaving grains are in none), and not on a full rebuild (the whole
   // list is replaced).
   before_.clear();
-  if (!grown)
+  if (!grown) {
     for (std::size_t m = first_leaving; m < moved_bodies_.size(); ++m)
-      if (pair_count_[slot_of(moved_bodies_[m], grain_count)] > 0)
+      if (pair_count_[slot_of(moved_bodies_[m], grain_count)] > 0) {
         query(moved_bodies_[m], before_);
+        ++old_box_queries_;
+      }
+  }
   // Re-inserted (MoveProxy applies the box test again).
   std::int64_t reinserted = 0;
   for (std::size_t m = first_leaving; m < moved_bodies_.size(); ++m) {

@@ -117,6 +117,9 @@ class BroadPhase {
   static constexpr double kMaxSweepSkins = 3.0;
   void set_sweep_time(double seconds) { sweep_time_ = seconds; }
   std::int64_t reinsertions() const { return reinsertions_; }  // boxes moved so far
+  // Of the bodies whose boxes moved, those queried first for their pairs before (bodies in some
+  // pair; a full rebuild queries none), so far. Not checkpointed: a diagnostic.
+  std::int64_t old_box_queries() const { return old_box_queries_; }
 
   // Called back by b2DynamicTree::Query.
   bool QueryCallback(std::int32_t proxy_id);
@@ -154,6 +157,7 @@ class BroadPhase {
   std::uint32_t query_body_ = 0;
   std::vector<PairKey>* query_into_ = nullptr;  // where QueryCallback writes (set a query)
   std::int64_t reinsertions_ = 0;
+  std::int64_t old_box_queries_ = 0;
 };
 
 }  // namespace rolldem

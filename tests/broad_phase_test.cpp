@@ -324,6 +324,33 @@ TEST(BroadPhase, NoUpdateWhenNothingMoves) {
   EXPECT_TRUE(std::binary_search(bp.pairs().begin(), bp.pairs().end(), PairKey{1, 2}));
 }
 
+// A body's pairs before its re-insertion are asked of the tree only while it is in some pair:
+// a grain alone never, one that leaves its only pair no more once it has left it.
+TEST(BroadPhase, OnlyABodyInSomePairIsQueriedForItsPairsBefore) {
+  Grains g;
+  g.add({0.0, 0.0}, 0.005, unit_mass());
+  g.add({0.0099, 0.0}, 0.005, unit_mass());  // touching grain 0
+  g.add({1.0, 1.0}, 0.005, unit_mass());     // alone
+  BroadPhase bp(1e-3);
+  ASSERT_TRUE(bp.update(g, {}));
+  EXPECT_EQ(bp.pairs(), std::vector<PairKey>({{0, 1}}));
+  EXPECT_EQ(bp.old_box_queries(), 0);  // a full rebuild asks none
+  for (int step = 0; step < 20; ++step) {  // 2 skins a step: a re-insertion every step
+    g.x[2] += 2e-3;
+    ASSERT_TRUE(bp.update(g, {}));
+  }
+  EXPECT_EQ(bp.old_box_queries(), 0) << "a grain in no pair";
+  const std::int64_t moved_before = bp.reinsertions();
+  for (int step = 0; step < 20; ++step) {  // grain 1 leaves grain 0 within two steps
+    g.x[1] += 2e-3;
+    ASSERT_TRUE(bp.update(g, {}));
+  }
+  EXPECT_TRUE(bp.pairs().empty());
+  EXPECT_EQ(bp.reinsertions() - moved_before, 20);
+  EXPECT_GE(bp.old_box_queries(), 1);
+  EXPECT_LE(bp.old_box_queries(), 2) << "queried after it left its pair";
+}
+
 TEST(BroadPhase, FarFromTheOriginWithASmallSkin) {
   // At 50 m with a 1 micrometre skin Box2D works at 0.1/skin = 1e5 units per metre, i.e. at
   // 5e6 units where a float's spacing is 0.5 units = 5 micrometres: five skins. Its 0.1-unit
