@@ -131,12 +131,11 @@ bool BroadPhase::update(const Grains& grains, const Walls& walls, int threads,
                         std::vector<PairKey>& pairs, SimdLevel simd,
                         const ThreadBalance* balance) {
   moved_bodies_.clear();
+  edits_.clear();
   const bool grown = grain_proxy_.size() < grains.size() || wall_proxy_.size() < walls.size();
   if (grown) {
-    // New bodies: query every body afresh (every old pair is dropped as touching a moved body,
-    // and the old list stays whole for previous_pairs()).
+    // New bodies: query every body afresh; the list found replaces the old one.
     add_proxies(grains, walls);
-    moved_bodies_.clear();
     for (std::uint32_t i = 0; i < grains.size(); ++i) moved_bodies_.push_back(i);
     for (std::uint32_t k = 0; k < walls.size(); ++k) moved_bodies_.push_back(PairKey::wall_bit | k);
   }
@@ -240,18 +239,12 @@ bool BroadPhase::update(const Grains& grains, const Walls& walls, int threads,
     query(moved_bodies_[m], found_);
   std::sort(found_.begin(), found_.end());
   found_.erase(std::unique(found_.begin(), found_.end()), found_.end());
-  edits_.clear();
-  const auto count = [&](PairKey p, std::uint32_t change) {
-    pair_count_[p.a] += change;
-    pair_count_[slot_of(p.b, grain_count)] += change;
-  };
   if (grown) {
     // Every body queried: found_ is the new list; the pair counts (their slots renumbered)
     // counted afresh.
     edits_.plan_between(pairs, found_);
     pairs = found_;
-    pair_count_.assign(grains.size() + walls.size(), 0);
-    for (const PairKey p : pairs) count(p, 1);
+    count_pairs(pairs, grains.size(), walls.size());
   } else {
     std::sort(before_.begin(), before_.end());
     before_.erase(std::unique(before_.begin(), before_.end()), before_.end());
@@ -261,14 +254,18 @@ bool BroadPhase::update(const Grains& grains, const Walls& walls, int threads,
                         std::back_inserter(lost_));
     std::set_difference(found_.begin(), found_.end(), before_.begin(), before_.end(),
                         std::back_inserter(added_));
-    if (!lost_.empty() || !added_.empty()) {
-      edits_.plan(pairs, lost_, added_);
-      edits_.move_kept(pairs);
-      std::size_t j = 0;
-      edits_.for_each_inserted([&](std::uint32_t c) { pairs[c] = added_[j++]; });
+    edits_.plan(pairs, lost_, added_);
+    edits_.move_kept(pairs);
+    std::size_t j = 0;
+    edits_.for_each_inserted([&](std::uint32_t c) { pairs[c] = added_[j++]; });
+    for (const PairKey p : lost_) {
+      --pair_count_[p.a];
+      --pair_count_[slot_of(p.b, grain_count)];
     }
-    for (const PairKey p : lost_) count(p, static_cast<std::uint32_t>(-1));
-    for (const PairKey p : added_) count(p, 1);
+    for (const PairKey p : added_) {
+      ++pair_count_[p.a];
+      ++pair_count_[slot_of(p.b, grain_count)];
+    }
   }
   // A full rebuild (the first one, or one where bodies were added, or most moved) finds each
   // pair twice: its buffers then have room for up to twice the pairs, 16 bytes a pair kept for
@@ -278,6 +275,15 @@ bool BroadPhase::update(const Grains& grains, const Walls& walls, int threads,
     if (v->capacity() > pairs.size() + pairs.size() / 2 + 1024) std::vector<PairKey>().swap(*v);
   if (grown && moved_bodies_.capacity() > 1024) std::vector<std::uint32_t>().swap(moved_bodies_);
   return true;
+}
+
+void BroadPhase::count_pairs(const std::vector<PairKey>& pairs, std::size_t grain_count,
+                             std::size_t wall_count) {
+  pair_count_.assign(grain_count + wall_count, 0);
+  for (const PairKey& p : pairs) {
+    ++pair_count_[p.a];
+    ++pair_count_[slot_of(p.b, grain_count)];
+  }
 }
 
 BroadPhaseState BroadPhase::state() const {
@@ -310,11 +316,7 @@ void BroadPhase::restore(const BroadPhaseState& state, std::size_t grain_count,
   grain_inserted_ = state.grain_boxes;
   wall_inserted_ = state.wall_boxes;
   pairs_ = state.pairs;
-  pair_count_.assign(grain_count + wall_count, 0);
-  for (const PairKey& p : pairs_) {
-    ++pair_count_[p.a];
-    ++pair_count_[slot_of(p.b, grain_count)];
-  }
+  count_pairs(pairs_, grain_count, wall_count);
   edits_.clear();
   reinsertions_ = state.reinsertions;
 }

@@ -129,6 +129,9 @@ class BroadPhase {
   b2AABB wall_box(const Wall& w) const;
   std::int32_t create_proxy(const b2AABB& box, std::uint32_t body);
   void add_proxies(const Grains& grains, const Walls& walls);
+  // pair_count_ counted afresh from `pairs`.
+  void count_pairs(const std::vector<PairKey>& pairs, std::size_t grain_count,
+                   std::size_t wall_count);
 
   double skin_;
   double scale_;  // Box2D length units per metre

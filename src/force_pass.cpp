@@ -245,14 +245,16 @@ void build_layout(ForcePassWorkspace& ws, const ContactStore& store, std::size_t
     while (end < n_grains && ws.owner[end] == o) ++end;
     return end;
   };
+  const auto next_unlike = [&](std::size_t i) {  // past grain i and those owned as it is
+    return ws.owner[i] < blocks ? same_owner_end(i) : i + 1;
+  };
   ws.clear_ranges.clear();
   if (blocks == 1 && n_grains > 0)
     ws.clear_ranges.push_back({0, 0, static_cast<std::uint32_t>(n_grains)});
   for (std::size_t i = 0; blocks > 1 && i < n_grains;) {
     const std::uint32_t k = clearer(i);
-    std::size_t end = ws.owner[i] < blocks ? same_owner_end(i) : i + 1;
-    while (end < n_grains && clearer(end) == k)
-      end = ws.owner[end] < blocks ? same_owner_end(end) : end + 1;
+    std::size_t end = next_unlike(i);
+    while (end < n_grains && clearer(end) == k) end = next_unlike(end);
     ws.clear_ranges.push_back(
         {k, static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(end)});
     i = end;

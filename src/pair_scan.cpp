@@ -66,10 +66,7 @@ ROLLDEM_BUILD_AVX512 std::uint32_t scan_avx512(const PairKey* keys, std::size_t 
   return std::max(static_cast<std::uint32_t>(*std::max_element(lanes.begin(), lanes.end())), tail);
 }
 #else
-std::uint32_t scan_avx512(const PairKey* keys, std::size_t begin, std::size_t end,
-                          std::uint32_t* walls, std::size_t& wall_count) {
-  return scan_one_at_a_time(keys, begin, end, walls, wall_count);
-}
+constexpr ScanFn scan_avx512 = scan_one_at_a_time;  // no x86-64-v4 build elsewhere
 #endif
 
 }  // namespace
