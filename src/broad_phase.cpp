@@ -38,34 +38,52 @@ b2AABB grain_box_of(double x, double y, double r, double scale) {
   return scaled_box(x - r, y - r, x + r, y + r, scale);
 }
 
-// One loop over the grains' arrays that the compiler vectorizes (mark_grains_outside).
-[[gnu::always_inline]] inline void mark_outside(const double* __restrict x,
-                                                const double* __restrict y,
-                                                const double* __restrict r,
+// The grains' arrays the box test reads (the velocities only to look ahead).
+struct MarkArrays {
+  const double *x, *y, *r, *vx, *vy;  // m, m, m, m/s, m/s
+};
+
+// One loop over the grains' arrays that the compiler vectorizes (mark_grains_outside). kAhead:
+// a grain is marked too when its box would have left at x + v ahead (ahead in s).
+template <bool kAhead>
+[[gnu::always_inline]] inline void mark_outside(const MarkArrays& a, double ahead,
                                                 const b2AABB* __restrict inserted, double scale,
                                                 std::uint8_t* __restrict outside,
                                                 std::size_t begin, std::size_t end) {
-  for (std::size_t i = begin; i < end; ++i)
-    outside[i - begin] =
-        !tree_box_still_valid(tree_box_of(inserted[i]), grain_box_of(x[i], y[i], r[i], scale));
+  const double* __restrict x = a.x;
+  const double* __restrict y = a.y;
+  const double* __restrict r = a.r;
+  const double* __restrict vx = a.vx;
+  const double* __restrict vy = a.vy;
+  for (std::size_t i = begin; i < end; ++i) {
+    const b2AABB tree_box = tree_box_of(inserted[i]);
+    bool out = !tree_box_still_valid(tree_box, grain_box_of(x[i], y[i], r[i], scale));
+    if constexpr (kAhead)
+      out |= !tree_box_still_valid(
+          tree_box, grain_box_of(x[i] + vx[i] * ahead, y[i] + vy[i] * ahead, r[i], scale));
+    outside[i - begin] = out;
+  }
 }
 
-// One build of it per instruction set; the bodies are the same source.
-using MarkFn = void (*)(const double*, const double*, const double*, const b2AABB*, double,
-                        std::uint8_t*, std::size_t, std::size_t);
-void mark_baseline(const double* x, const double* y, const double* r, const b2AABB* inserted,
-                   double scale, std::uint8_t* outside, std::size_t begin, std::size_t end) {
-  mark_outside(x, y, r, inserted, scale, outside, begin, end);
+// One build of it per instruction set and kAhead; the bodies are the same source.
+using MarkFn = void (*)(const MarkArrays&, double, const b2AABB*, double, std::uint8_t*,
+                        std::size_t, std::size_t);
+template <bool kAhead>
+void mark_baseline(const MarkArrays& a, double ahead, const b2AABB* inserted, double scale,
+                   std::uint8_t* outside, std::size_t begin, std::size_t end) {
+  mark_outside<kAhead>(a, ahead, inserted, scale, outside, begin, end);
 }
-ROLLDEM_BUILD_AVX2 void mark_avx2(const double* x, const double* y, const double* r,
-                                   const b2AABB* inserted, double scale, std::uint8_t* outside,
-                                   std::size_t begin, std::size_t end) {
-  mark_outside(x, y, r, inserted, scale, outside, begin, end);
+template <bool kAhead>
+ROLLDEM_BUILD_AVX2 void mark_avx2(const MarkArrays& a, double ahead, const b2AABB* inserted,
+                                   double scale, std::uint8_t* outside, std::size_t begin,
+                                   std::size_t end) {
+  mark_outside<kAhead>(a, ahead, inserted, scale, outside, begin, end);
 }
-ROLLDEM_BUILD_AVX512 void mark_avx512(const double* x, const double* y, const double* r,
-                                       const b2AABB* inserted, double scale,
-                                       std::uint8_t* outside, std::size_t begin, std::size_t end) {
-  mark_outside(x, y, r, inserted, scale, outside, begin, end);
+template <bool kAhead>
+ROLLDEM_BUILD_AVX512 void mark_avx512(const MarkArrays& a, double ahead, const b2AABB* inserted,
+                                       double scale, std::uint8_t* outside, std::size_t begin,
+                                       std::size_t end) {
+  mark_outside<kAhead>(a, ahead, inserted, scale, outside, begin, end);
 }
 
 std::uint32_t slot_of(std::uint32_t body, std::size_t grain_count) {
@@ -80,10 +98,14 @@ BroadPhase::BroadPhase(double skin)
     : skin_(skin), scale_(b2_aabbExtension / skin), tree_(std::make_unique<b2DynamicTree>()) {}
 
 void mark_grains_outside(SimdLevel level, const Grains& g, const std::vector<b2AABB>& inserted,
-                         double scale, std::size_t begin, std::size_t end,
-                         std::uint8_t* outside) {
-  const MarkFn mark = build_for<MarkFn>(level, mark_baseline, mark_avx2, mark_avx512);
-  mark(g.x.data(), g.y.data(), g.r.data(), inserted.data(), scale, outside, begin, end);
+                         double scale, std::size_t begin, std::size_t end, std::uint8_t* outside,
+                         double ahead) {
+  const MarkFn mark =
+      ahead > 0.0
+          ? build_for<MarkFn>(level, mark_baseline<true>, mark_avx2<true>, mark_avx512<true>)
+          : build_for<MarkFn>(level, mark_baseline<false>, mark_avx2<false>, mark_avx512<false>);
+  const MarkArrays arrays{g.x.data(), g.y.data(), g.r.data(), g.vx.data(), g.vy.data()};
+  mark(arrays, ahead, inserted.data(), scale, outside, begin, end);
 }
 
 b2AABB BroadPhase::grain_box(const Grains& g, std::size_t i) const {
@@ -175,14 +197,27 @@ bool BroadPhase::update(const Grains& grains, const Walls& walls, int threads,
         if (t.flags[i]) found(begin + i);
     }
   };
-  ThreadTeam::local().run(blocks, [&](int k) {
-    BoxTestScratch& mine = box_test_[k];
-    const std::size_t begin = box_test_first_[k], end = box_test_first_[k + 1];
-    mark_grains_outside(simd, grains, grain_inserted_, scale_, begin, end, mine.flags.data());
-    std::size_t outside = 0;
-    scan(mine, begin, end, [&](std::size_t) { ++outside; });
-    mine.outside = outside;
-  });
+  // Marks and counts each thread's grains outside now, or within `ahead` seconds.
+  const auto box_test = [&](double ahead) {
+    ThreadTeam::local().run(blocks, [&](int k) {
+      BoxTestScratch& mine = box_test_[k];
+      const std::size_t begin = box_test_first_[k], end = box_test_first_[k + 1];
+      mark_grains_outside(simd, grains, grain_inserted_, scale_, begin, end, mine.flags.data(),
+                          ahead);
+      std::size_t outside = 0;
+      scan(mine, begin, end, [&](std::size_t) { ++outside; });
+      mine.outside = outside;
+    });
+  };
+  box_test(0.0);
+  // When some grain has left its box, the pairs are rebuilt: with them the boxes of the
+  // grains that would leave within the anticipation time (set_anticipation_time), so that the
+  // next rebuilds come fewer (a flying grain leaves its box every few tens of steps, each at
+  // its own step). Re-inserting a box early changes the candidates, never a touching pair.
+  if (!grown && anticipation_time_ > 0.0 &&
+      std::any_of(box_test_.begin(), box_test_.end(),
+                  [](const BoxTestScratch& t) { return t.outside > 0; }))
+    box_test(anticipation_time_);
   // The bodies whose boxes leave: the grains found outside, and the walls by the same test.
   // On a full rebuild every body is queried (moved_bodies_ names all), else only these.
   const std::size_t first_leaving = moved_bodies_.size();

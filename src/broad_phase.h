@@ -56,10 +56,12 @@ inline b2AABB tree_box_of(const b2AABB& inserted) {
 
 // For the grains [begin, end): outside[i - begin] = 1 where grain i's box (BroadPhase's, in Box2D
 // units `scale` per metre) has left its tree box, tree_box_of(inserted[i]), by
-// tree_box_still_valid; else 0. One loop in the build `level` (simd_level.h); every build gives
-// the same answers.
+// tree_box_still_valid, or, with `ahead` > 0 (s), would have left it at x + v ahead; else 0
+// (the velocities are read only then). One loop in the build `level` (simd_level.h); every
+// build gives the same answers.
 void mark_grains_outside(SimdLevel level, const Grains& g, const std::vector<b2AABB>& inserted,
-                         double scale, std::size_t begin, std::size_t end, std::uint8_t* outside);
+                         double scale, std::size_t begin, std::size_t end, std::uint8_t* outside,
+                         double ahead = 0.0);
 
 // What the broad phase's future answers depend on, for a checkpoint. Box2D stores a body's
 // fat box as the box it was last (re)inserted with, grown by b2_aabbExtension in float, so
@@ -116,6 +118,12 @@ class BroadPhase {
   // boxes; only the candidates beyond them differ.
   static constexpr double kMaxSweepSkins = 3.0;
   void set_sweep_time(double seconds) { sweep_time_ = seconds; }
+  // When a rebuild is due (some grain's box has left its tree box), the boxes of the grains
+  // whose boxes would leave within `seconds` at their present velocities (s, >= 0) are
+  // re-inserted with it, so that grains in flight share rebuilds rather than each setting off
+  // its own. 0, the default: only the boxes that have left. The pairs that touch are the
+  // same either way.
+  void set_anticipation_time(double seconds) { anticipation_time_ = seconds; }
   std::int64_t reinsertions() const { return reinsertions_; }  // boxes moved so far
   // Of the bodies whose boxes moved, those queried first for their pairs before (bodies in some
   // pair; a full rebuild queries none), so far. Not checkpointed: a diagnostic.
@@ -136,6 +144,7 @@ class BroadPhase {
   double skin_;
   double scale_;  // Box2D length units per metre
   double sweep_time_ = 0.0;  // s
+  double anticipation_time_ = 0.0;  // s
   std::unique_ptr<b2DynamicTree> tree_;
   std::vector<std::int32_t> grain_proxy_, wall_proxy_;
   std::vector<b2AABB> grain_inserted_, wall_inserted_;  // box of the last (re)insertion

@@ -71,8 +71,9 @@ bool Simulation::update_pairs() {
   // The candidate pairs are kept once, as the store's keys: the broad phase edits them in
   // place, and the histories follow its edits. A re-insertion that changes no pair changes
   // nothing here either. A moving grain's box is swept along its velocity over kSweepSteps
-  // steps.
+  // steps, and re-inserted with a rebuild when it would leave within kAnticipationSteps.
   broad_phase_.set_sweep_time(kSweepSteps * dt);
+  broad_phase_.set_anticipation_time(kAnticipationSteps * dt);
   if (!broad_phase_.update(grains, walls, threads, store_.keys, simd, &balance_for_threads()))
     return false;
   if (!broad_phase_.edits().empty()) {

@@ -97,6 +97,12 @@ class Simulation {
   // candidate pairs: +6% at 256, +36% at 1024), the main job's steps 11% shorter on 1 thread
   // and 16% on 2 (docs/benchmarks.md, session 11).
   static constexpr int kSweepSteps = 64;
+  // Steps ahead a rebuild of the pairs looks for grains about to leave their boxes, and
+  // re-inserts them with the ones that have (BroadPhase::set_anticipation_time). The main job
+  // rebuilt its pairs on 80% of its steps (102061 of 127693), each flying grain leaving its box
+  // at its own step; looking 16 steps ahead it rebuilds on 9972 of them, with 12% more
+  // re-insertions (32 steps: 7569 and +36%; docs/benchmarks.md, session 13).
+  static constexpr int kAnticipationSteps = 16;
 
  private:
   BroadPhase broad_phase_;
