@@ -136,9 +136,10 @@ MassProperties unit_mass() { return {1.0, 1.0}; }
 
 // A box of segment walls, a few more segments inside, and grains with a spread of radii
 // moving at random, some fast (many skins per step), reflected at the box.
-// sweep_time: BroadPhase::set_sweep_time, in steps (the step is dt = 1; the grains' velocities,
-// in m per step, are kept in Grains for it).
-void run_random_motion(std::uint64_t seed, double skin, int steps, double sweep_time = 0.0) {
+// sweep_time, anticipation_time: BroadPhase::set_sweep_time and set_anticipation_time, in steps
+// (the step is dt = 1; the grains' velocities, in m per step, are kept in Grains for them).
+void run_random_motion(std::uint64_t seed, double skin, int steps, double sweep_time = 0.0,
+                       double anticipation_time = 0.0) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   const double side = 0.15;
@@ -178,10 +179,12 @@ void run_random_motion(std::uint64_t seed, double skin, int steps, double sweep_
 
   BroadPhase bp(skin);
   bp.set_sweep_time(sweep_time);
+  bp.set_anticipation_time(anticipation_time);
   // One more, on a pair list kept outside it (as Simulation keeps it in its contact store),
   // its box test on three threads cut unevenly.
   BroadPhase external(skin);
   external.set_sweep_time(sweep_time);
+  external.set_anticipation_time(anticipation_time);
   std::vector<PairKey> external_pairs;
   ThreadBalance uneven(3);
   uneven.set_shares({1.0, 4.0, 2.0});
@@ -194,6 +197,7 @@ void run_random_motion(std::uint64_t seed, double skin, int steps, double sweep_
     if (step == 2 * steps / 3) {
       restored = std::make_unique<BroadPhase>(skin);
       restored->set_sweep_time(sweep_time);
+      restored->set_anticipation_time(anticipation_time);
       restored->restore(bp.state(), g.size(), walls.size());
     }
     const bool rebuilt = bp.update(g, walls);
@@ -259,6 +263,58 @@ TEST(BroadPhase, RandomMotionNeverMissesATouchingPair) {
 TEST(BroadPhase, SweptBoxesNeverMissATouchingPair) {
   run_random_motion(3, 1e-3, 400, 64.0);
   run_random_motion(4, 2e-4, 300, 1e4);  // every fast grain's sweep at its cap
+}
+
+// Boxes re-inserted ahead of their leaving, with a rebuild that another grain set off: the
+// candidates are still the overlapping tree boxes and a superset of the touching pairs.
+TEST(BroadPhase, AnticipatedReinsertionsNeverMissATouchingPair) {
+  run_random_motion(5, 1e-3, 400, 0.0, 16.0);
+  run_random_motion(6, 2e-4, 300, 64.0, 16.0);
+}
+
+// Grains in straight flight, far apart, each leaving its box at its own steps: looking 16 steps
+// ahead, one rebuild re-inserts the boxes of all those about to leave, so the rebuilds come
+// several times fewer (150 against 929, counted), for more re-insertions (a box ends up to 16
+// of its ~38 steps early: 2557 against 1912).
+TEST(BroadPhase, FlyingGrainsShareRebuildsWhenAnticipated) {
+  const double skin = 1e-3;  // m; the step is dt = 1
+  struct Counts {
+    int rebuilds = 0;
+    std::int64_t reinsertions = 0;
+  };
+  const auto run = [&](double anticipation_time) {
+    Grains g;
+    for (int k = 0; k < 24; ++k) {  // 1 m apart, at 0.03 to 0.08 skins a step, every heading
+      g.add({1.0 * (k % 6), 1.0 * (k / 6)}, 0.002, unit_mass());
+      const double speed = skin * (0.03 + 0.05 * k / 23.0), angle = 0.7 + 0.26 * k;
+      g.vx[k] = speed * std::cos(angle);
+      g.vy[k] = speed * std::sin(angle);
+    }
+    BroadPhase bp(skin);
+    bp.set_sweep_time(16.0);
+    bp.set_anticipation_time(anticipation_time);
+    bp.update(g, {});
+    const std::int64_t first = bp.reinsertions();
+    Counts c;
+    for (int step = 0; step < 3000; ++step) {
+      for (std::size_t i = 0; i < g.size(); ++i) {
+        g.x[i] += g.vx[i];
+        g.y[i] += g.vy[i];
+      }
+      c.rebuilds += bp.update(g, {});
+      EXPECT_TRUE(bp.pairs().empty()) << "step " << step;  // never near each other
+    }
+    c.reinsertions = bp.reinsertions() - first;
+    return c;
+  };
+  const Counts plain = run(0.0), anticipated = run(16.0);
+  // Each grain leaves its box every ~38 steps (1912 re-insertions on 929 steps, counted).
+  EXPECT_GT(plain.rebuilds, 800);
+  EXPECT_LT(4 * anticipated.rebuilds, plain.rebuilds)
+      << anticipated.rebuilds << " against " << plain.rebuilds;
+  EXPECT_GE(anticipated.reinsertions, plain.reinsertions);
+  EXPECT_LT(anticipated.reinsertions, 1.5 * static_cast<double>(plain.reinsertions))
+      << anticipated.reinsertions << " against " << plain.reinsertions;
 }
 
 // A grain in straight flight: swept 3 skins ahead, its box is re-inserted once every ~4 skins of
@@ -513,5 +569,29 @@ TEST(BroadPhase, BoxTestSameOnEveryBuild) {
                                      {990, g.size()}})
       mark_grains_outside(level, g, inserted, scale, begin, end, got.data() + begin);
     EXPECT_EQ(got, want) << simd_level_name(level);
+  }
+  // Looking ahead: marked where the box has left now or would have at x + v ahead, the
+  // velocities up to a margin a step (ahead = 1 s), on every build.
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    g.vx[i] = b2_aabbExtension / scale * unit(rng);
+    g.vy[i] = b2_aabbExtension / scale * unit(rng);
+  }
+  Grains moved = g;
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    moved.x[i] += g.vx[i] * 1.0;
+    moved.y[i] += g.vy[i] * 1.0;
+  }
+  std::vector<std::uint8_t> then(g.size(), 7), want_ahead(g.size(), 7);
+  mark_grains_outside(SimdLevel::baseline, moved, inserted, scale, 0, g.size(), then.data());
+  for (std::size_t i = 0; i < g.size(); ++i) want_ahead[i] = want[i] | then[i];
+  EXPECT_GT(std::count(want_ahead.begin(), want_ahead.end(), 1), outside + 50)
+      << "looking ahead marks more";
+  for (SimdLevel level : {SimdLevel::baseline, SimdLevel::avx2, SimdLevel::avx512}) {
+    if (!simd_level_supported(level)) continue;
+    std::vector<std::uint8_t> got(g.size(), 7);
+    for (const auto& [begin, end] : {std::pair<std::size_t, std::size_t>{0, 13}, {13, 990},
+                                     {990, g.size()}})
+      mark_grains_outside(level, g, inserted, scale, begin, end, got.data() + begin, 1.0);
+    EXPECT_EQ(got, want_ahead) << simd_level_name(level);
   }
 }
