@@ -100,8 +100,9 @@ class Simulation {
   // Steps ahead a rebuild of the pairs looks for grains about to leave their boxes, and
   // re-inserts them with the ones that have (BroadPhase::set_anticipation_time). The main job
   // rebuilt its pairs on 80% of its steps (102061 of 127693), each flying grain leaving its box
-  // at its own step; looking 16 steps ahead it rebuilds on 9972 of them, with 12% more
-  // re-insertions (32 steps: 7569 and +36%; docs/benchmarks.md, session 13).
+  // at its own step; looking 16 steps ahead it rebuilds on 7415, with 12% more re-insertions
+  // (8 steps: 13007 and +5%; 32: 4769 and +35%), and runs ~12% faster on 2 threads
+  // (docs/benchmarks.md, session 13).
   static constexpr int kAnticipationSteps = 16;
 
  private:
