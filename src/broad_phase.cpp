@@ -198,7 +198,7 @@ bool BroadPhase::update(const Grains& grains, const Walls& walls, int threads,
     }
   };
   // Marks and counts each thread's grains outside now, or within `ahead` seconds.
-  const auto box_test = [&](double ahead) {
+  const auto run_box_test = [&](double ahead) {
     ThreadTeam::local().run(blocks, [&](int k) {
       BoxTestScratch& mine = box_test_[k];
       const std::size_t begin = box_test_first_[k], end = box_test_first_[k + 1];
@@ -209,7 +209,7 @@ bool BroadPhase::update(const Grains& grains, const Walls& walls, int threads,
       mine.outside = outside;
     });
   };
-  box_test(0.0);
+  run_box_test(0.0);
   // When some grain has left its box, the pairs are rebuilt: with them the boxes of the
   // grains that would leave within the anticipation time (set_anticipation_time), so that the
   // next rebuilds come fewer (a flying grain leaves its box every few tens of steps, each at
@@ -217,7 +217,7 @@ bool BroadPhase::update(const Grains& grains, const Walls& walls, int threads,
   if (!grown && anticipation_time_ > 0.0 &&
       std::any_of(box_test_.begin(), box_test_.end(),
                   [](const BoxTestScratch& t) { return t.outside > 0; }))
-    box_test(anticipation_time_);
+    run_box_test(anticipation_time_);
   // The bodies whose boxes leave: the grains found outside, and the walls by the same test.
   // On a full rebuild every body is queried (moved_bodies_ names all), else only these.
   const std::size_t first_leaving = moved_bodies_.size();
