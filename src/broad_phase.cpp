@@ -293,14 +293,8 @@ bool BroadPhase::update(const Grains& grains, const Walls& walls, int threads,
     edits_.move_kept(pairs);
     std::size_t j = 0;
     edits_.for_each_inserted([&](std::uint32_t c) { pairs[c] = added_[j++]; });
-    for (const PairKey p : lost_) {
-      --pair_count_[p.a];
-      --pair_count_[slot_of(p.b, grain_count)];
-    }
-    for (const PairKey p : added_) {
-      ++pair_count_[p.a];
-      ++pair_count_[slot_of(p.b, grain_count)];
-    }
+    for (const PairKey p : lost_) count_pair(p, -1, grain_count);
+    for (const PairKey p : added_) count_pair(p, +1, grain_count);
   }
   // A full rebuild (the first one, or one where bodies were added, or most moved) finds each
   // pair twice: its buffers then have room for up to twice the pairs, 16 bytes a pair kept for
@@ -315,10 +309,12 @@ bool BroadPhase::update(const Grains& grains, const Walls& walls, int threads,
 void BroadPhase::count_pairs(const std::vector<PairKey>& pairs, std::size_t grain_count,
                              std::size_t wall_count) {
   pair_count_.assign(grain_count + wall_count, 0);
-  for (const PairKey& p : pairs) {
-    ++pair_count_[p.a];
-    ++pair_count_[slot_of(p.b, grain_count)];
-  }
+  for (const PairKey& p : pairs) count_pair(p, +1, grain_count);
+}
+
+void BroadPhase::count_pair(PairKey p, int change, std::size_t grain_count) {
+  pair_count_[p.a] += static_cast<std::uint32_t>(change);  // modulo 2^32: -1 takes one off
+  pair_count_[slot_of(p.b, grain_count)] += static_cast<std::uint32_t>(change);
 }
 
 BroadPhaseState BroadPhase::state() const {

@@ -140,6 +140,8 @@ class BroadPhase {
   // pair_count_ counted afresh from `pairs`.
   void count_pairs(const std::vector<PairKey>& pairs, std::size_t grain_count,
                    std::size_t wall_count);
+  // Both bodies of `p` in one pair more (change +1) or less (-1).
+  void count_pair(PairKey p, int change, std::size_t grain_count);
 
   double skin_;
   double scale_;  // Box2D length units per metre

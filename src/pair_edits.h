@@ -40,11 +40,16 @@ class PairEdits {
   // run (a position each would be 4 bytes a pair, beside the 32 of its history).
   const std::vector<Range>& removed() const { return removed_; }
   const std::vector<Range>& inserted() const { return inserted_; }
+  // Calls f(position) for each position of `runs`, ascending.
+  template <class F>
+  static void for_each_position(const std::vector<Range>& runs, F&& f) {
+    for (const Range& r : runs)
+      for (std::uint32_t c = r.begin; c < r.end; ++c) f(c);
+  }
   // Calls f(position) for each inserted position, ascending (plan's added[j] is the j-th).
   template <class F>
   void for_each_inserted(F&& f) const {
-    for (const Range& r : inserted_)
-      for (std::uint32_t c = r.begin; c < r.end; ++c) f(c);
+    for_each_position(inserted_, f);
   }
 
   // Brings `v`, in the order of the list before (old_size() entries), into the order of the

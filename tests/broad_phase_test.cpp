@@ -126,9 +126,9 @@ void expect_edits_turn(const PairEdits& edits, const std::vector<PairKey>& befor
     EXPECT_FALSE(std::binary_search(before.begin(), before.end(), after[c])) << where;
     edited[c] = after[c];
   });
-  for (const PairEdits::Range& r : edits.removed())
-    for (std::uint32_t c = r.begin; c < r.end; ++c)
-      EXPECT_FALSE(std::binary_search(after.begin(), after.end(), before[c])) << where;
+  PairEdits::for_each_position(edits.removed(), [&](std::uint32_t c) {
+    EXPECT_FALSE(std::binary_search(after.begin(), after.end(), before[c])) << where;
+  });
   EXPECT_EQ(edited, after) << where;
 }
 
@@ -177,14 +177,16 @@ void run_random_motion(std::uint64_t seed, double skin, int steps, double sweep_
   };
   add_grains(300);
 
+  const auto set_times = [&](BroadPhase& b) {
+    b.set_sweep_time(sweep_time);
+    b.set_anticipation_time(anticipation_time);
+  };
   BroadPhase bp(skin);
-  bp.set_sweep_time(sweep_time);
-  bp.set_anticipation_time(anticipation_time);
+  set_times(bp);
   // One more, on a pair list kept outside it (as Simulation keeps it in its contact store),
   // its box test on three threads cut unevenly.
   BroadPhase external(skin);
-  external.set_sweep_time(sweep_time);
-  external.set_anticipation_time(anticipation_time);
+  set_times(external);
   std::vector<PairKey> external_pairs;
   ThreadBalance uneven(3);
   uneven.set_shares({1.0, 4.0, 2.0});
@@ -196,8 +198,7 @@ void run_random_motion(std::uint64_t seed, double skin, int steps, double sweep_
     if (step == steps / 3) add_grains(30);  // bodies added mid-run
     if (step == 2 * steps / 3) {
       restored = std::make_unique<BroadPhase>(skin);
-      restored->set_sweep_time(sweep_time);
-      restored->set_anticipation_time(anticipation_time);
+      set_times(*restored);
       restored->restore(bp.state(), g.size(), walls.size());
     }
     const bool rebuilt = bp.update(g, walls);

@@ -47,8 +47,7 @@ void expect_edits(const std::vector<PairKey>& before, const std::vector<PairKey>
   EXPECT_EQ(inserted, want_inserted) << where;
   for (std::uint32_t c = 0; c < before.size(); ++c)
     if (!std::binary_search(after.begin(), after.end(), before[c])) want_removed.push_back(c);
-  for (const PairEdits::Range& r : planned.removed())
-    for (std::uint32_t c = r.begin; c < r.end; ++c) removed.push_back(c);
+  PairEdits::for_each_position(planned.removed(), [&](std::uint32_t c) { removed.push_back(c); });
   EXPECT_EQ(removed, want_removed) << where;
   // The runs are maximal: apart from each other.
   for (const auto* runs : {&planned.removed(), &planned.inserted()})
