@@ -146,11 +146,14 @@ template <ContactMechanisms M, bool kPaper, bool kStagedA, bool kSliding>
   const double r_eff = kPaper ? 0.0 : 2.0 * r_a * r_b / (r_a + r_b);
   const bool first_met = h_u_n_prev != h_u_n_prev;  // NaN: overlap unknown
 
-  // normal_force, eqs. 34-35; exp_small's series only (the scalar law takes the rest).
+  // normal_force, eqs. 34-35; exp_small's series only (the scalar law takes the rest): one
+  // x^8 tail, at the ratio or at half of it.
   const double ratio = u_n / radius_sum;
-  const double series =
-      ratio < detail::kExpShortSeriesEnd ? detail::exp_short_series(ratio)
-                                         : detail::exp_long_series(ratio);
+  const bool long_series = ratio < detail::kExpLongSeriesEnd;
+  const double tail = detail::exp_long_tail(long_series ? ratio : 0.5 * ratio);
+  const double series = ratio < detail::kExpShortSeriesEnd ? detail::exp_short_series(ratio)
+                        : long_series                      ? 1.0 + tail
+                                                           : detail::exp_from_half_tail(tail);
   const double k_secant = p.exponential != 0 ? p.k_n * series : p.k_n;
   const double du = u_n - h_u_n_prev;
   const double spring = k_secant * u_n;
@@ -158,7 +161,7 @@ template <ContactMechanisms M, bool kPaper, bool kStagedA, bool kSliding>
   const double trial = spring + damping;
   // Bitwise, not short-circuit: no branches in a lane.
   const bool regular = (u_n > 0.0) & (trial >= 0.0) &
-                       ((p.exponential == 0) | (ratio < detail::kExpLongSeriesEnd)) &
+                       ((p.exponential == 0) | (ratio < detail::kExpHalvedSeriesEnd)) &
                        !first_met & !wall;
   const double f_n = trial;
   const double normal_dissipated = damping * du;

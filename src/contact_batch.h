@@ -52,7 +52,7 @@ struct ContactBatch {
   enum Status : std::int64_t {
     fast = 0,    // closed; the outputs below are the contact's results, its history written
     apart = 1,   // apart now and at the previous step: no law, the history cleared, no energy
-    scalar = 2,  // run the scalar law (a wall; opening, clipped, first met; u_N/(r_A+r_B) >= 0.05;
+    scalar = 2,  // run the scalar law (a wall; opening, clipped, first met; u_N/(r_A+r_B) >= 0.1;
                  // sliding, when the kernel ran without the sliding branches)
   };
 

@@ -15,25 +15,34 @@ namespace detail {
 
 // exp(x) for the overlaps of the exponential law (x = u_N/(r_A+r_B)), by its Taylor series:
 // to x^4 below 1e-3 (the omitted x^5/120 is below 1e-17), to x^8 below 0.05 (the omitted
-// x^9/9! below 6e-18, 1/20 of an ulp), std::exp beyond. The series are what the SIMD lanes of
-// the force pass evaluate (contact_batch.cpp); std::exp is left to the scalar path.
+// x^9/9! below 6e-18, 1/20 of an ulp); below 0.1 as exp(x/2)^2 = 1 + t (2 + t) with
+// t = exp(x/2) - 1 by the x^8 series less its 1, so that only the last addition rounds at the
+// scale of 1 (at most 0.68 ulp from exp(x), 96% correctly rounded, sampled; std::exp: 0.50);
+// std::exp beyond. The series are what the SIMD lanes of the force pass evaluate
+// (contact_batch.cpp); std::exp is left to the scalar path. Loaded to 5-10% overlaps, the
+// main job's panel has 6% of its contacts there (docs/benchmarks.md, session 14).
 inline constexpr double kExpShortSeriesEnd = 1e-3;
 inline constexpr double kExpLongSeriesEnd = 0.05;
+inline constexpr double kExpHalvedSeriesEnd = 0.1;
 inline double exp_short_series(double x) {
   return 1.0 + x * (1.0 + x * (0.5 + x * (1.0 / 6.0 + x * (1.0 / 24.0))));
 }
-inline double exp_long_series(double x) {
-  return 1.0 +
-         x * (1.0 +
+// exp(x) - 1 to x^8, for x < kExpLongSeriesEnd.
+inline double exp_long_tail(double x) {
+  return x * (1.0 +
               x * (0.5 +
                    x * (1.0 / 6.0 +
                         x * (1.0 / 24.0 +
                              x * (1.0 / 120.0 +
                                   x * (1.0 / 720.0 + x * (1.0 / 5040.0 + x * (1.0 / 40320.0))))))));
 }
+inline double exp_long_series(double x) { return 1.0 + exp_long_tail(x); }
+// From the tail at x/2 (exp_long_tail(0.5 x)), for kExpLongSeriesEnd <= x < kExpHalvedSeriesEnd.
+inline double exp_from_half_tail(double t) { return 1.0 + t * (2.0 + t); }
 inline double exp_small(double x) {
   if (x < kExpShortSeriesEnd) return exp_short_series(x);
   if (x < kExpLongSeriesEnd) return exp_long_series(x);
+  if (x < kExpHalvedSeriesEnd) return exp_from_half_tail(exp_long_tail(0.5 * x));
   return std::exp(x);
 }
 

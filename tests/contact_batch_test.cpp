@@ -60,7 +60,7 @@ std::uint32_t add_random_grain(std::mt19937_64& rng, Lanes& lanes) {
 }
 
 // A random contact of two grains about 5 mm in radius: overlap ratios u_n / (r_A + r_B) from
-// -0.01 (apart) to 0.06 (beyond exp_small's series), spins and velocities of a shaken panel,
+// -0.01 (apart) to 0.12 (beyond exp_small's series), spins and velocities of a shaken panel,
 // histories up to twice their caps, some first met (NaN), some just opened, some walls. A is
 // the grain `shared_a` when given (several contacts on one grain), else a new one.
 void add_random_contact(std::mt19937_64& rng, Lanes& lanes, double k_n,
@@ -68,7 +68,7 @@ void add_random_contact(std::mt19937_64& rng, Lanes& lanes, double k_n,
   std::uniform_real_distribution<double> unit(-1.0, 1.0), fraction(0.0, 1.0);
   const std::uint32_t a = shared_a ? *shared_a : add_random_grain(rng, lanes);
   const double r_a = lanes.r[a], r_b = 0.005 * (1.0 + 0.02 * unit(rng));
-  const double ratio = -0.01 + 0.07 * fraction(rng);
+  const double ratio = -0.01 + 0.13 * fraction(rng);
   const double d = (r_a + r_b) * (1.0 - ratio);
   const double angle = 3.14159 * unit(rng);
   const double ax = lanes.x[a], ay = lanes.y[a];
@@ -136,7 +136,7 @@ void check_lane(const Lanes& in, const ContactHistory& h, const ContactBatch& ou
   const bool first_met = std::isnan(h.u_n_prev);
   const double ratio = frame.inc.u_n / frame.inc.radius_sum;
   const bool regular = !first_met && frame.inc.u_n > 0.0 && result.loads.f_n > 0.0 &&
-                       (p.normal_law == NormalLaw::linear || ratio < 0.05);
+                       (p.normal_law == NormalLaw::linear || ratio < detail::kExpHalvedSeriesEnd);
   if (!regular) {
     EXPECT_EQ(status, ContactBatch::scalar);
     expect_unchanged();
@@ -261,13 +261,22 @@ TEST(ContactBatch, LevelsResolveToWhatTheCpuRuns) {
 }
 
 TEST(ContactBatch, ExpSeriesWithinAnUlpOfExp) {
-  // exp_small's long series replaces std::exp on [1e-3, 0.05) (the lanes cannot call it).
-  double worst = 0.0;
-  for (int k = 0; k <= 10000; ++k) {
-    const double x = 1e-3 + (0.05 - 1e-3) * k / 10000.0;
-    const double want = std::exp(x);
-    worst = std::max(worst, std::abs(exp_small(x) - want) / want);
+  // exp_small's series replace std::exp on [1e-3, 0.1) (the lanes cannot call it): the long
+  // one on [1e-3, 0.05), exp(x/2)^2 from its tail on [0.05, 0.1). Against expl, in ulps of the
+  // result: std::exp is within 0.5 (correctly rounded nearly everywhere).
+  const auto ulps_off = [](double x) {
+    const double got = exp_small(x);
+    const long double want = std::exp(static_cast<long double>(x));
+    return static_cast<double>(std::abs(static_cast<long double>(got) - want) /
+                               (std::nextafter(got, 2.0 * got) - got));
+  };
+  double worst_long = 0.0, worst_halved = 0.0;
+  for (int k = 0; k <= 20000; ++k) {
+    worst_long = std::max(worst_long, ulps_off(1e-3 + (0.05 - 1e-3) * k / 20000.0));
+    worst_halved = std::max(worst_halved, ulps_off(0.05 + 0.05 * k / 20001.0));
   }
-  EXPECT_LE(worst, std::numeric_limits<double>::epsilon());
-  EXPECT_EQ(exp_small(0.07), std::exp(0.07));
+  EXPECT_LE(worst_long, 0.6);
+  EXPECT_LE(worst_halved, 0.7);
+  EXPECT_EQ(exp_small(0.1), std::exp(0.1));
+  EXPECT_EQ(exp_small(0.12), std::exp(0.12));
 }
