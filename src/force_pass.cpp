@@ -474,16 +474,19 @@ ForcePassStats force_pass_impl(Grains& g, Walls& walls, ContactStore& store,
           // Stage 2: each contact's results, from the lanes or the scalar path, onto the grains
           // (or slots, or the wall's list) in store order. A closed contact's loads go onto each
           // grain; a shared grain's slot takes them, zero when open. A batch whose lanes are all
-          // fast (so no wall) and touch no shared grain takes a loop without those tests: the
-          // same additions in the same order.
+          // fast or apart (so no wall) and touch no shared grain takes a loop without those
+          // tests: the same additions in the same order, an apart lane's loads as zeros, which
+          // change no sum (a sum of loads started from +0 is never -0). Where pairs come apart
+          // (22% of the main job's lanes after its lattice fails), the batches with an apart
+          // lane were 79% of them.
           bool plain = fast_path &&
                        (next_deferred == deferred_end || *next_deferred >= 2 * (batch + n_batch));
+          std::int64_t statuses = 0;  // ContactBatch::fast is 0, apart 1, scalar 2
           if (plain) {
-            std::int64_t statuses = 0;  // ContactBatch::fast is 0
             for (std::size_t s = 0; s < n_batch; ++s) statuses |= lanes.status[s];
-            plain = statuses == ContactBatch::fast;
+            plain = statuses <= ContactBatch::apart;
           }
-          if (plain) {
+          if (plain && statuses == ContactBatch::fast) {
             for (std::size_t s = 0; s < n_batch; ++s) {
               const PairKey key = keys[batch + s];
               onto_a(key.a, {lanes.fa_x[s], lanes.fa_y[s], lanes.moment_a[s]});
@@ -491,6 +494,17 @@ ForcePassStats force_pass_impl(Grains& g, Walls& walls, ContactStore& store,
               batch_sliding += lanes.sliding[s];
             }
             batch_active = n_batch;
+          } else if (plain) {
+            for (std::size_t s = 0; s < n_batch; ++s) {
+              const PairKey key = keys[batch + s];
+              const bool closed = lanes.status[s] == ContactBatch::fast;
+              onto_a(key.a, closed ? Loads{lanes.fa_x[s], lanes.fa_y[s], lanes.moment_a[s]}
+                                   : Loads{});
+              onto_b(key.b, closed ? Loads{lanes.fb_x[s], lanes.fb_y[s], lanes.moment_b[s]}
+                                   : Loads{});
+              batch_sliding += closed ? lanes.sliding[s] : 0;
+              batch_active += closed;
+            }
           }
           for (std::size_t s = 0; s < n_batch && !plain; ++s) {
             const std::size_t c = batch + s;
