@@ -147,13 +147,11 @@ template <ContactMechanisms M, bool kPaper, bool kStagedA, bool kSliding>
   const bool first_met = h_u_n_prev != h_u_n_prev;  // NaN: overlap unknown
 
   // normal_force, eqs. 34-35; exp_small's series only (the scalar law takes the rest): one
-  // x^8 tail, at the ratio or at half of it.
+  // tail, at the ratio or at half of it.
   const double ratio = u_n / radius_sum;
-  const bool long_series = ratio < detail::kExpLongSeriesEnd;
-  const double tail = detail::exp_long_tail(long_series ? ratio : 0.5 * ratio);
-  const double series = ratio < detail::kExpShortSeriesEnd ? detail::exp_short_series(ratio)
-                        : long_series                      ? 1.0 + tail
-                                                           : detail::exp_from_half_tail(tail);
+  const bool whole = ratio < detail::kExpSeriesEnd;
+  const double tail = detail::exp_tail(whole ? ratio : 0.5 * ratio);
+  const double series = detail::exp_from_tail(tail, whole ? 1.0 : 2.0 + tail);
   const double k_secant = p.exponential != 0 ? p.k_n * series : p.k_n;
   const double du = u_n - h_u_n_prev;
   const double spring = k_secant * u_n;

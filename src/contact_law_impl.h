@@ -13,36 +13,34 @@ inline double spring_energy(double f, double k) { return k > 0.0 ? f * f * (0.5 
 
 namespace detail {
 
-// exp(x) for the overlaps of the exponential law (x = u_N/(r_A+r_B)), by its Taylor series:
-// to x^4 below 1e-3 (the omitted x^5/120 is below 1e-17), to x^8 below 0.05 (the omitted
-// x^9/9! below 6e-18, 1/20 of an ulp); below 0.1 as exp(x/2)^2 = 1 + t (2 + t) with
-// t = exp(x/2) - 1 by the x^8 series less its 1, so that only the last addition rounds at the
-// scale of 1 (at most 0.68 ulp from exp(x), 96% correctly rounded, sampled; std::exp: 0.50);
-// std::exp beyond. The series are what the SIMD lanes of the force pass evaluate
-// (contact_batch.cpp); std::exp is left to the scalar path. Loaded to 5-10% overlaps, the
-// main job's panel has 6% of its contacts there (docs/benchmarks.md, session 14).
-inline constexpr double kExpShortSeriesEnd = 1e-3;
-inline constexpr double kExpLongSeriesEnd = 0.05;
+// exp(x) for the overlaps of the exponential law (x = u_N/(r_A+r_B)), by its Taylor series to
+// x^8 below 0.05 (the omitted x^9/9! below 6e-18, 1/20 of an ulp; within 0.57 ulp of exp,
+// sampled); below 0.1 as exp(x/2)^2 = 1 + t (2 + t) with t = exp(x/2) - 1 by the same series
+// less its 1, so that only the last addition rounds at the scale of 1 (within 0.72 ulp, 95%
+// correctly rounded; std::exp: 0.50); std::exp beyond. The series are what the SIMD lanes of
+// the force pass evaluate (contact_batch.cpp), one tail a lane; std::exp is left to the scalar
+// path. Loaded to 5-10% overlaps, the main job's panel has 6% of its contacts there
+// (docs/benchmarks.md, session 14).
+inline constexpr double kExpSeriesEnd = 0.05;
 inline constexpr double kExpHalvedSeriesEnd = 0.1;
-inline double exp_short_series(double x) {
-  return 1.0 + x * (1.0 + x * (0.5 + x * (1.0 / 6.0 + x * (1.0 / 24.0))));
+// exp(x) - 1 to x^8, for x < kExpSeriesEnd: x (c0 + c1 x + ... + c7 x^7), c_k = 1/(k+1)!, in
+// Estrin's order (pairs, then pairs of pairs by x^2, then by x^4): 7 operations deep instead of
+// Horner's 15, on the lanes' longest chain (overlap -> stiffness -> force -> caps -> loads).
+inline double exp_tail(double x) {
+  const double x2 = x * x;
+  const double low = (1.0 + 0.5 * x) + (1.0 / 6.0 + (1.0 / 24.0) * x) * x2;
+  const double high = (1.0 / 120.0 + (1.0 / 720.0) * x) + (1.0 / 5040.0 + (1.0 / 40320.0) * x) * x2;
+  return x * (low + high * (x2 * x2));
 }
-// exp(x) - 1 to x^8, for x < kExpLongSeriesEnd.
-inline double exp_long_tail(double x) {
-  return x * (1.0 +
-              x * (0.5 +
-                   x * (1.0 / 6.0 +
-                        x * (1.0 / 24.0 +
-                             x * (1.0 / 120.0 +
-                                  x * (1.0 / 720.0 + x * (1.0 / 5040.0 + x * (1.0 / 40320.0))))))));
-}
-inline double exp_long_series(double x) { return 1.0 + exp_long_tail(x); }
-// From the tail at x/2 (exp_long_tail(0.5 x)), for kExpLongSeriesEnd <= x < kExpHalvedSeriesEnd.
-inline double exp_from_half_tail(double t) { return 1.0 + t * (2.0 + t); }
+// exp(x) from t = exp_tail(x) (x < kExpSeriesEnd: factor 1) or t = exp_tail(x / 2)
+// (kExpSeriesEnd <= x < kExpHalvedSeriesEnd: factor 2 + t).
+inline double exp_from_tail(double t, double factor) { return 1.0 + t * factor; }
 inline double exp_small(double x) {
-  if (x < kExpShortSeriesEnd) return exp_short_series(x);
-  if (x < kExpLongSeriesEnd) return exp_long_series(x);
-  if (x < kExpHalvedSeriesEnd) return exp_from_half_tail(exp_long_tail(0.5 * x));
+  if (x < kExpSeriesEnd) return exp_from_tail(exp_tail(x), 1.0);
+  if (x < kExpHalvedSeriesEnd) {
+    const double t = exp_tail(0.5 * x);
+    return exp_from_tail(t, 2.0 + t);
+  }
   return std::exp(x);
 }
 

@@ -261,9 +261,9 @@ TEST(ContactBatch, LevelsResolveToWhatTheCpuRuns) {
 }
 
 TEST(ContactBatch, ExpSeriesWithinAnUlpOfExp) {
-  // exp_small's series replace std::exp on [1e-3, 0.1) (the lanes cannot call it): the long
-  // one on [1e-3, 0.05), exp(x/2)^2 from its tail on [0.05, 0.1). Against expl, in ulps of the
-  // result: std::exp is within 0.5 (correctly rounded nearly everywhere).
+  // exp_small's series replaces std::exp below 0.1 (the lanes cannot call it): to x^8 below
+  // 0.05, exp(x/2)^2 from its tail on [0.05, 0.1). Against expl, in ulps of the result:
+  // std::exp is within 0.5 (correctly rounded nearly everywhere).
   const auto ulps_off = [](double x) {
     const double got = exp_small(x);
     const long double want = std::exp(static_cast<long double>(x));
@@ -272,11 +272,12 @@ TEST(ContactBatch, ExpSeriesWithinAnUlpOfExp) {
   };
   double worst_long = 0.0, worst_halved = 0.0;
   for (int k = 0; k <= 20000; ++k) {
-    worst_long = std::max(worst_long, ulps_off(1e-3 + (0.05 - 1e-3) * k / 20000.0));
+    worst_long = std::max(worst_long, ulps_off(0.05 * k / 20000.0));
+    worst_long = std::max(worst_long, ulps_off(1e-9 * std::pow(1e6, k / 20000.0)));  // to 1e-3
     worst_halved = std::max(worst_halved, ulps_off(0.05 + 0.05 * k / 20001.0));
   }
   EXPECT_LE(worst_long, 0.6);
-  EXPECT_LE(worst_halved, 0.7);
+  EXPECT_LE(worst_halved, 0.75);
   EXPECT_EQ(exp_small(0.1), std::exp(0.1));
   EXPECT_EQ(exp_small(0.12), std::exp(0.12));
 }
