@@ -16,6 +16,7 @@ find_package(CLI11 CONFIG REQUIRED)
 find_package(GTest REQUIRED)
 find_package(benchmark QUIET)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(Threads REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 # a * b + c rounded twice, as written, on every instruction set: the SIMD builds of the force
@@ -144,3 +145,6 @@ target_link_libraries(rolldem-box2d-probe PRIVATE rolldem_scenes)
 
 # One core's memory bandwidth, for the limit per contact in docs/benchmarks.md.
 add_executable(rolldem-stream tools/stream_probe.cpp)
+# A cache line's round trip between two CPUs, beside the 2-thread ratio in docs/benchmarks.md.
+add_executable(rolldem-cores tools/core_probe.cpp)
+target_link_libraries(rolldem-cores PRIVATE Threads::Threads)
