@@ -477,8 +477,8 @@ ForcePassStats force_pass_impl(Grains& g, Walls& walls, ContactStore& store,
           // fast or apart (so no wall) and touch no shared grain takes a loop without those
           // tests: the same additions in the same order, an apart lane's loads as zeros, which
           // change no sum (a sum of loads started from +0 is never -0). Where pairs come apart
-          // (22% of the main job's lanes after its lattice fails), the batches with an apart
-          // lane were 79% of them.
+          // (22% of the main job's lanes over its run, most after its lattice fails), 79% of
+          // the batches held an apart lane.
           bool plain = fast_path &&
                        (next_deferred == deferred_end || *next_deferred >= 2 * (batch + n_batch));
           std::int64_t statuses = 0;  // ContactBatch::fast is 0, apart 1, scalar 2
