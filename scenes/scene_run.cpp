@@ -86,7 +86,8 @@ Timestep choose_dt(Simulation& sim, const SceneRunOptions& o) {
   if (clamp_dt > t.estimate.dt_critical && o.moment_dashpot == "clamp" && sim.grain_contact.c_theta > 0.0) {
     t.c_theta_used = stable_c_theta(sim, clamp_dt, t.estimate);
     sim.grain_contact.c_theta = sim.wall_contact.c_theta = t.c_theta_used;
-    t.estimate = sim.stability(touching);
+    const StabilityEstimate before_clamp = t.estimate;
+    t.estimate = sim.stability(touching, &before_clamp);
     if (t.c_theta_used < t.c_theta_given) {
       char b[300];
       std::snprintf(b, sizeof b,

@@ -116,14 +116,15 @@ void Simulation::restore(const SimulationInternals& state) {
   steps_ = state.steps;
 }
 
-StabilityEstimate Simulation::stability(const std::vector<PairKey>& extra) const {
+StabilityEstimate Simulation::stability(const std::vector<PairKey>& extra,
+                                        const StabilityEstimate* same_springs) const {
   std::vector<PairKey> pairs;
   for (std::size_t c = 0; c < store_.size(); ++c)
     if (store_.history.u_n_prev[c] > 0.0) pairs.push_back(store_.keys[c]);
   pairs.insert(pairs.end(), extra.begin(), extra.end());
   std::sort(pairs.begin(), pairs.end());
   pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
-  return estimate_stability(grains, walls, pairs, {&grain_contact, &wall_contact});
+  return estimate_stability(grains, walls, pairs, {&grain_contact, &wall_contact}, same_springs);
 }
 
 }  // namespace rolldem

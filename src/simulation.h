@@ -87,8 +87,10 @@ class Simulation {
   // std::invalid_argument when it does not fit the present grains and walls.
   void restore(const SimulationInternals& state);
 
-  // Stability of the present network: the closed contacts, plus `extra` pairs taken as closed.
-  StabilityEstimate stability(const std::vector<PairKey>& extra = {}) const;
+  // Stability of the present network: the closed contacts, plus `extra` pairs taken as closed;
+  // `same_springs` as for estimate_stability.
+  StabilityEstimate stability(const std::vector<PairKey>& extra = {},
+                              const StabilityEstimate* same_springs = nullptr) const;
 
   // Steps of motion a re-inserted grain's broad-phase box is swept over (BroadPhase::
   // set_sweep_time). The grains thrown off the main job's failing panel, at 10-100 m/s, left

@@ -213,7 +213,8 @@ double paper_eq38_dt(const Grains& grains, double k_n) {
 
 StabilityEstimate estimate_stability(const Grains& grains, const Walls& walls,
                                      const std::vector<PairKey>& pairs,
-                                     const StabilityInput& in) {
+                                     const StabilityInput& in,
+                                     const StabilityEstimate* same_springs) {
   StabilityEstimate e;
   const NetworkOperator op(grains, walls, pairs, in);
   // Power iteration approaches the top of a tightly clustered spectrum from below and stops
@@ -222,10 +223,13 @@ StabilityEstimate estimate_stability(const Grains& grains, const Walls& walls,
   // limit. The margin keeps the estimate on the safe side.
   // The eigenvalues are reported as found; the limits below use them raised by this margin.
   constexpr double kShortfallMargin = 1.01;
-  e.lambda_stiffness = op.largest_eigenvalue(Operator::stiffness, in);
+  e.lambda_stiffness = same_springs ? same_springs->lambda_stiffness
+                                     : op.largest_eigenvalue(Operator::stiffness, in);
   e.lambda_damping = op.largest_eigenvalue(Operator::damping, in);
-  e.lambda_damping_uncapped = op.largest_eigenvalue(Operator::damping_uncapped, in);
-  e.gershgorin_stiffness = op.gershgorin(Operator::stiffness);
+  e.lambda_damping_uncapped = same_springs ? same_springs->lambda_damping_uncapped
+                                           : op.largest_eigenvalue(Operator::damping_uncapped, in);
+  e.gershgorin_stiffness =
+      same_springs ? same_springs->gershgorin_stiffness : op.gershgorin(Operator::stiffness);
   const double inf = std::numeric_limits<double>::infinity();
   const double lk = kShortfallMargin * e.lambda_stiffness;
   const double lc = kShortfallMargin * e.lambda_damping;
@@ -256,7 +260,9 @@ StabilityEstimate estimate_stability(const Grains& grains, const Walls& walls,
     return lo;
   };
   e.dt_critical = refined(lc, Operator::damping);
-  e.dt_uncapped = refined(kShortfallMargin * e.lambda_damping_uncapped, Operator::damping_uncapped);
+  e.dt_uncapped = same_springs ? same_springs->dt_uncapped
+                               : refined(kShortfallMargin * e.lambda_damping_uncapped,
+                                         Operator::damping_uncapped);
   e.dt_paper_eq38 = paper_eq38_dt(grains, in.grain_contact->k_n);
   // Which term sets the limit: compare the two contributions h^2 lk and 2 h lc at the limit.
   const double h = e.dt_critical;

@@ -54,10 +54,16 @@ struct StabilityInput {
 };
 
 // `pairs`: the contacts to consider, each taken as closed in its present geometry (a pair not
-// yet touching counts as touching, so a lab can ask before the impact).
+// yet touching counts as touching, so a lab can ask before the impact). `same_springs`: an
+// estimate of the same network whose springs and normal dashpots are these, only the capped
+// dashpots (c_s, c_r, c_theta) changed since, as when a scene clamps c_theta: what depends on
+// the springs and the normal dashpots alone (lambda_stiffness, gershgorin_stiffness,
+// lambda_damping_uncapped, dt_uncapped) is taken from it, the same bits a fresh estimate finds,
+// and only the rest computed (the main job's setup 0.79 -> 0.72 s).
 StabilityEstimate estimate_stability(const Grains& grains, const Walls& walls,
                                      const std::vector<PairKey>& pairs,
-                                     const StabilityInput& input);
+                                     const StabilityInput& input,
+                                     const StabilityEstimate* same_springs = nullptr);
 
 // The paper's eq. 38: 0.75 min_i sqrt(m_i / k_n), s.
 double paper_eq38_dt(const Grains& grains, double k_n);

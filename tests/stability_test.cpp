@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <random>
 
 #include "hex_lattice.h"
@@ -347,4 +348,34 @@ TEST(StabilityLattice, EstimateAtLeastTheRotationModesRayleighQuotient) {
   EXPECT_GE(e.lambda_stiffness, rayleigh * (1 - 1e-9));
   // ... and below the infinite lattice's uniform rotation, 12 k_s r^2 / I = 30 k_s / m.
   EXPECT_GT(rayleigh, 0.5 * 30 * p.k_s / g.m[0]);
+}
+
+TEST(StabilityLattice, ClampedDashpotsReuseWhatTheSpringsSet) {
+  // A scene that lowers c_theta (or c_s, c_r) asks again with the first estimate: what depends
+  // on the springs and the normal dashpot alone is taken from it, bit for bit what a fresh
+  // estimate finds, and the rest is computed anew.
+  Simulation sim(5e-4);
+  build_lattice(sim, {});
+  for (ContactParams* p : {&sim.grain_contact, &sim.wall_contact}) {
+    p->c_n = 0.4;
+    p->c_s = p->c_r = 2.0;
+    p->c_theta = 0.4;
+  }
+  const StabilityEstimate before = sim.stability();
+  for (ContactParams* p : {&sim.grain_contact, &sim.wall_contact}) {
+    p->c_s = p->c_r = 0.5;
+    p->c_theta = 1e-3;
+  }
+  const StabilityEstimate fresh = sim.stability();
+  const StabilityEstimate reused = sim.stability({}, &before);
+  ASSERT_NE(fresh.lambda_damping, before.lambda_damping) << "the capped dashpots changed it";
+  const auto same = [](double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; };
+  for (const auto field :
+       {&StabilityEstimate::lambda_stiffness, &StabilityEstimate::lambda_damping,
+        &StabilityEstimate::gershgorin_stiffness, &StabilityEstimate::dt_critical,
+        &StabilityEstimate::dt_springs_only, &StabilityEstimate::dt_dashpots_only,
+        &StabilityEstimate::dt_paper_eq38, &StabilityEstimate::lambda_damping_uncapped,
+        &StabilityEstimate::dt_uncapped})
+    EXPECT_TRUE(same(reused.*field, fresh.*field)) << reused.*field << " against " << fresh.*field;
+  EXPECT_EQ(reused.limited_by, fresh.limited_by);
 }
