@@ -147,4 +147,4 @@ target_link_libraries(rolldem-box2d-probe PRIVATE rolldem_scenes)
 add_executable(rolldem-stream tools/stream_probe.cpp)
 # A cache line's round trip between two CPUs, beside the 2-thread ratio in docs/benchmarks.md.
 add_executable(rolldem-cores tools/core_probe.cpp)
-target_link_libraries(rolldem-cores PRIVATE Threads::Threads)
+target_link_libraries(rolldem-cores PRIVATE rolldem_cli Threads::Threads)

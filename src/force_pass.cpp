@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <cstring>
 #include <limits>
+#include <type_traits>
 
 #include "pair_scan.h"
 #include "thread_team.h"
@@ -486,18 +487,11 @@ ForcePassStats force_pass_impl(Grains& g, Walls& walls, ContactStore& store,
             for (std::size_t s = 0; s < n_batch; ++s) statuses |= lanes.status[s];
             plain = statuses <= ContactBatch::apart;
           }
-          if (plain && statuses == ContactBatch::fast) {
+          // Built twice: with apart lanes, and without (all fast: no select, the dense panel's).
+          const auto scatter_plain = [&](auto with_apart) {
             for (std::size_t s = 0; s < n_batch; ++s) {
               const PairKey key = keys[batch + s];
-              onto_a(key.a, {lanes.fa_x[s], lanes.fa_y[s], lanes.moment_a[s]});
-              onto_b(key.b, {lanes.fb_x[s], lanes.fb_y[s], lanes.moment_b[s]});
-              batch_sliding += lanes.sliding[s];
-            }
-            batch_active = n_batch;
-          } else if (plain) {
-            for (std::size_t s = 0; s < n_batch; ++s) {
-              const PairKey key = keys[batch + s];
-              const bool closed = lanes.status[s] == ContactBatch::fast;
+              const bool closed = !with_apart || lanes.status[s] == ContactBatch::fast;
               onto_a(key.a, closed ? Loads{lanes.fa_x[s], lanes.fa_y[s], lanes.moment_a[s]}
                                    : Loads{});
               onto_b(key.b, closed ? Loads{lanes.fb_x[s], lanes.fb_y[s], lanes.moment_b[s]}
@@ -505,7 +499,11 @@ ForcePassStats force_pass_impl(Grains& g, Walls& walls, ContactStore& store,
               batch_sliding += closed ? lanes.sliding[s] : 0;
               batch_active += closed;
             }
-          }
+          };
+          if (plain && statuses == ContactBatch::fast)
+            scatter_plain(std::false_type{});
+          else if (plain)
+            scatter_plain(std::true_type{});
           for (std::size_t s = 0; s < n_batch && !plain; ++s) {
             const std::size_t c = batch + s;
             const PairKey key = keys[c];
