@@ -240,18 +240,34 @@ bool BroadPhase::update(const Grains& grains, const Walls& walls, int threads,
     query_into_ = &into;
     tree_->Query(this, tree_->GetFatAABB(proxy_of(body)));
   };
-  // Their pairs before: those the tree gives for their present fat boxes, which are the
-  // list's (the list holds exactly the pairs whose fat boxes overlap: a pair between bodies
-  // that stay keeps its boxes, and a leaving body's pairs are found again below). Only for a
-  // body in some pair (most leaving grains are in none), and not on a full rebuild (the whole
-  // list is replaced).
+  // Their pairs before, not on a full rebuild (the whole list is replaced). The list holds
+  // exactly the pairs whose fat boxes overlap (a pair between bodies that stay keeps its boxes,
+  // and a leaving body's pairs are found again below), so a body's pairs before are the list's
+  // pairs that name it, and a body in none (most grains thrown clear) has none to look up. Two
+  // ways find the same set: the tree, queried for each body's present fat box, or one pass over
+  // the list picking the pairs that name a flagged body; the one expected cheaper
+  // (set_query_cost).
   before_.clear();
+  bool before_sorted = true;
   if (!grown) {
+    std::size_t in_pairs = 0;
     for (std::size_t m = first_leaving; m < moved_bodies_.size(); ++m)
-      if (pair_count_[slot_of(moved_bodies_[m], grain_count)] > 0) {
-        query(moved_bodies_[m], before_);
-        ++old_box_queries_;
-      }
+      in_pairs += pair_count_[slot_of(moved_bodies_[m], grain_count)] > 0;
+    pairs_before_lookups_ += static_cast<std::int64_t>(in_pairs);
+    if (static_cast<double>(in_pairs) * query_cost_ < static_cast<double>(pairs.size())) {
+      for (std::size_t m = first_leaving; m < moved_bodies_.size(); ++m)
+        if (pair_count_[slot_of(moved_bodies_[m], grain_count)] > 0) query(moved_bodies_[m], before_);
+      before_sorted = false;
+    } else if (in_pairs > 0) {
+      moved_slot_.resize(pair_count_.size());  // all 0 between updates
+      for (std::size_t m = first_leaving; m < moved_bodies_.size(); ++m)
+        moved_slot_[slot_of(moved_bodies_[m], grain_count)] = 1;
+      for (const PairKey p : pairs)
+        if (moved_slot_[p.a] | moved_slot_[slot_of(p.b, grain_count)]) before_.push_back(p);
+      for (std::size_t m = first_leaving; m < moved_bodies_.size(); ++m)
+        moved_slot_[slot_of(moved_bodies_[m], grain_count)] = 0;
+      ++list_scans_;
+    }
   }
   // Re-inserted (MoveProxy applies the box test again).
   std::int64_t reinserted = 0;
@@ -281,8 +297,10 @@ bool BroadPhase::update(const Grains& grains, const Walls& walls, int threads,
     pairs = found_;
     count_pairs(pairs, grains.size(), walls.size());
   } else {
-    std::sort(before_.begin(), before_.end());
-    before_.erase(std::unique(before_.begin(), before_.end()), before_.end());
+    if (!before_sorted) {  // a pair of two moved bodies is found from each
+      std::sort(before_.begin(), before_.end());
+      before_.erase(std::unique(before_.begin(), before_.end()), before_.end());
+    }
     lost_.clear();
     added_.clear();
     std::set_difference(before_.begin(), before_.end(), found_.begin(), found_.end(),

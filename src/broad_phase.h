@@ -125,9 +125,18 @@ class BroadPhase {
   // same either way.
   void set_anticipation_time(double seconds) { anticipation_time_ = seconds; }
   std::int64_t reinsertions() const { return reinsertions_; }  // boxes moved so far
-  // Of the bodies whose boxes moved, those queried first for their pairs before (bodies in some
-  // pair; a full rebuild queries none), so far. Not checkpointed: a diagnostic.
-  std::int64_t old_box_queries() const { return old_box_queries_; }
+  // Of the bodies whose boxes moved, those whose pairs before were looked up (bodies in some
+  // pair; a full rebuild looks up none), so far; and of the updates that looked some up, those
+  // that took them from a pass over the pair list rather than from the tree (many bodies
+  // moved). Not checkpointed: diagnostics.
+  std::int64_t pairs_before_lookups() const { return pairs_before_lookups_; }
+  std::int64_t list_scans() const { return list_scans_; }
+  // What one tree query for a body's pairs costs, in pairs of the list passed over: the pass
+  // is taken when it is expected cheaper, i.e. when (bodies to look up) x this >= the list's
+  // size. The default is measured on the main job's rebuilds (docs/benchmarks.md, session 15);
+  // 0 always asks the tree, infinity always passes over the list. Either way the same pairs.
+  static constexpr double kQueryCostInListPairs = 256.0;
+  void set_query_cost(double list_pairs) { query_cost_ = list_pairs; }
 
   // Called back by b2DynamicTree::Query.
   bool QueryCallback(std::int32_t proxy_id);
@@ -147,12 +156,15 @@ class BroadPhase {
   double scale_;  // Box2D length units per metre
   double sweep_time_ = 0.0;  // s
   double anticipation_time_ = 0.0;  // s
+  double query_cost_ = kQueryCostInListPairs;  // list pairs (set_query_cost)
   std::unique_ptr<b2DynamicTree> tree_;
   std::vector<std::int32_t> grain_proxy_, wall_proxy_;
   std::vector<b2AABB> grain_inserted_, wall_inserted_;  // box of the last (re)insertion
   // Per body slot (slot_of in broad_phase.cpp): how many candidate pairs it is in. A body in
   // none, as most re-inserted grains are (thrown clear of the panel), has no pairs to look up.
   std::vector<std::uint32_t> pair_count_;
+  // Per body slot: 1 while an update picks the moved bodies' pairs from the list, else 0.
+  std::vector<std::uint8_t> moved_slot_;
   // The box test's threads' results, each written by its thread only, in lines of its own:
   // flags i - begin of its grains [begin, end) (its box left its tree box), padded with zeros
   // to whole words of eight, and how many are set.
@@ -171,7 +183,8 @@ class BroadPhase {
   std::uint32_t query_body_ = 0;
   std::vector<PairKey>* query_into_ = nullptr;  // where QueryCallback writes (set a query)
   std::int64_t reinsertions_ = 0;
-  std::int64_t old_box_queries_ = 0;
+  std::int64_t pairs_before_lookups_ = 0;
+  std::int64_t list_scans_ = 0;
 };
 
 }  // namespace rolldem

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <memory>
 #include <stdexcept>
 #include <random>
@@ -181,12 +182,16 @@ void run_random_motion(std::uint64_t seed, double skin, int steps, double sweep_
     b.set_sweep_time(sweep_time);
     b.set_anticipation_time(anticipation_time);
   };
+  // bp takes the moved bodies' pairs before from its list, always; external, below, from its
+  // tree, always; the restored copy chooses as a scene's does: all must agree.
   BroadPhase bp(skin);
   set_times(bp);
+  bp.set_query_cost(std::numeric_limits<double>::infinity());
   // One more, on a pair list kept outside it (as Simulation keeps it in its contact store),
   // its box test on three threads cut unevenly.
   BroadPhase external(skin);
   set_times(external);
+  external.set_query_cost(0.0);
   std::vector<PairKey> external_pairs;
   ThreadBalance uneven(3);
   uneven.set_shares({1.0, 4.0, 2.0});
@@ -247,9 +252,12 @@ void run_random_motion(std::uint64_t seed, double skin, int steps, double sweep_
       }
     }
   }
-  // The run was a real test: many contacts met, the list rebuilt often.
+  // The run was a real test: many contacts met, the list rebuilt often, by both lookups.
   EXPECT_GT(touching, static_cast<std::size_t>(steps) * 50);
   EXPECT_GT(rebuilds, static_cast<std::size_t>(steps) / 2);
+  EXPECT_GT(bp.list_scans(), static_cast<std::int64_t>(rebuilds) / 2);
+  EXPECT_EQ(external.list_scans(), 0);
+  EXPECT_GT(external.pairs_before_lookups(), static_cast<std::int64_t>(rebuilds));
 }
 
 }  // namespace
@@ -381,9 +389,9 @@ TEST(BroadPhase, NoUpdateWhenNothingMoves) {
   EXPECT_TRUE(std::binary_search(bp.pairs().begin(), bp.pairs().end(), PairKey{1, 2}));
 }
 
-// A body's pairs before its re-insertion are asked of the tree only while it is in some pair:
-// a grain alone never, one that leaves its only pair no more once it has left it.
-TEST(BroadPhase, OnlyABodyInSomePairIsQueriedForItsPairsBefore) {
+// A body's pairs before its re-insertion are looked up only while it is in some pair: a grain
+// alone never, one that leaves its only pair no more once it has left it.
+TEST(BroadPhase, OnlyABodyInSomePairIsLookedUpForItsPairsBefore) {
   Grains g;
   g.add({0.0, 0.0}, 0.005, unit_mass());
   g.add({0.0099, 0.0}, 0.005, unit_mass());  // touching grain 0
@@ -391,12 +399,12 @@ TEST(BroadPhase, OnlyABodyInSomePairIsQueriedForItsPairsBefore) {
   BroadPhase bp(1e-3);
   ASSERT_TRUE(bp.update(g, {}));
   EXPECT_EQ(bp.pairs(), std::vector<PairKey>({{0, 1}}));
-  EXPECT_EQ(bp.old_box_queries(), 0);  // a full rebuild asks none
+  EXPECT_EQ(bp.pairs_before_lookups(), 0);  // a full rebuild asks none
   for (int step = 0; step < 20; ++step) {  // 2 skins a step: a re-insertion every step
     g.x[2] += 2e-3;
     ASSERT_TRUE(bp.update(g, {}));
   }
-  EXPECT_EQ(bp.old_box_queries(), 0) << "a grain in no pair";
+  EXPECT_EQ(bp.pairs_before_lookups(), 0) << "a grain in no pair";
   const std::int64_t moved_before = bp.reinsertions();
   for (int step = 0; step < 20; ++step) {  // grain 1 leaves grain 0 within two steps
     g.x[1] += 2e-3;
@@ -404,8 +412,36 @@ TEST(BroadPhase, OnlyABodyInSomePairIsQueriedForItsPairsBefore) {
   }
   EXPECT_TRUE(bp.pairs().empty());
   EXPECT_EQ(bp.reinsertions() - moved_before, 20);
-  EXPECT_GE(bp.old_box_queries(), 1);
-  EXPECT_LE(bp.old_box_queries(), 2) << "queried after it left its pair";
+  EXPECT_GE(bp.pairs_before_lookups(), 1);
+  EXPECT_LE(bp.pairs_before_lookups(), 2) << "queried after it left its pair";
+}
+
+// The moved bodies' pairs before come from the tree while few bodies move in a long list, from
+// one pass over the list while many do (BroadPhase::kQueryCostInListPairs), and either way the
+// list stays the pairs whose tree boxes overlap.
+TEST(BroadPhase, PairsBeforeFromTheTreeForFewMovedBodiesFromTheListForMany) {
+  const double r = 0.005;
+  Grains g;
+  for (int row = 0; row < 30; ++row)
+    for (int column = 0; column < 30; ++column)
+      g.add({2 * r * column, 2 * r * row}, r, unit_mass());  // touching their neighbours
+  BroadPhase bp(1e-3);
+  ASSERT_TRUE(bp.update(g, {}));
+  const std::size_t pairs = bp.pairs().size();
+  ASSERT_GT(pairs, BroadPhase::kQueryCostInListPairs);       // one body: the tree
+  ASSERT_LE(pairs, 30 * BroadPhase::kQueryCostInListPairs);  // thirty: the list
+  // One grain moved two skins: 1 x 256 list pairs < the list, so the tree.
+  g.x[435] += 2e-3;
+  ASSERT_TRUE(bp.update(g, {}));
+  EXPECT_EQ(bp.pairs_before_lookups(), 1);
+  EXPECT_EQ(bp.list_scans(), 0);
+  expect_pairs_are_the_overlapping_tree_boxes(bp, "one grain moved");
+  // Every grain of one row moved (30 x 256 list pairs >= the list): one pass over it.
+  for (int column = 0; column < 30; ++column) g.y[10 * 30 + column] += 2e-3;
+  ASSERT_TRUE(bp.update(g, {}));
+  EXPECT_EQ(bp.pairs_before_lookups(), 31);
+  EXPECT_EQ(bp.list_scans(), 1);
+  expect_pairs_are_the_overlapping_tree_boxes(bp, "a row moved");
 }
 
 TEST(BroadPhase, FarFromTheOriginWithASmallSkin) {
