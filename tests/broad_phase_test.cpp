@@ -430,13 +430,13 @@ TEST(BroadPhase, PairsBeforeFromTheTreeForFewMovedBodiesFromTheListForMany) {
   const std::size_t pairs = bp.pairs().size();
   ASSERT_GT(pairs, BroadPhase::kQueryCostInListPairs);       // one body: the tree
   ASSERT_LE(pairs, 30 * BroadPhase::kQueryCostInListPairs);  // thirty: the list
-  // One grain moved two skins: 1 x 256 list pairs < the list, so the tree.
+  // One grain moved two skins: 1 x 512 list pairs < the list, so the tree.
   g.x[435] += 2e-3;
   ASSERT_TRUE(bp.update(g, {}));
   EXPECT_EQ(bp.pairs_before_lookups(), 1);
   EXPECT_EQ(bp.list_scans(), 0);
   expect_pairs_are_the_overlapping_tree_boxes(bp, "one grain moved");
-  // Every grain of one row moved (30 x 256 list pairs >= the list): one pass over it.
+  // Every grain of one row moved (30 x 512 list pairs >= the list): one pass over it.
   for (int column = 0; column < 30; ++column) g.y[10 * 30 + column] += 2e-3;
   ASSERT_TRUE(bp.update(g, {}));
   EXPECT_EQ(bp.pairs_before_lookups(), 31);
