@@ -37,9 +37,7 @@ PairLab::PairLab(const PairLabConfig& config)
   g.vx[a] = c.velocity_a.x;
   g.vy[a] = c.velocity_a.y;
   g.omega[a] = c.omega_a;
-  g.fx_ext[a] = c.force_a.x;
-  g.fy_ext[a] = c.force_a.y;
-  g.moment_ext[a] = c.moment_a;
+  g.set_external_load(a, c.force_a, c.moment_a);
   PairKey key{0, 1};
   if (c.wall) {
     Wall w;

@@ -30,16 +30,23 @@ std::size_t Grains::add(Vec2 position, double radius, MassProperties mass) {
   fx.push_back(0.0);
   fy.push_back(0.0);
   moment.push_back(0.0);
-  fx_ext.push_back(0.0);
-  fy_ext.push_back(0.0);
-  moment_ext.push_back(0.0);
+  if (has_external_loads())
+    for (auto* v : {&fx_ext, &fy_ext, &moment_ext}) v->push_back(0.0);
   return x.size() - 1;
 }
 
+void Grains::set_external_load(std::size_t i, Vec2 force, double applied_moment) {
+  if (!has_external_loads())
+    for (auto* v : {&fx_ext, &fy_ext, &moment_ext}) v->assign(size(), 0.0);
+  fx_ext[i] = force.x;
+  fy_ext[i] = force.y;
+  moment_ext[i] = applied_moment;
+}
+
 void Grains::reserve(std::size_t n) {
-  for (auto* v : {&x, &y, &theta, &vx, &vy, &omega, &r, &m, &I, &fx, &fy, &moment, &fx_ext,
-                  &fy_ext, &moment_ext})
-    v->reserve(n);
+  for (auto* v : {&x, &y, &theta, &vx, &vy, &omega, &r, &m, &I, &fx, &fy, &moment}) v->reserve(n);
+  if (has_external_loads())
+    for (auto* v : {&fx_ext, &fy_ext, &moment_ext}) v->reserve(n);
   held.reserve(n);
 }
 

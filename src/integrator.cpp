@@ -78,7 +78,7 @@ template <Integrator M, class T, class Mask>
 // The arrays one step reads and writes (grains.h; the kick's loads).
 struct StepArrays {
   double *x, *y, *theta, *vx, *vy, *omega;
-  const double *m, *I, *fx_ext, *fy_ext, *moment_ext;
+  const double *m, *I, *fx_ext, *fy_ext, *moment_ext;  // the external loads null when none
   const double *contact_fx, *contact_fy, *contact_moment;  // null when not kicked
   const std::uint8_t* held;
 };
@@ -126,8 +126,10 @@ template <class T>
 }
 
 // Grain i (T double, lane l) or grains i .. i + kLanes - 1 (T Lanes): advanced, their work into
-// `work`. Unkicked (kKicked false), no load acts.
-template <Integrator M, bool kKicked, class T>
+// `work`. Unkicked (kKicked false), no load acts; kicked without external loads (kExternal
+// false), the applied load is the body force alone, from a zero in their place (0 + m g, the
+// same bits as a stored zero).
+template <Integrator M, bool kKicked, bool kExternal, class T>
 [[gnu::always_inline]] inline void advance_grains(const StepArrays& a, std::size_t i,
                                                   std::size_t l, Vec2 body, double dt,
                                                   LaneWork& work) {
@@ -146,9 +148,9 @@ template <Integrator M, bool kKicked, class T>
   const T fx = kKicked ? load<T>(a.contact_fx + i) : T{};
   const T fy = kKicked ? load<T>(a.contact_fy + i) : T{};
   const T moment = kKicked ? load<T>(a.contact_moment + i) : T{};
-  const T ax = kKicked ? load<T>(a.fx_ext + i) + m * body.x : T{};
-  const T ay = kKicked ? load<T>(a.fy_ext + i) + m * body.y : T{};
-  const T am = kKicked ? load<T>(a.moment_ext + i) : T{};
+  const T ax = kKicked ? (kExternal ? load<T>(a.fx_ext + i) : T{}) + m * body.x : T{};
+  const T ay = kKicked ? (kExternal ? load<T>(a.fy_ext + i) : T{}) + m * body.y : T{};
+  const T am = kKicked && kExternal ? load<T>(a.moment_ext + i) : T{};
   DofWork<T> on_x, on_y, on_theta;
   const T vx =
       advance_dof<M>(load<T>(a.vx + i), m, fx, ax, held_dof<Mask>(held, hold_x), dt, on_x);
@@ -178,8 +180,10 @@ constexpr std::size_t kPrefetchFromChunk = 4096;   // grains
                                                         std::size_t i) {
   for (double* const written : {a.x, a.y, a.theta, a.vx, a.vy, a.omega})
     __builtin_prefetch(written + i, 1);
-  for (const double* const read : {a.m, a.I, a.fx_ext, a.fy_ext, a.moment_ext})
-    __builtin_prefetch(read + i);
+  for (const double* const read : {a.m, a.I}) __builtin_prefetch(read + i);
+  if (kicked && a.fx_ext)
+    for (const double* const read : {a.fx_ext, a.fy_ext, a.moment_ext})
+      __builtin_prefetch(read + i);
   if (kicked)
     for (const double* const read : {a.contact_fx, a.contact_fy, a.contact_moment})
       __builtin_prefetch(read + i);
@@ -187,22 +191,34 @@ constexpr std::size_t kPrefetchFromChunk = 4096;   // grains
 }
 
 // Grains [begin, end): whole groups of kLanes as vectors, then the rest one by one into the same
-// lanes.
+// lanes. (Not a lambda: a lambda's body is not built with its caller's instruction set.)
+template <Integrator M, bool kKicked, bool kExternal>
+[[gnu::always_inline]] inline void advance_range(const StepArrays& a, std::size_t begin,
+                                                 std::size_t end, Vec2 body, double dt,
+                                                 LaneWork& work) {
+  std::size_t i = begin;
+  const bool prefetch = end - begin >= kPrefetchFromChunk;
+  for (; i + kLanes <= end; i += kLanes) {
+    if (prefetch && i + kPrefetchAhead < end) prefetch_step_arrays(a, kKicked, i + kPrefetchAhead);
+    advance_grains<M, kKicked, kExternal, Lanes>(a, i, 0, body, dt, work);
+  }
+  for (std::size_t l = 0; i < end; ++i, ++l)
+    advance_grains<M, kKicked, kExternal, double>(a, i, l, body, dt, work);
+}
+
+// The range built for each kind of load: none; the contacts' and the body force; those and the
+// external loads.
 template <Integrator M>
 [[gnu::always_inline]] inline StepWork advance_chunk(const StepArrays& a, bool kicked,
                                                      std::size_t begin, std::size_t end, Vec2 body,
                                                      double dt) {
   LaneWork work;
-  std::size_t i = begin;
-  const bool prefetch = end - begin >= kPrefetchFromChunk;
-  for (; i + kLanes <= end; i += kLanes) {
-    if (prefetch && i + kPrefetchAhead < end) prefetch_step_arrays(a, kicked, i + kPrefetchAhead);
-    kicked ? advance_grains<M, true, Lanes>(a, i, 0, body, dt, work)
-           : advance_grains<M, false, Lanes>(a, i, 0, body, dt, work);
-  }
-  for (std::size_t l = 0; i < end; ++i, ++l)
-    kicked ? advance_grains<M, true, double>(a, i, l, body, dt, work)
-           : advance_grains<M, false, double>(a, i, l, body, dt, work);
+  if (!kicked)
+    advance_range<M, false, false>(a, begin, end, body, dt, work);
+  else if (a.fx_ext)
+    advance_range<M, true, true>(a, begin, end, body, dt, work);
+  else
+    advance_range<M, true, false>(a, begin, end, body, dt, work);
   return {tree_sum8(work.kinetic_mean), tree_sum8(work.external), tree_sum8(work.boundary)};
 }
 
@@ -240,6 +256,11 @@ int first_chunk_advanced(const ThreadBalance* balance, int threads, int t) {
   return static_cast<int>(cut_begin(balance, threads, t, kWorkChunks));
 }
 
+// An external load array for StepArrays: null when no grain has one.
+const double* external(const std::vector<double>& loads) {
+  return loads.empty() ? nullptr : loads.data();
+}
+
 template <Integrator M>
 StepWork integrate(Grains& g, const KickLoads& kick, double dt, int threads, SimdLevel simd,
                    const ThreadBalance* balance) {
@@ -251,8 +272,8 @@ StepWork integrate(Grains& g, const KickLoads& kick, double dt, int threads, Sim
   const Vec2 body = kicked ? kick.body_acceleration : Vec2{};
   const StepArrays arrays{g.x.data(),        g.y.data(),        g.theta.data(),
                           g.vx.data(),       g.vy.data(),       g.omega.data(),
-                          g.m.data(),        g.I.data(),        g.fx_ext.data(),
-                          g.fy_ext.data(),   g.moment_ext.data(), kick.contact_fx,
+                          g.m.data(),        g.I.data(),        external(g.fx_ext),
+                          external(g.fy_ext), external(g.moment_ext), kick.contact_fx,
                           kick.contact_fy,   kick.contact_moment, g.held.data()};
   StepWork chunk_work[kWorkChunks];
   const int blocks = std::clamp(threads, 1, ThreadBalance::kMaxThreads);

@@ -10,7 +10,8 @@ PlateFrictionStats apply_plate_friction(Grains& g, PlateFriction& plates, double
   for (PlateContact& c : plates.contacts) {
     const std::size_t i = c.grain;
     // Support force of the plate on the grain; the plate can only push.
-    const double support = -(g.fy[i] + g.fy_ext[i] + g.m[i] * body_accel_y);
+    const double fy_ext = g.has_external_loads() ? g.fy_ext[i] : 0.0;
+    const double support = -(g.fy[i] + fy_ext + g.m[i] * body_accel_y);
     const double normal = std::max(0.0, c.side > 0 ? -support : support);
     (c.side > 0 ? stats.load_top : stats.load_bottom) += normal;
     // Slip of the grain's contact point (at side r e_y) on the plate, which moves vertically;

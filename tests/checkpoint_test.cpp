@@ -73,6 +73,26 @@ TEST(Checkpoint, RestoredSimulationContinuesBitForBit) {
   EXPECT_EQ(checkpoint_of(original.sim), checkpoint_of(restored.sim));
 }
 
+// A grain's external load (Grains keeps the arrays only once one is set) is read back into a
+// simulation that had none, and acts there as in the original.
+TEST(Checkpoint, ExternalLoadsAreReadBackIntoASimulationWithout) {
+  LoadedPanel original;
+  original.sim.grains.set_external_load(5, {2e3, -1e3}, 0.5);
+  original.sim.run(20);
+  LoadedPanel restored;
+  ASSERT_FALSE(restored.sim.grains.has_external_loads());
+  read_into(checkpoint_of(original.sim), restored.sim);
+  ASSERT_TRUE(restored.sim.grains.has_external_loads());
+  EXPECT_EQ(restored.sim.grains.fx_ext, original.sim.grains.fx_ext);
+  EXPECT_EQ(restored.sim.grains.moment_ext, original.sim.grains.moment_ext);
+  original.sim.run(20);
+  restored.sim.run(20);
+  EXPECT_EQ(digests(original.sim), digests(restored.sim));
+  LoadedPanel without;
+  without.sim.run(40);
+  EXPECT_NE(digests(without.sim), digests(original.sim)) << "the load must act";
+}
+
 TEST(Checkpoint, RefusesAFileThatIsNotACheckpoint) {
   EXPECT_EQ(refusal("t,x\n0,1\n"), "test.ckpt: not a rolldem checkpoint (no RDEMCKPT magic)");
   EXPECT_EQ(refusal(""), "test.ckpt: not a rolldem checkpoint (no RDEMCKPT magic)");

@@ -30,9 +30,14 @@ TEST(Grains, AddStartsAtRestAndClearLoadsKeepsAppliedLoads) {
   EXPECT_EQ(g.held[0], hold_none);
   g.fx[0] = 1.0;
   g.moment[0] = 2.0;
-  g.fx_ext[0] = 3.0;
+  EXPECT_FALSE(g.has_external_loads()) << "none until one is set";
+  g.set_external_load(0, {3.0, 0.0}, 0.0);
   g.clear_loads();
   EXPECT_EQ(g.fx[0], 0.0);
   EXPECT_EQ(g.moment[0], 0.0);
   EXPECT_EQ(g.fx_ext[0], 3.0);
+  g.add({0.2, 0.2}, 0.005, {1e-3, 1e-8});  // a grain added later gets a zero one
+  ASSERT_EQ(g.fx_ext.size(), 2u);
+  EXPECT_EQ(g.fx_ext[1], 0.0);
+  EXPECT_EQ(g.moment_ext.size(), 2u);
 }

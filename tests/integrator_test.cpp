@@ -87,9 +87,7 @@ TEST(Leapfrog, AppliedForceAndMoment) {
   g.fx[0] = 0.5;
   g.fy[0] = -0.25;
   g.moment[0] = 1e-4;
-  g.fx_ext[0] = 0.1;
-  g.fy_ext[0] = 0.2;
-  g.moment_ext[0] = -3e-4;
+  g.set_external_load(0, {0.1, 0.2}, -3e-4);
   const Vec2 accel{0.0, -9.81};
   const StepWork w = leapfrog_step(g, accel, dt);
   const double vx = 0.2 + dt * (0.5 + 0.1) / m, vy = -0.1 + dt * (-0.25 + 0.2 + m * accel.y) / m;
@@ -117,9 +115,7 @@ TEST(Leapfrog, KineticEnergyChangeEqualsExternalWork) {
     g.vx[i] = 0.1 * k - 0.2;
     g.vy[i] = 0.3;
     g.omega[i] = 2.0 - k;
-    g.fx_ext[i] = 0.01 * (k + 1);
-    g.fy_ext[i] = -0.02;
-    g.moment_ext[i] = 1e-5 * (k - 2);
+    g.set_external_load(i, {0.01 * (k + 1), -0.02}, 1e-5 * (k - 2));
   }
   const double ke0 = kinetic_energy(g);
   double work = 0.0;
@@ -142,9 +138,8 @@ TEST(Leapfrog, HeldDofsKeepTheirVelocity) {
   g.vy[0] = 0.0;
   g.omega[0] = 2.0;
   g.fx[0] = 5.0;
-  g.fx_ext[0] = 1.0;
   g.moment[0] = 3e-3;
-  g.moment_ext[0] = 1e-3;
+  g.set_external_load(0, {1.0, 0.0}, 1e-3);
   const Vec2 accel{2.0, -9.81};
   double boundary = 0.0;
   for (int n = 1; n <= 100; ++n) {
@@ -420,9 +415,8 @@ TEST(Integrators, EveryBuildGivesTheSameBitsAsTheScalarFormula) {
     initial.vy[i] = unit(rng);
     initial.omega[i] = 50.0 * unit(rng);
     initial.held[i] = static_cast<std::uint8_t>(rng() % 8);
-    initial.fx_ext[i] = 0.01 * unit(rng);
-    initial.fy_ext[i] = 0.01 * unit(rng);
-    initial.moment_ext[i] = 1e-5 * unit(rng);
+    const double fx_ext = 0.01 * unit(rng), fy_ext = 0.01 * unit(rng);
+    initial.set_external_load(i, {fx_ext, fy_ext}, 1e-5 * unit(rng));
     fx[i] = unit(rng);
     fy[i] = unit(rng);
     moment[i] = 1e-3 * unit(rng);
@@ -480,6 +474,60 @@ TEST(Integrators, EveryBuildGivesTheSameBitsAsTheScalarFormula) {
       EXPECT_GE(levels, 1);
       if (kicked) {
         EXPECT_NE(want.boundary, 0.0) << "held degrees of freedom were loaded";
+      }
+    }
+}
+
+// Grains without external load arrays (Grains::has_external_loads) step to the same bits as the
+// same grains with zero ones, in every build and on several threads: the kick adds a zero in
+// their place.
+TEST(Integrators, NoExternalLoadsGiveTheBitsOfZeroOnes) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  Grains without;
+  const std::size_t n = kWorkChunks * 8 * 2 + 13;
+  std::vector<double> fx(n), fy(n), moment(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    without.add({unit(rng), unit(rng)}, 0.005, mass_of(0.005 * (1.0 + 0.1 * unit(rng))));
+    without.vx[i] = unit(rng);
+    without.vy[i] = unit(rng);
+    without.omega[i] = 50.0 * unit(rng);
+    without.held[i] = static_cast<std::uint8_t>(rng() % 8);
+    // Some loads -0, where 0 + -0 and -0 differ.
+    fx[i] = i % 5 == 0 ? -0.0 : unit(rng);
+    fy[i] = unit(rng);
+    moment[i] = i % 7 == 0 ? -0.0 : 1e-3 * unit(rng);
+  }
+  Grains with = without;
+  with.set_external_load(0, {0.0, 0.0}, 0.0);
+  ASSERT_FALSE(without.has_external_loads());
+  ASSERT_TRUE(with.has_external_loads());
+  ASSERT_EQ(with.fx_ext.size(), n);
+  const auto bits = [](double v) {
+    std::uint64_t u;
+    std::memcpy(&u, &v, sizeof u);
+    return u;
+  };
+  for (Integrator method : kAllIntegrators)
+    for (SimdLevel level : {SimdLevel::scalar, SimdLevel::avx2, SimdLevel::avx512}) {
+      if (!simd_level_supported(level)) continue;
+      for (int threads : {1, 2}) {
+        SCOPED_TRACE(std::string(integrator_name(method)) + ", " + simd_level_name(level) + ", " +
+                     std::to_string(threads) + " threads");
+        const KickLoads kick{fx.data(), fy.data(), moment.data(), {0.3, -9.81}};
+        Grains a = with, b = without;
+        const StepWork wa = integrate_step(method, a, kick, 1e-5, threads, level);
+        const StepWork wb = integrate_step(method, b, kick, 1e-5, threads, level);
+        int mismatches = 0;
+        for (std::size_t i = 0; i < n; ++i)
+          mismatches += bits(a.x[i]) != bits(b.x[i]) || bits(a.y[i]) != bits(b.y[i]) ||
+                        bits(a.theta[i]) != bits(b.theta[i]) || bits(a.vx[i]) != bits(b.vx[i]) ||
+                        bits(a.vy[i]) != bits(b.vy[i]) || bits(a.omega[i]) != bits(b.omega[i]);
+        EXPECT_EQ(mismatches, 0);
+        EXPECT_EQ(bits(wa.kinetic_mean), bits(wb.kinetic_mean));
+        EXPECT_EQ(bits(wa.external), bits(wb.external));
+        EXPECT_EQ(bits(wa.boundary), bits(wb.boundary));
+        EXPECT_NE(wb.external, 0.0) << "the body force did work";
       }
     }
 }
