@@ -401,6 +401,39 @@ TEST(Integrators, FirstGrainAdvancedCutsWholeChunksOfTheBalance) {
   }
 }
 
+namespace {
+
+std::uint64_t bits(double v) {
+  std::uint64_t u;
+  std::memcpy(&u, &v, sizeof u);
+  return u;
+}
+
+// Adds a grain at a random place, moving and spinning at random, some of its degrees held
+// (`unit` on [-1, 1)); returns its index.
+std::size_t add_random_grain(Grains& g, std::mt19937_64& rng,
+                             std::uniform_real_distribution<double>& unit) {
+  const std::size_t i =
+      g.add({unit(rng), unit(rng)}, 0.005, mass_of(0.005 * (1.0 + 0.1 * unit(rng))));
+  g.vx[i] = unit(rng);
+  g.vy[i] = unit(rng);
+  g.omega[i] = 50.0 * unit(rng);
+  g.held[i] = static_cast<std::uint8_t>(rng() % 8);
+  return i;
+}
+
+// How many grains of `a` and `b` (as many) differ in some bit of a position or velocity.
+int state_mismatches(const Grains& a, const Grains& b) {
+  int mismatches = 0;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    mismatches += bits(a.x[i]) != bits(b.x[i]) || bits(a.y[i]) != bits(b.y[i]) ||
+                  bits(a.theta[i]) != bits(b.theta[i]) || bits(a.vx[i]) != bits(b.vx[i]) ||
+                  bits(a.vy[i]) != bits(b.vy[i]) || bits(a.omega[i]) != bits(b.omega[i]);
+  return mismatches;
+}
+
+}  // namespace
+
 TEST(Integrators, EveryBuildGivesTheSameBitsAsTheScalarFormula) {
   // Enough grains that each of the kWorkChunks ranges holds whole groups of eight lanes, and the
   // last a rest; random loads and held degrees of freedom; kicked and not (Euler's first step).
@@ -410,11 +443,7 @@ TEST(Integrators, EveryBuildGivesTheSameBitsAsTheScalarFormula) {
   const std::size_t n = kWorkChunks * 8 * 3 + 37;
   std::vector<double> fx(n), fy(n), moment(n);
   for (std::size_t i = 0; i < n; ++i) {
-    initial.add({unit(rng), unit(rng)}, 0.005, mass_of(0.005 * (1.0 + 0.1 * unit(rng))));
-    initial.vx[i] = unit(rng);
-    initial.vy[i] = unit(rng);
-    initial.omega[i] = 50.0 * unit(rng);
-    initial.held[i] = static_cast<std::uint8_t>(rng() % 8);
+    add_random_grain(initial, rng, unit);
     const double fx_ext = 0.01 * unit(rng), fy_ext = 0.01 * unit(rng);
     initial.set_external_load(i, {fx_ext, fy_ext}, 1e-5 * unit(rng));
     fx[i] = unit(rng);
@@ -423,11 +452,6 @@ TEST(Integrators, EveryBuildGivesTheSameBitsAsTheScalarFormula) {
   }
   const double dt = 1e-5;
   const Vec2 gravity{0.0, -9.81};
-  const auto bits = [](double v) {
-    std::uint64_t u;
-    std::memcpy(&u, &v, sizeof u);
-    return u;
-  };
   for (Integrator method : kAllIntegrators)
     for (bool kicked : {true, false}) {
       SCOPED_TRACE(std::string(integrator_name(method)) + (kicked ? ", kicked" : ", no kick"));
@@ -457,15 +481,7 @@ TEST(Integrators, EveryBuildGivesTheSameBitsAsTheScalarFormula) {
           SCOPED_TRACE(threads == 2 ? "2 threads, even" : "3 threads, uneven");
           Grains g = initial;
           const StepWork got = integrate_step(method, g, kick, dt, threads, level, &uneven);
-          int mismatches = 0;
-          for (std::size_t i = 0; i < n; ++i)
-            mismatches += bits(g.x[i]) != bits(reference.x[i]) ||
-                          bits(g.y[i]) != bits(reference.y[i]) ||
-                          bits(g.theta[i]) != bits(reference.theta[i]) ||
-                          bits(g.vx[i]) != bits(reference.vx[i]) ||
-                          bits(g.vy[i]) != bits(reference.vy[i]) ||
-                          bits(g.omega[i]) != bits(reference.omega[i]);
-          EXPECT_EQ(mismatches, 0) << simd_level_name(level);
+          EXPECT_EQ(state_mismatches(g, reference), 0) << simd_level_name(level);
           EXPECT_EQ(bits(got.kinetic_mean), bits(want.kinetic_mean)) << simd_level_name(level);
           EXPECT_EQ(bits(got.external), bits(want.external)) << simd_level_name(level);
           EXPECT_EQ(bits(got.boundary), bits(want.boundary)) << simd_level_name(level);
@@ -488,11 +504,7 @@ TEST(Integrators, NoExternalLoadsGiveTheBitsOfZeroOnes) {
   const std::size_t n = kWorkChunks * 8 * 2 + 13;
   std::vector<double> fx(n), fy(n), moment(n);
   for (std::size_t i = 0; i < n; ++i) {
-    without.add({unit(rng), unit(rng)}, 0.005, mass_of(0.005 * (1.0 + 0.1 * unit(rng))));
-    without.vx[i] = unit(rng);
-    without.vy[i] = unit(rng);
-    without.omega[i] = 50.0 * unit(rng);
-    without.held[i] = static_cast<std::uint8_t>(rng() % 8);
+    add_random_grain(without, rng, unit);
     // Some loads -0, where 0 + -0 and -0 differ.
     fx[i] = i % 5 == 0 ? -0.0 : unit(rng);
     fy[i] = unit(rng);
@@ -503,11 +515,6 @@ TEST(Integrators, NoExternalLoadsGiveTheBitsOfZeroOnes) {
   ASSERT_FALSE(without.has_external_loads());
   ASSERT_TRUE(with.has_external_loads());
   ASSERT_EQ(with.fx_ext.size(), n);
-  const auto bits = [](double v) {
-    std::uint64_t u;
-    std::memcpy(&u, &v, sizeof u);
-    return u;
-  };
   for (Integrator method : kAllIntegrators)
     for (SimdLevel level : {SimdLevel::scalar, SimdLevel::avx2, SimdLevel::avx512}) {
       if (!simd_level_supported(level)) continue;
@@ -518,12 +525,7 @@ TEST(Integrators, NoExternalLoadsGiveTheBitsOfZeroOnes) {
         Grains a = with, b = without;
         const StepWork wa = integrate_step(method, a, kick, 1e-5, threads, level);
         const StepWork wb = integrate_step(method, b, kick, 1e-5, threads, level);
-        int mismatches = 0;
-        for (std::size_t i = 0; i < n; ++i)
-          mismatches += bits(a.x[i]) != bits(b.x[i]) || bits(a.y[i]) != bits(b.y[i]) ||
-                        bits(a.theta[i]) != bits(b.theta[i]) || bits(a.vx[i]) != bits(b.vx[i]) ||
-                        bits(a.vy[i]) != bits(b.vy[i]) || bits(a.omega[i]) != bits(b.omega[i]);
-        EXPECT_EQ(mismatches, 0);
+        EXPECT_EQ(state_mismatches(a, b), 0);
         EXPECT_EQ(bits(wa.kinetic_mean), bits(wb.kinetic_mean));
         EXPECT_EQ(bits(wa.external), bits(wb.external));
         EXPECT_EQ(bits(wa.boundary), bits(wb.boundary));
