@@ -134,8 +134,8 @@ class BroadPhase {
   // What one tree query for a body's pairs costs, in pairs of the list passed over: the pass
   // is taken when it is expected cheaper, i.e. when (bodies to look up) x this >= the list's
   // size. The default is near what the main job's rebuilds measured (a query 0.79 us, a pair
-  // passed over 1.34 ns: 590 pairs; docs/benchmarks.md, session 15);
-  // 0 always asks the tree, infinity always passes over the list. Either way the same pairs.
+  // passed over 1.34 ns: 590 pairs; docs/benchmarks.md, session 15). 0 always asks the tree,
+  // infinity always passes over the list. Either way the same pairs.
   static constexpr double kQueryCostInListPairs = 512.0;
   void set_query_cost(double list_pairs) { query_cost_ = list_pairs; }
 

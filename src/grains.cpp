@@ -1,6 +1,7 @@
 #include "grains.h"
 
 #include <numbers>
+#include <stdexcept>
 
 namespace rolldem {
 
@@ -41,6 +42,13 @@ void Grains::set_external_load(std::size_t i, Vec2 force, double applied_moment)
   fx_ext[i] = force.x;
   fy_ext[i] = force.y;
   moment_ext[i] = applied_moment;
+}
+
+void Grains::check_external_loads() const {
+  const std::size_t n = has_external_loads() ? size() : 0;
+  if (fx_ext.size() != n || fy_ext.size() != n || moment_ext.size() != n)
+    throw std::logic_error(
+        "Grains::fx_ext, fy_ext and moment_ext must be all empty or all one load a grain");
 }
 
 void Grains::reserve(std::size_t n) {

@@ -38,15 +38,18 @@ struct Grains {
   std::vector<std::uint8_t> held;      // HeldDof bits
   // Loads of the step: contact forces accumulate here, then external ones are added.
   std::vector<double> fx, fy, moment;  // N, N, N m
-  // Constant external loads per grain (an applied force or moment): empty while no grain has
-  // one, so that a scene without them neither stores nor streams them (24 B a grain; the 1e6
-  // panel's leapfrog 8% faster, docs/benchmarks.md session 15); else one a grain.
+  // Constant external loads per grain (an applied force or moment): all three empty while no
+  // grain has one, so that a scene without them neither stores nor streams them (24 B a grain;
+  // the 1e6 panel's step 5% faster, docs/benchmarks.md session 15); else one a grain.
   std::vector<double> fx_ext, fy_ext, moment_ext;  // N, N, N m
 
   std::size_t size() const { return x.size(); }
   bool has_external_loads() const { return !fx_ext.empty(); }
   // Sets grain i's constant external load, first giving every grain one (zero) if none had.
   void set_external_load(std::size_t i, Vec2 force, double applied_moment);
+  // Throws std::logic_error unless the three external load arrays are all empty or all one a
+  // grain (they are public: a caller may have resized one).
+  void check_external_loads() const;
   // Adds a grain at rest; returns its index.
   std::size_t add(Vec2 position, double radius, MassProperties mass);
   void reserve(std::size_t n);

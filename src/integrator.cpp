@@ -297,6 +297,7 @@ StepWork integrate(Grains& g, const KickLoads& kick, double dt, int threads, Sim
 
 StepWork integrate_step(Integrator method, Grains& grains, const KickLoads& kick, double dt,
                         int threads, SimdLevel simd, const ThreadBalance* balance) {
+  grains.check_external_loads();
   switch (method) {
     case Integrator::velocity_verlet:
       return integrate<Integrator::velocity_verlet>(grains, kick, dt, threads, simd, balance);

@@ -71,7 +71,8 @@ struct KickLoads {
 // lanes (grain k of the range into lane k % 8, in order), the lanes in a fixed tree, and the
 // ranges' sums are added in order, so every number is the same, bit for bit, for any thread
 // count, build and cut of the ranges among the threads (`balance`'s when it is for `threads`
-// threads, else even).
+// threads, else even). Throws std::logic_error if the grains' external load arrays are neither
+// empty nor one a grain (Grains::check_external_loads).
 StepWork integrate_step(Integrator method, Grains& grains, const KickLoads& kick, double dt,
                         int threads = 1, SimdLevel simd = SimdLevel::best,
                         const ThreadBalance* balance = nullptr);

@@ -9,6 +9,7 @@ Simulation::Simulation(double skin) : broad_phase_(skin) {}
 
 void Simulation::step(std::vector<ContactLoads>* record) {
   if (!(dt > 0.0)) throw std::logic_error("Simulation::dt must be > 0 before stepping");
+  grains.check_external_loads();  // before the plates' friction reads them
   last_.pairs_rebuilt = update_pairs();
   ThreadBalance& balance = balance_for_threads();
 

@@ -10,6 +10,7 @@
 #include <cstring>
 #include <numbers>
 #include <random>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -532,6 +533,24 @@ TEST(Integrators, NoExternalLoadsGiveTheBitsOfZeroOnes) {
         EXPECT_NE(wb.external, 0.0) << "the body force did work";
       }
     }
+}
+
+TEST(Integrators, RefusesExternalLoadArraysOfAnotherLength) {
+  Grains g;
+  g.add({0.0, 0.0}, 0.005, mass_of(0.005));
+  g.add({0.1, 0.0}, 0.005, mass_of(0.005));
+  g.fy_ext.assign(2, 0.0);  // fx_ext and moment_ext left empty
+  EXPECT_THROW(leapfrog_step(g, {}, 1e-5), std::logic_error);
+  g.set_external_load(1, {1.0, 0.0}, 0.0);  // fills the empty ones: one a grain again
+  g.fx_ext.pop_back();
+  EXPECT_THROW(leapfrog_step(g, {}, 1e-5), std::logic_error);
+  g.fx_ext.push_back(1.0);
+  EXPECT_NO_THROW(leapfrog_step(g, {}, 1e-5));
+  Simulation sim;  // which checks before its plates' friction reads them
+  sim.grains = g;
+  sim.grains.moment_ext.clear();
+  sim.dt = 1e-5;
+  EXPECT_THROW(sim.step(), std::logic_error);
 }
 
 TEST(Integrators, EulersFirstStepDriftsWithTheInitialVelocityAndNoKick) {
