@@ -29,6 +29,17 @@ struct ContactFrame {
 //   du_s = da + db, du_r = da - db, dtheta_r = dtheta_A - dtheta_B   (eqs. 15, 16, 19)
 inline ContactFrame disk_disk_frame(const DiskMotion& a, const DiskMotion& b);
 
+// disk_disk_frame in two parts, operation for operation the same: what depends on the centres
+// and radii alone (n, x, u_n, radius_sum, lever_b and 1/d), which a frozen geometry computes once
+// (the stability estimate's linearised network), and the increments of a motion from it.
+struct DiskDiskGeometry {
+  ContactFrame frame;  // the increments du_s, du_r, dtheta_r left zero
+  double inv_d = 0.0;  // 1 / |c_A - c_B|, 1/m
+};
+inline DiskDiskGeometry disk_disk_geometry(Vec2 centre_a, Vec2 centre_b, double r_a, double r_b);
+inline ContactFrame disk_disk_increments(const DiskDiskGeometry& g, const DiskMotion& a,
+                                         const DiskMotion& b);
+
 // A flat wall as seen at the contact point: its outward unit normal (towards A), and the
 // displacement and rotation over the step of the wall's material point under A.
 struct WallMotion {
@@ -52,24 +63,36 @@ inline ContactFrame disk_wall_frame(const DiskMotion& a, const WallMotion& w);
 
 // ---- inline bodies (the force pass calls these per contact per step) ----
 
-inline ContactFrame disk_disk_frame(const DiskMotion& a, const DiskMotion& b) {
-  ContactFrame f;
-  const Vec2 branch = a.centre - b.centre;
+inline DiskDiskGeometry disk_disk_geometry(Vec2 centre_a, Vec2 centre_b, double r_a,
+                                           double r_b) {
+  DiskDiskGeometry g;
+  ContactFrame& f = g.frame;
+  const Vec2 branch = centre_a - centre_b;
   const double d = norm(branch);
-  const double inv_d = 1.0 / d;
-  f.n = inv_d * branch;
+  g.inv_d = 1.0 / d;
+  f.n = g.inv_d * branch;
   f.x = contact_tangent(f.n);
+  f.inc.u_n = r_a + r_b - d;
+  f.inc.radius_sum = r_a + r_b;
+  f.lever_b = r_b;
+  return g;
+}
+
+inline ContactFrame disk_disk_increments(const DiskDiskGeometry& g, const DiskMotion& a,
+                                         const DiskMotion& b) {
+  ContactFrame f = g.frame;
   const Vec2 relative_displacement = a.displacement - b.displacement;
-  const double dtheta_o = cross(f.n, relative_displacement) * inv_d;
+  const double dtheta_o = cross(f.n, relative_displacement) * g.inv_d;
   const double da = a.r * (a.dtheta - dtheta_o);
   const double db = b.r * (b.dtheta - dtheta_o);
-  f.inc.u_n = a.r + b.r - d;
   f.inc.du_s = da + db;
   f.inc.du_r = da - db;
   f.inc.dtheta_r = a.dtheta - b.dtheta;
-  f.inc.radius_sum = a.r + b.r;
-  f.lever_b = b.r;
   return f;
+}
+
+inline ContactFrame disk_disk_frame(const DiskMotion& a, const DiskMotion& b) {
+  return disk_disk_increments(disk_disk_geometry(a.centre, b.centre, a.r, b.r), a, b);
 }
 
 inline ContactFrame disk_wall_frame(const DiskMotion& a, const WallMotion& w) {

@@ -19,6 +19,7 @@ struct LinearContact {
   bool wall = false;
   Vec2 centre_a, centre_b, normal;
   double r_a = 0.0, r_b = 0.0;
+  DiskDiskGeometry geometry;  // grain-grain: disk_disk_frame's part that the motion leaves
   const ContactParams* params = nullptr;
   ContactMechanisms used;  // mechanisms_used(*params), found once
   double k_n_tangent = 0.0;
@@ -27,19 +28,25 @@ struct LinearContact {
 // damping_uncapped: only the normal dashpot, the one no Coulomb cap bounds.
 enum class Operator { stiffness, damping, damping_uncapped };
 
-// Loads (on A, on B) for DOF perturbations (x, y, theta) of A and B.
-PairLoads linear_loads(const LinearContact& c, const std::array<double, 6>& q, Operator op) {
-  const DiskMotion a{c.centre_a, {q[0], q[1]}, q[2], c.r_a};
+// The frame of DOF perturbations q = (x, y, theta) of A and B, and A's displacement relative to
+// B's (the wall's: none).
+struct LinearFrame {
   ContactFrame f;
   Vec2 relative;
+};
+LinearFrame linear_frame(const LinearContact& c, const std::array<double, 6>& q) {
+  const DiskMotion a{c.centre_a, {q[0], q[1]}, q[2], c.r_a};
   if (!c.wall) {
     const DiskMotion b{c.centre_b, {q[3], q[4]}, q[5], c.r_b};
-    f = disk_disk_frame(a, b);
-    relative = a.displacement - b.displacement;
-  } else {
-    f = disk_wall_frame(a, WallMotion{c.normal, c.centre_b, {}, 0.0});
-    relative = a.displacement;
+    return {disk_disk_increments(c.geometry, a, b), a.displacement - b.displacement};
   }
+  return {disk_wall_frame(a, WallMotion{c.normal, c.centre_b, {}, 0.0}), a.displacement};
+}
+
+// Loads (on A, on B) of operator `op` in the frame `lf`.
+PairLoads linear_loads(const LinearContact& c, const LinearFrame& lf, Operator op) {
+  const ContactFrame& f = lf.f;
+  const Vec2 relative = lf.relative;
   const ContactParams& p = *c.params;
   const bool stiff = op == Operator::stiffness;
   const ContactMechanisms& used = c.used;
@@ -75,6 +82,7 @@ class NetworkOperator {
         c.b = key.b;
         c.centre_b = {g.x[key.b], g.y[key.b]};
         c.r_b = g.r[key.b];
+        c.geometry = disk_disk_geometry(c.centre_a, c.centre_b, c.r_a, c.r_b);
         c.params = in.grain_contact;
         overlap = c.r_a + c.r_b - norm(c.centre_a - c.centre_b);
       }
@@ -95,26 +103,35 @@ class NetworkOperator {
   }
   double inertia(std::size_t k) const { return k % 3 == 2 ? grains_.I[k / 3] : grains_.m[k / 3]; }
 
-  // out = M^-1 (K or C) v on the free DOFs.
-  void apply(const std::vector<double>& v, std::vector<double>& out, Operator op) const {
+  // out = M^-1 (K or C) v on the free DOFs; with `second`, also second = M^-1 (second_op) v,
+  // from the same frames (each sum in the same order as alone).
+  void apply(const std::vector<double>& v, std::vector<double>& out, Operator op,
+             std::vector<double>* second = nullptr, Operator second_op = Operator::damping) const {
     std::fill(out.begin(), out.end(), 0.0);
+    if (second) std::fill(second->begin(), second->end(), 0.0);
+    const auto subtract = [](std::vector<double>& into, const LinearContact& c, const PairLoads& l) {
+      into[3 * c.a] -= l.force_a.x;
+      into[3 * c.a + 1] -= l.force_a.y;
+      into[3 * c.a + 2] -= l.moment_a;
+      if (!c.wall) {
+        into[3 * c.b] -= l.force_b.x;
+        into[3 * c.b + 1] -= l.force_b.y;
+        into[3 * c.b + 2] -= l.moment_b;
+      }
+    };
     for (const LinearContact& c : contacts_) {
       std::array<double, 6> q{};
       for (int d = 0; d < 3; ++d) q[d] = v[3 * c.a + d];
       if (!c.wall)
         for (int d = 0; d < 3; ++d) q[3 + d] = v[3 * c.b + d];
-      const PairLoads l = linear_loads(c, q, op);
-      out[3 * c.a] -= l.force_a.x;
-      out[3 * c.a + 1] -= l.force_a.y;
-      out[3 * c.a + 2] -= l.moment_a;
-      if (!c.wall) {
-        out[3 * c.b] -= l.force_b.x;
-        out[3 * c.b + 1] -= l.force_b.y;
-        out[3 * c.b + 2] -= l.moment_b;
-      }
+      const LinearFrame frame = linear_frame(c, q);
+      subtract(out, c, linear_loads(c, frame, op));
+      if (second) subtract(*second, c, linear_loads(c, frame, second_op));
     }
-    for (std::size_t k = 0; k < out.size(); ++k)
+    for (std::size_t k = 0; k < out.size(); ++k) {
       out[k] = free_dof(k) ? out[k] / inertia(k) : 0.0;
+      if (second) (*second)[k] = free_dof(k) ? (*second)[k] / inertia(k) : 0.0;
+    }
   }
 
   // Largest |eigenvalue| of M^-1 (K or C) by power iteration from a fixed pseudo-random start.
@@ -131,8 +148,7 @@ class NetworkOperator {
     std::vector<double> spring(dofs());
     return power_iteration(
         [&](const std::vector<double>& x, std::vector<double>& y) {
-          apply(x, spring, Operator::stiffness);
-          apply(x, y, damping);
+          apply(x, spring, Operator::stiffness, &y, damping);
           for (std::size_t k = 0; k < y.size(); ++k) y[k] = h * h * spring[k] + 2.0 * h * y[k];
         },
         v, in);
@@ -155,7 +171,7 @@ class NetworkOperator {
       for (int col = 0; col < local; ++col) {
         std::array<double, 6> q{};
         q[col] = 1.0;
-        const PairLoads l = linear_loads(c, q, op);
+        const PairLoads l = linear_loads(c, linear_frame(c, q), op);
         const double response[6] = {l.force_a.x, l.force_a.y, l.moment_a,
                                     l.force_b.x, l.force_b.y, l.moment_b};
         for (int r = 0; r < local; ++r) block[r][col] = -response[r];
