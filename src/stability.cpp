@@ -34,7 +34,7 @@ struct LinearFrame {
   ContactFrame f;
   Vec2 relative;
 };
-LinearFrame linear_frame(const LinearContact& c, const std::array<double, 6>& q) {
+inline LinearFrame linear_frame(const LinearContact& c, const std::array<double, 6>& q) {
   const DiskMotion a{c.centre_a, {q[0], q[1]}, q[2], c.r_a};
   if (!c.wall) {
     const DiskMotion b{c.centre_b, {q[3], q[4]}, q[5], c.r_b};
@@ -44,7 +44,7 @@ LinearFrame linear_frame(const LinearContact& c, const std::array<double, 6>& q)
 }
 
 // Loads (on A, on B) of operator `op` in the frame `lf`.
-PairLoads linear_loads(const LinearContact& c, const LinearFrame& lf, Operator op) {
+inline PairLoads linear_loads(const LinearContact& c, const LinearFrame& lf, Operator op) {
   const ContactFrame& f = lf.f;
   const Vec2 relative = lf.relative;
   const ContactParams& p = *c.params;
