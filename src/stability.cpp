@@ -84,7 +84,7 @@ class NetworkOperator {
         c.r_b = g.r[key.b];
         c.geometry = disk_disk_geometry(c.centre_a, c.centre_b, c.r_a, c.r_b);
         c.params = in.grain_contact;
-        overlap = c.r_a + c.r_b - norm(c.centre_a - c.centre_b);
+        overlap = c.geometry.frame.inc.u_n;
       }
       c.used = mechanisms_used(*c.params);
       const NormalResult nr = normal_force(c.params->normal_law, c.params->k_n, 0.0,
