@@ -30,7 +30,9 @@ namespace rolldem {
 
 static_assert(std::endian::native == std::endian::little, "checkpoints are little-endian");
 
-inline constexpr std::uint32_t kCheckpointVersion = 3;  // 2: plate rolling, footings; 3: scene state
+// 2: plate rolling, footings; 3: scene state; 4: the grains' external loads optional (empty when
+// none: a version 3 reader would call such a file corrupted).
+inline constexpr std::uint32_t kCheckpointVersion = 4;
 
 // A checkpoint that cannot be used; what() names the file and the reason, on one line.
 class CheckpointError : public std::runtime_error {
