@@ -6,7 +6,6 @@
 
 #include <cmath>
 #include <cstdint>
-#include <cstring>
 #include <limits>
 #include <optional>
 #include <random>
@@ -16,16 +15,12 @@
 #include "contact_batch.h"
 #include "contact_store.h"
 #include "force_pass.h"
+#include "state_digest.h"
 
 using namespace rolldem;
+using rolldem::testing_support::bits;
 
 namespace {
-
-std::uint64_t bits(double v) {
-  std::uint64_t u;
-  std::memcpy(&u, &v, sizeof u);
-  return u;
-}
 
 // A batch's contacts and grains: contact l joins grains keys[l].a and keys[l].b (or a wall).
 struct Lanes {

@@ -7,7 +7,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <cstring>
 #include <limits>
 #include <random>
 #include <set>
@@ -245,11 +244,6 @@ ForcePassStats expect_pass_equals_serial_scatter(const Grains& grains, const Wal
       p.rolling_eccentricity == 0.0
           ? serial_scatter<ContactMechanisms{false, false}>(g_ref, w_ref, s_ref, p, dt)
           : serial_scatter<ContactMechanisms{true, true}>(g_ref, w_ref, s_ref, p, dt);
-  const auto bits = [](double v) {
-    std::uint64_t u;
-    std::memcpy(&u, &v, sizeof u);
-    return u;
-  };
   EXPECT_GT(s_ref.size(), 4 * ForcePassWorkspace::kEnergyRun) << "several energy runs";
   for (SimdLevel level :
        {SimdLevel::scalar, SimdLevel::baseline, SimdLevel::avx2, SimdLevel::avx512}) {

@@ -7,7 +7,6 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdint>
-#include <cstring>
 #include <numbers>
 #include <random>
 #include <stdexcept>
@@ -16,8 +15,10 @@
 
 #include "integrator.h"
 #include "simulation.h"
+#include "state_digest.h"
 
 using namespace rolldem;
+using rolldem::testing_support::bits;
 
 namespace {
 MassProperties mass_of(double r) { return mass_properties(MassModel::sphere, 2000.0, r, 1.0); }
@@ -404,23 +405,32 @@ TEST(Integrators, FirstGrainAdvancedCutsWholeChunksOfTheBalance) {
 
 namespace {
 
-std::uint64_t bits(double v) {
-  std::uint64_t u;
-  std::memcpy(&u, &v, sizeof u);
-  return u;
-}
-
-// Adds a grain at a random place, moving and spinning at random, some of its degrees held
-// (`unit` on [-1, 1)); returns its index.
-std::size_t add_random_grain(Grains& g, std::mt19937_64& rng,
-                             std::uniform_real_distribution<double>& unit) {
-  const std::size_t i =
-      g.add({unit(rng), unit(rng)}, 0.005, mass_of(0.005 * (1.0 + 0.1 * unit(rng))));
-  g.vx[i] = unit(rng);
-  g.vy[i] = unit(rng);
-  g.omega[i] = 50.0 * unit(rng);
-  g.held[i] = static_cast<std::uint8_t>(rng() % 8);
-  return i;
+// n grains at random places, moving and spinning at random, some of their degrees held, with
+// random external loads (`external`) or none, and random contact loads for a kick.
+struct RandomStep {
+  Grains grains;
+  std::vector<double> fx, fy, moment;  // N, N, N m
+};
+RandomStep random_step(std::uint64_t seed, std::size_t n, bool external) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  RandomStep r{{}, std::vector<double>(n), std::vector<double>(n), std::vector<double>(n)};
+  Grains& g = r.grains;
+  for (std::size_t i = 0; i < n; ++i) {
+    g.add({unit(rng), unit(rng)}, 0.005, mass_of(0.005 * (1.0 + 0.1 * unit(rng))));
+    g.vx[i] = unit(rng);
+    g.vy[i] = unit(rng);
+    g.omega[i] = 50.0 * unit(rng);
+    g.held[i] = static_cast<std::uint8_t>(rng() % 8);
+    if (external) {
+      const double fx_ext = 0.01 * unit(rng), fy_ext = 0.01 * unit(rng);
+      g.set_external_load(i, {fx_ext, fy_ext}, 1e-5 * unit(rng));
+    }
+    r.fx[i] = unit(rng);
+    r.fy[i] = unit(rng);
+    r.moment[i] = 1e-3 * unit(rng);
+  }
+  return r;
 }
 
 // How many grains of `a` and `b` (as many) differ in some bit of a position or velocity.
@@ -438,19 +448,12 @@ int state_mismatches(const Grains& a, const Grains& b) {
 TEST(Integrators, EveryBuildGivesTheSameBitsAsTheScalarFormula) {
   // Enough grains that each of the kWorkChunks ranges holds whole groups of eight lanes, and the
   // last a rest; random loads and held degrees of freedom; kicked and not (Euler's first step).
-  std::mt19937_64 rng(3);
-  std::uniform_real_distribution<double> unit(-1.0, 1.0);
-  Grains initial;
   const std::size_t n = kWorkChunks * 8 * 3 + 37;
-  std::vector<double> fx(n), fy(n), moment(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    add_random_grain(initial, rng, unit);
-    const double fx_ext = 0.01 * unit(rng), fy_ext = 0.01 * unit(rng);
-    initial.set_external_load(i, {fx_ext, fy_ext}, 1e-5 * unit(rng));
-    fx[i] = unit(rng);
-    fy[i] = unit(rng);
-    moment[i] = 1e-3 * unit(rng);
-  }
+  const RandomStep random = random_step(3, n, true);
+  const Grains& initial = random.grains;
+  const std::vector<double>& fx = random.fx;
+  const std::vector<double>& fy = random.fy;
+  const std::vector<double>& moment = random.moment;
   const double dt = 1e-5;
   const Vec2 gravity{0.0, -9.81};
   for (Integrator method : kAllIntegrators)
@@ -499,17 +502,12 @@ TEST(Integrators, EveryBuildGivesTheSameBitsAsTheScalarFormula) {
 // same grains with zero ones, in every build and on several threads: the kick adds a zero in
 // their place.
 TEST(Integrators, NoExternalLoadsGiveTheBitsOfZeroOnes) {
-  std::mt19937_64 rng(5);
-  std::uniform_real_distribution<double> unit(-1.0, 1.0);
-  Grains without;
   const std::size_t n = kWorkChunks * 8 * 2 + 13;
-  std::vector<double> fx(n), fy(n), moment(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    add_random_grain(without, rng, unit);
-    // Some loads -0, where 0 + -0 and -0 differ.
-    fx[i] = i % 5 == 0 ? -0.0 : unit(rng);
-    fy[i] = unit(rng);
-    moment[i] = i % 7 == 0 ? -0.0 : 1e-3 * unit(rng);
+  RandomStep random = random_step(5, n, false);
+  const Grains& without = random.grains;
+  for (std::size_t i = 0; i < n; ++i) {  // some loads -0, where 0 + -0 and -0 differ
+    if (i % 5 == 0) random.fx[i] = -0.0;
+    if (i % 7 == 0) random.moment[i] = -0.0;
   }
   Grains with = without;
   with.set_external_load(0, {0.0, 0.0}, 0.0);
@@ -522,7 +520,8 @@ TEST(Integrators, NoExternalLoadsGiveTheBitsOfZeroOnes) {
       for (int threads : {1, 2}) {
         SCOPED_TRACE(std::string(integrator_name(method)) + ", " + simd_level_name(level) + ", " +
                      std::to_string(threads) + " threads");
-        const KickLoads kick{fx.data(), fy.data(), moment.data(), {0.3, -9.81}};
+        const KickLoads kick{random.fx.data(), random.fy.data(), random.moment.data(),
+                             {0.3, -9.81}};
         Grains a = with, b = without;
         const StepWork wa = integrate_step(method, a, kick, 1e-5, threads, level);
         const StepWork wb = integrate_step(method, b, kick, 1e-5, threads, level);

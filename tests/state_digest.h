@@ -12,6 +12,13 @@
 
 namespace rolldem::testing_support {
 
+// A double's bits, to compare two values exactly (+0 and -0, NaNs' payloads apart).
+inline std::uint64_t bits(double v) {
+  std::uint64_t u;
+  std::memcpy(&u, &v, sizeof u);
+  return u;
+}
+
 // FNV-1a over the bytes of each value: equal digests mean equal bits.
 class Digest {
  public:
