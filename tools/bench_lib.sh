@@ -34,6 +34,12 @@ ensure_bench() {
   fi
 }
 
+# The scale sizes (columns rows of rolldem-bench's hexagonal panel: 990, 9941, 99905 and
+# 1000405 grains) and the steps a run times at each: max(100, 2e7 / grains), some seconds.
+scale_sizes=("44 23" "141 71" "447 224" "1414 708")
+scale_grains() { echo $(( $1 * $2 - $1 / 2 )); }  # columns rows
+scale_steps() { local s=$(( 20000000 / $1 )); (( s < 100 )) && s=100; echo "$s"; }  # grains
+
 # alternate_rounds R A B: R rounds of the caller's `one A` and `one B`, the order flipped every
 # round so that neither always runs first, between two lines of the load average.
 alternate_rounds() {

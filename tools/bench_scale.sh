@@ -18,17 +18,15 @@ source tools/bench_lib.sh
 parse_options "rounds threads bench" "$@"
 ensure_bench
 dt=5.8774956710469827e-07  # 0.5 x the spring limit of the 4950-grain panel (rolldem-bench's default)
-sizes=("44 23" "141 71" "447 224" "1414 708")  # columns rows: 990, 9941, 99905, 1000405 grains
 results=$(mktemp)
 trap 'rm -f "$results"' EXIT
 echo "load before: $(uptime)"
 for ((k = 0; k < rounds; ++k)); do
-  order=("${sizes[@]}")
-  if ((k % 2 == 1)); then order=("${sizes[3]}" "${sizes[2]}" "${sizes[1]}" "${sizes[0]}"); fi
+  order=("${scale_sizes[@]}")
+  if ((k % 2 == 1)); then order=("${scale_sizes[3]}" "${scale_sizes[2]}" "${scale_sizes[1]}" "${scale_sizes[0]}"); fi
   for cr in "${order[@]}"; do
     read -r columns rows <<<"$cr"
-    n=$(( columns * rows - columns / 2 ))
-    steps=$(( 20000000 / n )); (( steps < 100 )) && steps=100
+    steps=$(scale_steps "$(scale_grains "$columns" "$rows")")
     out=$(OMP_NUM_THREADS="$threads" "$bench" --rolling C --threads "$threads" --columns "$columns" \
             --rows "$rows" --steps "$steps" --repeats 3 --dt "$dt")
     grains=$(sed -nE 's/^grains ([0-9]+), closed contacts ([0-9]+).*/\1 \2/p' <<<"$out")
