@@ -8,7 +8,7 @@
 #   tools/lammps_scale.sh [--repeats R] [--bench PATH]
 #
 # Each size runs max(100, 2e7 / grains) steps a round, R rounds (default 3), the order of the two
-# codes flipped every round (lammps_compare.sh); about 5 minutes with R = 3. Wall-clock medians
+# codes flipped every round (lammps_compare.sh); about 8 minutes with R = 3. Wall-clock medians
 # (lammps_compare.sh prints the CPU-time ones too). Needs `lmp` (lammps_compare.sh installs the
 # Debian package lammps when it is missing and it runs as root).
 set -euo pipefail
@@ -30,7 +30,9 @@ for cr in "${scale_sizes[@]}"; do
   median=$(grep "^median particle-steps per wall second" <<<"$out") ||
     { echo "lammps_scale.sh: no medians from lammps_compare.sh: $out" >&2; exit 1; }
   # "median ...: rolldem R, LAMMPS L; ratio ..." -> grains R L
-  sed -nE "s/.*: rolldem ([0-9.e+]+), LAMMPS ([0-9.e+]+);.*/$grains \1 \2/p" <<<"$median" >>"$results"
+  row=$(sed -nE "s/.*: rolldem ([0-9.e+]+), LAMMPS ([0-9.e+]+);.*/$grains \1 \2/p" <<<"$median")
+  [[ -n "$row" ]] || { echo "lammps_scale.sh: unexpected medians line: $median" >&2; exit 1; }
+  echo "$row" >>"$results"
 done
 echo "medians, particle-steps per wall second turned into ns per particle-step:"
 echo "| grains | rolldem, ns | LAMMPS, ns | LAMMPS / rolldem | rolldem against $(head -n 1 "$results" | cut -d' ' -f1) grains | LAMMPS against it |"
