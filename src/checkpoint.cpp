@@ -120,9 +120,7 @@ void read_simulation(CheckpointReader& r, Simulation& sim) {
   for (const auto* v : {&grains.y, &grains.theta, &grains.vx, &grains.vy, &grains.omega,
                         &grains.r, &grains.m, &grains.I, &grains.fx, &grains.fy, &grains.moment})
     if (v->size() != grains.size()) r.corrupted("grain arrays of different lengths");
-  for (const auto* v : {&grains.fx_ext, &grains.fy_ext, &grains.moment_ext})  // none, or all
-    if (v->size() != (grains.has_external_loads() ? grains.size() : 0))
-      r.corrupted("grain arrays of different lengths");
+  if (!grains.external_loads_consistent()) r.corrupted("grain arrays of different lengths");
   if (grains.held.size() != grains.size()) r.corrupted("grain arrays of different lengths");
   SimulationInternals internals;
   r(sim.grain_contact, sim.wall_contact, sim.body_force, sim.plates, sim.footings, sim.dt, internals);

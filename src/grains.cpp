@@ -44,9 +44,13 @@ void Grains::set_external_load(std::size_t i, Vec2 force, double applied_moment)
   moment_ext[i] = applied_moment;
 }
 
-void Grains::check_external_loads() const {
+bool Grains::external_loads_consistent() const {
   const std::size_t n = has_external_loads() ? size() : 0;
-  if (fx_ext.size() != n || fy_ext.size() != n || moment_ext.size() != n)
+  return fx_ext.size() == n && fy_ext.size() == n && moment_ext.size() == n;
+}
+
+void Grains::check_external_loads() const {
+  if (!external_loads_consistent())
     throw std::logic_error(
         "Grains::fx_ext, fy_ext and moment_ext must be all empty or all one load a grain");
 }

@@ -47,8 +47,10 @@ struct Grains {
   bool has_external_loads() const { return !fx_ext.empty(); }
   // Sets grain i's constant external load, first giving every grain one (zero) if none had.
   void set_external_load(std::size_t i, Vec2 force, double applied_moment);
-  // Throws std::logic_error unless the three external load arrays are all empty or all one a
-  // grain (they are public: a caller may have resized one).
+  // Whether the three external load arrays are all empty or all one a grain (they are public:
+  // a caller, or a file read, may have resized one); check_external_loads throws
+  // std::logic_error unless they are.
+  bool external_loads_consistent() const;
   void check_external_loads() const;
   // Adds a grain at rest; returns its index.
   std::size_t add(Vec2 position, double radius, MassProperties mass);
