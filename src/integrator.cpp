@@ -280,9 +280,16 @@ StepWork integrate(Grains& g, const KickLoads& kick, double dt, int threads, Sim
   // Thread t's chunks: [first_chunk(t), first_chunk(t + 1)).
   const auto first_chunk = [&](int t) { return first_chunk_advanced(balance, blocks, t); };
   ThreadTeam::local().run(blocks, [&](int t) {
-    for (int k = first_chunk(t); k < first_chunk(t + 1); ++k)
-      chunk_work[k] = advance(arrays, kicked, work_chunk_begin(k, n), work_chunk_begin(k + 1, n),
-                              body, dt);
+    // The chunks' sums in this thread's stack first, copied out at its end: the caller reads
+    // chunk_work from its core after the run, so a worker storing to it chunk by chunk fetched
+    // a line back from there at each store, holding up its later stores (as the force pass's
+    // run sums, force_pass.cpp).
+    StepWork mine[kWorkChunks];
+    const int first = first_chunk(t), end = first_chunk(t + 1);
+    for (int k = first; k < end; ++k)
+      mine[k] = advance(arrays, kicked, work_chunk_begin(k, n), work_chunk_begin(k + 1, n), body,
+                        dt);
+    std::copy(mine + first, mine + end, chunk_work + first);
   });
   StepWork total;
   for (const StepWork& w : chunk_work) {
