@@ -1,6 +1,7 @@
 #include "thread_balance.h"
 
 #include <algorithm>
+#include <array>
 #include <stdexcept>
 
 namespace rolldem {
@@ -37,7 +38,7 @@ void ThreadBalance::record(int k, double seconds, std::size_t work) {
 bool ThreadBalance::adapt() {
   if (threads() == 1 || ++steps_ < kWindow) return false;
   steps_ = 0;
-  std::vector<double> speeds(timings_.size());
+  std::array<double, kMaxThreads> speeds{};  // not a vector: no allocation in a step
   bool timed = true;
   for (std::size_t k = 0; k < timings_.size(); ++k) {
     Timings& t = timings_[k];
@@ -53,25 +54,30 @@ bool ThreadBalance::adapt() {
   // A step lasts as long as its slowest thread: share / speed now, 1 / (sum of speeds) with
   // shares proportional to the speeds.
   double now = 0.0, total_speed = 0.0;
-  for (std::size_t k = 0; k < speeds.size(); ++k) {
+  for (std::size_t k = 0; k < timings_.size(); ++k) {
     now = std::max(now, (cuts_[k + 1] - cuts_[k]) / speeds[k]);
     total_speed += speeds[k];
   }
   if (1.0 / total_speed > (1.0 - kMinGain) * now) return false;
-  set_shares(speeds);
+  set_shares(speeds.data(), timings_.size());
   return true;
 }
 
 void ThreadBalance::set_shares(const std::vector<double>& shares) {
-  if (shares.size() != timings_.size())
+  set_shares(shares.data(), shares.size());
+}
+
+void ThreadBalance::set_shares(const double* shares, std::size_t count) {
+  if (count != timings_.size())
     throw std::invalid_argument("ThreadBalance::set_shares: one share per thread");
   double total = 0.0;
-  for (const double s : shares) {
-    if (!(s > 0.0)) throw std::invalid_argument("ThreadBalance::set_shares: shares must be > 0");
-    total += s;
+  for (std::size_t k = 0; k < count; ++k) {
+    if (!(shares[k] > 0.0))
+      throw std::invalid_argument("ThreadBalance::set_shares: shares must be > 0");
+    total += shares[k];
   }
   double cut = 0.0;
-  for (std::size_t k = 0; k < shares.size(); ++k) {
+  for (std::size_t k = 0; k < count; ++k) {
     cuts_[k] = cut / total;
     cut += shares[k];
   }

@@ -50,6 +50,7 @@ class ThreadBalance {
   void set_shares(const std::vector<double>& shares);
 
  private:
+  void set_shares(const double* shares, std::size_t count);
   struct alignas(64) Timings {  // each thread writes its own cache lines
     std::array<double, kWindow> seconds_per_item{};
     int count = 0;
