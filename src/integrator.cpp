@@ -263,7 +263,7 @@ const double* external(const std::vector<double>& loads) {
 
 template <Integrator M>
 StepWork integrate(Grains& g, const KickLoads& kick, double dt, int threads, SimdLevel simd,
-                   const ThreadBalance* balance) {
+                   const ThreadBalance* balance, BeforeAdvance before) {
   // The build for `simd` (scalar: the baseline build; the leapfrog has no separate scalar path).
   const ChunkFn advance =
       build_for<ChunkFn>(simd, chunk_baseline<M>, chunk_avx2<M>, chunk_avx512<M>);
@@ -286,6 +286,7 @@ StepWork integrate(Grains& g, const KickLoads& kick, double dt, int threads, Sim
     // run sums, force_pass.cpp).
     StepWork mine[kWorkChunks];
     const int first = first_chunk(t), end = first_chunk(t + 1);
+    if (before.run) before.run(before.context, work_chunk_begin(first, n), work_chunk_begin(end, n));
     for (int k = first; k < end; ++k)
       mine[k] = advance(arrays, kicked, work_chunk_begin(k, n), work_chunk_begin(k + 1, n), body,
                         dt);
@@ -303,16 +304,18 @@ StepWork integrate(Grains& g, const KickLoads& kick, double dt, int threads, Sim
 }  // namespace
 
 StepWork integrate_step(Integrator method, Grains& grains, const KickLoads& kick, double dt,
-                        int threads, SimdLevel simd, const ThreadBalance* balance) {
+                        int threads, SimdLevel simd, const ThreadBalance* balance,
+                        BeforeAdvance before) {
   grains.check_external_loads();
   switch (method) {
     case Integrator::velocity_verlet:
-      return integrate<Integrator::velocity_verlet>(grains, kick, dt, threads, simd, balance);
+      return integrate<Integrator::velocity_verlet>(grains, kick, dt, threads, simd, balance,
+                                                    before);
     case Integrator::euler:
-      return integrate<Integrator::euler>(grains, kick, dt, threads, simd, balance);
+      return integrate<Integrator::euler>(grains, kick, dt, threads, simd, balance, before);
     case Integrator::leapfrog: break;
   }
-  return integrate<Integrator::leapfrog>(grains, kick, dt, threads, simd, balance);
+  return integrate<Integrator::leapfrog>(grains, kick, dt, threads, simd, balance, before);
 }
 
 std::size_t first_grain_advanced(const ThreadBalance* balance, int threads, int t,

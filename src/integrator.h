@@ -22,6 +22,7 @@
 // as prescribed, and a footing's rotation keeps its own leapfrog (src/footing.h).
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 
 #include "grains.h"
@@ -64,6 +65,15 @@ struct KickLoads {
   Vec2 body_acceleration;
 };
 
+// What each thread of integrate_step does to the grains it advances just before it advances
+// them: run(context, begin, end) with its grains [begin, end), which must touch no others.
+// Simulation applies the plates' friction so: on the caller alone, between the force pass and
+// the leapfrog, it took the main job's 2-thread step 1.8-2.1 us (docs/benchmarks.md, session 17).
+struct BeforeAdvance {
+  void (*run)(void* context, std::size_t begin, std::size_t end) = nullptr;
+  void* context = nullptr;
+};
+
 // Advances every grain by one step of `method`, kicked by `kick`, on `threads` threads (1 to 64,
 // thread_team.h), eight grains at a time in the build `simd` (simd_level.h). The grains are cut
 // into kWorkChunks ranges that depend on the grain count alone (each but the last a whole
@@ -75,7 +85,7 @@ struct KickLoads {
 // empty nor one a grain (Grains::check_external_loads).
 StepWork integrate_step(Integrator method, Grains& grains, const KickLoads& kick, double dt,
                         int threads = 1, SimdLevel simd = SimdLevel::best,
-                        const ThreadBalance* balance = nullptr);
+                        const ThreadBalance* balance = nullptr, BeforeAdvance before = {});
 // The first grain that thread t (0 .. threads; t = threads: n) of `threads` advances in
 // integrate_step with `balance`: whole work chunks, so a multiple of eight. The box test of the
 // next step cuts the grains the same way (broad_phase.h), so each thread reads the positions

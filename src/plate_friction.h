@@ -11,7 +11,9 @@
 // (eqs. 23-25).
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "contact_law.h"
@@ -52,6 +54,28 @@ struct PlateFrictionStats {
 // to the grains' loads.
 PlateFrictionStats apply_plate_friction(Grains& grains, PlateFriction& plates, double body_accel_y,
                                         double dt);
+
+// The same in pieces, for the integrator's threads (Simulation): what one contact adds to each
+// PlateFrictionStats sum, J and N.
+struct PlateContactOutcome {
+  double normal = 0.0;              // N, onto load_top or load_bottom by the contact's side
+  double dissipated_sliding = 0.0;  // the friction and rolling force's, J
+  double dissipated_moment = 0.0;   // the rolling moment's, J
+  double rolling_work = 0.0;        // the rolling force's excess work, J
+};
+// Applies contacts [first, last) of `plates` as apply_plate_friction does (their grains' loads,
+// their springs) and writes each one's outcome[c].
+void apply_plate_contacts(Grains& grains, PlateFriction& plates, double body_accel_y, double dt,
+                          std::size_t first, std::size_t last, PlateContactOutcome* outcome);
+// The stats of every contact from `outcome` (one per contact), added in the contacts' order:
+// the bits apply_plate_friction gives.
+PlateFrictionStats sum_plate_outcomes(const PlateFriction& plates,
+                                      const PlateContactOutcome* outcome);
+// The contacts that act on grains [begin, end) when the contacts are in grain order (ascending,
+// plate_contacts_in_grain_order): [first, last) of plates.contacts.
+std::pair<std::size_t, std::size_t> plate_contacts_of_grains(const PlateFriction& plates,
+                                                              std::size_t begin, std::size_t end);
+bool plate_contacts_in_grain_order(const PlateFriction& plates);
 
 // Elastic energy in the plate springs, J.
 double plate_stored_energy(const PlateFriction& plates);

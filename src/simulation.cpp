@@ -29,15 +29,37 @@ void Simulation::step(std::vector<ContactLoads>* record) {
                   &balance, /*clear_loads=*/true});
   balance.adapt();
   const Vec2 body_acceleration = body_force.at(time_);
+  // The plates' friction: by each of the integrator's threads on the grains it advances, just
+  // before it does (integrator.h BeforeAdvance), the contacts' outcomes added in their order
+  // after; serially here when the contacts are not in grain order. The same bits either way.
   PlateFrictionStats plate_stats;
-  if (!plates.contacts.empty())
+  struct PlateTask {
+    Simulation* sim;
+    double body_accel_y;
+  } plate_task{this, body_acceleration.y};
+  BeforeAdvance before_advance;
+  const bool plates_on_threads = !plates.contacts.empty() && plate_contacts_in_grain_order(plates);
+  if (plates_on_threads) {
+    plate_outcomes_.resize(plates.contacts.size());
+    before_advance = {[](void* context, std::size_t begin, std::size_t end) {
+                        const auto& task = *static_cast<const PlateTask*>(context);
+                        Simulation& sim = *task.sim;
+                        const auto [first, last] = plate_contacts_of_grains(sim.plates, begin, end);
+                        apply_plate_contacts(sim.grains, sim.plates, task.body_accel_y, sim.dt,
+                                             first, last, sim.plate_outcomes_.data());
+                      },
+                      &plate_task};
+  } else if (!plates.contacts.empty()) {
     plate_stats = apply_plate_friction(grains, plates, body_acceleration.y, dt);
+  }
   KickLoads kick{grains.fx.data(), grains.fy.data(), grains.moment.data(), body_acceleration};
   if (euler)  // the first step has no step before it: x^1 = x^0 + dt v^0, no kick
     kick = steps_ == 0 ? KickLoads{}
                        : KickLoads{previous_fx_.data(), previous_fy_.data(), previous_moment_.data(),
                                    body_force.at(time_ - dt)};
-  const StepWork work = integrate_step(integrator, grains, kick, dt, threads, simd, &balance);
+  const StepWork work =
+      integrate_step(integrator, grains, kick, dt, threads, simd, &balance, before_advance);
+  if (plates_on_threads) plate_stats = sum_plate_outcomes(plates, plate_outcomes_.data());
   for (const Footing& f : footings) advance_footing_rotation(f, walls[f.wall], dt);
   for (Wall& w : walls) advance_wall(w, dt);
 

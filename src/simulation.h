@@ -121,6 +121,9 @@ class Simulation {
   // Forward Euler's kick: the contact loads of the step before (N, N, N m), copied from grains
   // before the force pass overwrites them (grains, and so checkpoints, hold them between steps).
   std::vector<double> previous_fx_, previous_fy_, previous_moment_;
+  // The plates' friction of the step, contact by contact, when the integrator's threads apply
+  // it (Simulation::step).
+  std::vector<PlateContactOutcome> plate_outcomes_;
   EnergyLedger ledger_;
   StepStats last_;
   double time_ = 0.0;

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <vector>
 
 #include "golden.h"
@@ -95,4 +96,45 @@ TEST(Panel, GoldenShortRun) {
 
   expect_matches_golden(values, "panel_golden.csv", 1e-9);
   EXPECT_GT(values[0], 0.0) << "the plate carries load";
+}
+
+TEST(Panel, SameBitsOnOneTwoAndThreeThreads) {
+  // L.G., case C, to 0.3 mm: the plates' friction applied by the integrator's threads, each on
+  // the grains it advances (Simulation::step), the force pass's blocks and the leapfrog's
+  // chunks: grains, plate springs, the plates' loads step by step and the ledger, bit for bit.
+  const auto run = [](int threads) {
+    Built b;
+    PanelDef def;
+    def.grains = PanelGrains::large;
+    def.rate = 1.0;
+    def.contact.c_theta = 2e-3;
+    build(b, def);
+    EXPECT_TRUE(plate_contacts_in_grain_order(b.sim.plates)) << "the threads' path";
+    b.sim.threads = threads;
+    b.sim.dt = 1e-6;
+    std::vector<double> values;
+    for (int s = 0; s < 300; ++s) {
+      b.sim.step();
+      values.push_back(b.sim.last_step().plate_load_top);
+      values.push_back(b.sim.last_step().plate_load_bottom);
+    }
+    const Grains& g = b.sim.grains;
+    for (std::size_t i = 0; i < g.size(); ++i)
+      for (double v : {g.x[i], g.y[i], g.theta[i], g.vx[i], g.vy[i], g.omega[i]}) values.push_back(v);
+    for (const PlateContact& c : b.sim.plates.contacts)
+      for (double v : {c.spring, c.rolling_spring, c.moment_spring}) values.push_back(v);
+    const EnergyLedger e = b.sim.energy();
+    for (double v : {e.kinetic, e.stored, e.dissipated, e.external_work, e.boundary_work,
+                     e.rolling_force_work})
+      values.push_back(v);
+    return values;
+  };
+  const std::vector<double> one = run(1);
+  ASSERT_GT(one.front(), 0.0) << "the top plate carries load";
+  for (int threads : {2, 3}) {
+    const std::vector<double> got = run(threads);
+    ASSERT_EQ(got.size(), one.size());
+    EXPECT_EQ(std::memcmp(got.data(), one.data(), one.size() * sizeof(double)), 0)
+        << threads << " threads";
+  }
 }

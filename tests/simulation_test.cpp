@@ -62,12 +62,36 @@ Simulation compressed_lattice(const ContactParams& p) {
 }  // namespace
 
 TEST(Simulation, NoHeapAllocationPerStep) {
-  Simulation sim = compressed_lattice(ContactParams{});
-  sim.run(50);  // the first steps build the pair list and size every buffer
-  const long before = g_allocations.load();
-  sim.run(500);
-  EXPECT_EQ(g_allocations.load() - before, 0) << "steps allocated on the heap";
-  EXPECT_GT(sim.last_step().active_contacts, 600u);
+  // On 1 and 2 threads, with the plates' friction on the lowest grains (which the integrator's
+  // threads apply) and without. On 2 threads the cuts may move (thread_balance.h): the step
+  // after a move lays the blocks out anew, and its buffers may grow then; no other step
+  // allocates.
+  for (const bool plates : {false, true})
+    for (const int threads : {1, 2}) {
+      Simulation sim = compressed_lattice(ContactParams{});
+      sim.threads = threads;
+      for (std::size_t i = 0; plates && i < sim.grains.size(); ++i)
+        if (sim.grains.y[i] < 0.006) sim.plates.contacts.push_back({static_cast<std::uint32_t>(i), -1});
+      ASSERT_EQ(sim.plates.contacts.empty(), !plates);
+      sim.run(50);  // the first steps build the pair list and size every buffer
+      long allocated = 0;
+      int relaid = 0;
+      std::uint64_t cuts_before = sim.thread_balance().version();
+      for (int s = 0; s < 500; ++s) {
+        const std::uint64_t cuts = sim.thread_balance().version();  // (copies: allocates)
+        const long before = g_allocations.load();
+        sim.step();
+        const long step_allocated = g_allocations.load() - before;
+        if (cuts == cuts_before)
+          allocated += step_allocated;
+        else
+          ++relaid;
+        cuts_before = cuts;
+      }
+      EXPECT_EQ(allocated, 0) << "steps allocated on the heap, " << threads << " threads, plates "
+                              << plates << " (" << relaid << " steps laid the blocks out anew)";
+      EXPECT_GT(sim.last_step().active_contacts, 600u);
+    }
 }
 
 TEST(Simulation, EachThreadCountKeepsItsOwnCuts) {
