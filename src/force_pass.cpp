@@ -113,21 +113,6 @@ DiskMotion motion_of(const Grains& g, std::size_t i, double dt) {
   return {{g.x[i], g.y[i]}, {g.vx[i] * dt, g.vy[i] * dt}, g.omega[i] * dt, g.r[i]};
 }
 
-// Lays out `staging` for `blocks` blocks holding count(k) items each: each block's items
-// start a cache line at least after the block before's ends, so that no line holds two
-// blocks' items. Nothing on one block (its thread writes straight into the shared array).
-template <class T, class Count>
-void lay_out_staging(ForcePassWorkspace::Staging<T>& staging, int blocks, const Count& count) {
-  constexpr std::size_t kLineGap = (64 + sizeof(T) - 1) / sizeof(T);
-  staging.first.assign(static_cast<std::size_t>(blocks), 0);
-  std::size_t size = 0;
-  for (int k = 0; blocks > 1 && k < blocks; ++k) {
-    staging.first[k] = size + kLineGap;
-    size = staging.first[k] + count(k);
-  }
-  staging.items.resize(size);
-}
-
 // The wall contacts, the energy runs and, on several blocks, the shared grains with their
 // contributions (ForcePassWorkspace). Allocates only when the store outgrows the buffers.
 void build_layout(ForcePassWorkspace& ws, const ContactStore& store, std::size_t n_grains,
@@ -138,17 +123,18 @@ void build_layout(ForcePassWorkspace& ws, const ContactStore& store, std::size_t
   ws.runs.resize((n + kRun - 1) / kRun);
   scan_pair_runs(level, store.keys, kRun, ws.run_reach, ws.wall_contacts);
   ws.wall_loads.resize(ws.wall_contacts.size());
-  lay_out_staging(ws.staged_runs, blocks, [&](int k) {
-    return (ws.block_first[k + 1] - ws.block_first[k] + kRun - 1) / kRun;
-  });
-  lay_out_staging(ws.staged_wall_loads, blocks, [&](int k) {
-    const auto walls_before = [&](std::size_t c) {
-      return static_cast<std::size_t>(std::lower_bound(ws.wall_contacts.begin(),
-                                                       ws.wall_contacts.end(), c) -
-                                      ws.wall_contacts.begin());
-    };
-    return walls_before(ws.block_first[k + 1]) - walls_before(ws.block_first[k]);
-  });
+  // On several blocks, each block's runs in block_runs from block_runs_first[k], a cache line
+  // at least after the block before's end (so that no line holds two blocks' sums).
+  constexpr std::size_t kLineGap = (64 + sizeof(ForcePassWorkspace::RunSums) - 1) /
+                                   sizeof(ForcePassWorkspace::RunSums);
+  ws.block_runs_first.assign(static_cast<std::size_t>(blocks), 0);
+  std::size_t block_runs = 0;
+  for (int k = 0; blocks > 1 && k < blocks; ++k) {
+    ws.block_runs_first[k] = block_runs + kLineGap;
+    const std::size_t contacts = ws.block_first[k + 1] - ws.block_first[k];
+    block_runs = ws.block_runs_first[k] + (contacts + kRun - 1) / kRun;
+  }
+  ws.block_runs.resize(block_runs);
   ws.deferred.clear();
   ws.shared_grains.clear();
   ws.shared_offsets.assign(1, 0);
@@ -382,20 +368,17 @@ ForcePassStats force_pass_impl(Grains& g, Walls& walls, ContactStore& store,
           std::lower_bound(deferred, deferred_end, static_cast<std::uint32_t>(2 * c0));
       const std::uint32_t* next_wall =
           std::lower_bound(wall_contacts, wall_contacts_end, static_cast<std::uint32_t>(c0));
-      // What the caller reads of the block after the pass, from its core: the runs' sums and
-      // the wall contacts' loads. Stored into the shared arrays as the block went, each line a
-      // worker stored to came back from the caller's core (which read it last step), each
-      // holding up the worker's later stores (~0.4 us while this VM's cores talk slowly: 1.1%
-      // of the dense panel's 2-thread step, for its runs alone). On several blocks they go to
-      // lines of the block's own (ForcePassWorkspace::Staging), and into the shared arrays at
-      // its end, in one burst whose fetches overlap.
+      // The block's runs' sums, which the caller reads from its core after the pass. Stored
+      // into `runs` run by run, each line a worker stored to came back from the caller's core
+      // (which read it last step), each holding up the worker's later stores (~0.4 us while
+      // this VM's cores talk slowly). On several blocks they go to the block's own lines
+      // (ForcePassWorkspace::block_runs) and into `runs` at its end, in one burst whose fetches
+      // overlap: with the leapfrog's chunk sums likewise (integrator.cpp), 1.1% of the dense
+      // panel's 2-thread step (docs/benchmarks.md, session 17). The wall contacts' loads, read
+      // so too, measured no faster so (the main job's force pass 88.2-89.1 us against 87.1-87.7).
       const std::size_t first_run = c0 / kRun;
-      const std::size_t first_wall = static_cast<std::size_t>(next_wall - wall_contacts);
       ForcePassWorkspace::RunSums* const block_runs =
-          blocks > 1 ? ws.staged_runs.items.data() + ws.staged_runs.first[k] : runs + first_run;
-      ForcePassWorkspace::WallContactLoads* const block_wall_loads =
-          blocks > 1 ? ws.staged_wall_loads.items.data() + ws.staged_wall_loads.first[k]
-                     : wall_loads + first_wall;
+          blocks > 1 ? ws.block_runs.data() + ws.block_runs_first[k] : runs + first_run;
       // A grain's A-side loads from consecutive contacts (the store is sorted by A; a pair is
       // never (a, a)) are summed in registers and stored when A changes: the additions of one
       // += per contact, in the same order, without each waiting on the store before it.
@@ -575,7 +558,7 @@ ForcePassStats force_pass_impl(Grains& g, Walls& walls, ContactStore& store,
               onto_a(key.a, on_a);
             }
             if (wall) {
-              block_wall_loads[next_wall++ - wall_contacts - first_wall] = {on_a, closed};
+              wall_loads[next_wall++ - wall_contacts] = {on_a, closed};
             } else if (next_deferred != deferred_end && *next_deferred == entry + 1) {
               deferred_loads[next_deferred++ - deferred] = on_b;
             } else if (closed) {
@@ -593,12 +576,8 @@ ForcePassStats force_pass_impl(Grains& g, Walls& walls, ContactStore& store,
         block_runs[run_begin / kRun - first_run] = {run_dissipated, run_rolling_work, run_active,
                                                     run_sliding};
       }
-      if (blocks > 1) {
-        const std::size_t walls_done = static_cast<std::size_t>(next_wall - wall_contacts);
+      if (blocks > 1)
         std::copy(block_runs, block_runs + (c1 - c0 + kRun - 1) / kRun, runs + first_run);
-        std::copy(block_wall_loads, block_wall_loads + (walls_done - first_wall),
-                  wall_loads + first_wall);
-      }
       clear_below(std::numeric_limits<std::uint32_t>::max());  // those no contact of it reached
       store_held();
       if (balance)

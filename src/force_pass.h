@@ -121,17 +121,10 @@ struct ForcePassWorkspace {
   std::vector<std::uint32_t> wall_contacts;  // contacts with a wall, ascending
   std::vector<WallContactLoads> wall_loads;  // one per wall_contacts entry
   std::vector<RunSums> runs;                 // one per run of kEnergyRun contacts
-  // On several blocks, what a block hands over to the caller (its runs' sums, its wall
-  // contacts' loads) goes first to lines of its own, and into `runs` and `wall_loads` at the
-  // block's end (force_pass.cpp says why): block k's from items[first[k]], a cache line at
-  // least after the block before's.
-  template <class T>
-  struct Staging {
-    std::vector<T> items;
-    std::vector<std::size_t> first;
-  };
-  Staging<RunSums> staged_runs;
-  Staging<WallContactLoads> staged_wall_loads;
+  // On several blocks, each block's runs' sums as it goes, in lines of its own: block k's from
+  // block_runs[block_runs_first[k]], copied into `runs` at the block's end (force_pass.cpp).
+  std::vector<RunSums> block_runs;
+  std::vector<std::size_t> block_runs_first;
   // Shared grains (only with threads): each contribution 2 c + side (side 0: the grain is the
   // contact's A, 1: its B), ascending; its loads; and per shared grain (shared_grains[s]) the
   // slots shared_slots[shared_offsets[s] .. shared_offsets[s + 1]), ascending.

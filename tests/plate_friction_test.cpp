@@ -105,7 +105,7 @@ TEST(PlateFriction, ContactsInPiecesGiveTheWholePassBits) {
 
   std::vector<PlateContactOutcome> outcome(plates.contacts.size());
   std::size_t next = 0;
-  for (const auto [begin, end] : {std::pair{0, 13}, std::pair{13, 24}, std::pair{24, 40}}) {
+  for (const auto& [begin, end] : {std::pair{0, 13}, std::pair{13, 24}, std::pair{24, 40}}) {
     const auto [first, last] = plate_contacts_of_grains(plates, begin, end);
     EXPECT_EQ(first, next) << "the pieces tile the contacts";
     for (std::size_t k = first; k < last; ++k) {
