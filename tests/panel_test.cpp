@@ -120,7 +120,8 @@ TEST(Panel, SameBitsOnOneTwoAndThreeThreads) {
     }
     const Grains& g = b.sim.grains;
     for (std::size_t i = 0; i < g.size(); ++i)
-      for (double v : {g.x[i], g.y[i], g.theta[i], g.vx[i], g.vy[i], g.omega[i]}) values.push_back(v);
+      for (double v : {g.x[i], g.y[i], g.theta[i], g.vx[i], g.vy[i], g.omega[i]})
+        values.push_back(v);
     for (const PlateContact& c : b.sim.plates.contacts)
       for (double v : {c.spring, c.rolling_spring, c.moment_spring}) values.push_back(v);
     const EnergyLedger e = b.sim.energy();

@@ -2,9 +2,12 @@
 // keeps its own cuts.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cstdlib>
+#include <cstring>
 #include <new>
+#include <vector>
 
 #include "hex_lattice.h"
 #include "simulation.h"
@@ -71,7 +74,8 @@ TEST(Simulation, NoHeapAllocationPerStep) {
       Simulation sim = compressed_lattice(ContactParams{});
       sim.threads = threads;
       for (std::size_t i = 0; plates && i < sim.grains.size(); ++i)
-        if (sim.grains.y[i] < 0.006) sim.plates.contacts.push_back({static_cast<std::uint32_t>(i), -1});
+        if (sim.grains.y[i] < 0.006)
+          sim.plates.contacts.push_back({static_cast<std::uint32_t>(i), -1});
       ASSERT_EQ(sim.plates.contacts.empty(), !plates);
       sim.run(50);  // the first steps build the pair list and size every buffer
       long allocated = 0;
@@ -113,4 +117,49 @@ TEST(Simulation, EachThreadCountKeepsItsOwnCuts) {
   const ThreadBalance again = sim.thread_balance();
   EXPECT_EQ(again.version(), two.version()) << "2 threads' cuts started afresh after 1 thread";
   for (int k = 0; k < 2; ++k) EXPECT_EQ(again.share(k), two.share(k));
+}
+
+TEST(Simulation, PlateContactsOutOfGrainOrderGiveTheSameMotion) {
+  // The integrator's threads apply the plates' friction only to contacts listed in grain order
+  // (Simulation::step); others are applied before the leapfrog, on the caller. Each of these
+  // grains has one contact, so both orders move the grains the same, bit for bit, on 1 and 2
+  // threads (the stats' sums are added in the contacts' order, which differs).
+  const auto run = [](bool reversed, int threads) {
+    Simulation sim = compressed_lattice(ContactParams{});
+    sim.threads = threads;
+    sim.plates.mu = 0.3;
+    sim.plates.law = {1e5, 1.0};
+    for (std::size_t i = 0; i < sim.grains.size(); ++i)
+      if (sim.grains.y[i] < 0.006) {
+        sim.grains.held[i] = hold_y;  // free to slide on the plate
+        sim.grains.vx[i] = 0.01 * static_cast<double>(i % 5);
+        sim.plates.contacts.push_back({static_cast<std::uint32_t>(i), -1});
+      }
+    if (reversed) std::reverse(sim.plates.contacts.begin(), sim.plates.contacts.end());
+    EXPECT_EQ(plate_contacts_in_grain_order(sim.plates), !reversed);
+    sim.run(200);
+    std::vector<double> state;
+    for (std::size_t i = 0; i < sim.grains.size(); ++i)
+      for (double v : {sim.grains.x[i], sim.grains.vx[i], sim.grains.omega[i]}) state.push_back(v);
+    return state;
+  };
+  const std::vector<double> want = run(false, 1);
+  Simulation without = compressed_lattice(ContactParams{});
+  for (std::size_t i = 0; i < without.grains.size(); ++i)
+    if (without.grains.y[i] < 0.006) {
+      without.grains.held[i] = hold_y;
+      without.grains.vx[i] = 0.01 * static_cast<double>(i % 5);
+    }
+  without.run(200);
+  std::size_t moved = 0;  // grains whose motion the plates' friction changed
+  for (std::size_t i = 0; i < without.grains.size(); ++i)
+    moved += without.grains.vx[i] != want[3 * i + 1];
+  EXPECT_GT(moved, 10u) << "the plates' friction should change the motion";
+  for (const bool reversed : {false, true})
+    for (const int threads : {1, 2}) {
+      const std::vector<double> got = run(reversed, threads);
+      ASSERT_EQ(got.size(), want.size());
+      EXPECT_EQ(std::memcmp(got.data(), want.data(), want.size() * sizeof(double)), 0)
+          << (reversed ? "reversed, " : "in order, ") << threads << " threads";
+    }
 }
