@@ -4,11 +4,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstring>
 #include <vector>
 
 #include "golden.h"
 #include "panel.h"
+#include "state_digest.h"
 
 using namespace rolldem;
 
@@ -101,8 +101,11 @@ TEST(Panel, GoldenShortRun) {
 TEST(Panel, SameBitsOnOneTwoAndThreeThreads) {
   // L.G., case C, to 0.3 mm: the plates' friction applied by the integrator's threads, each on
   // the grains it advances (Simulation::step), the force pass's blocks and the leapfrog's
-  // chunks: grains, plate springs, the plates' loads step by step and the ledger, bit for bit.
-  const auto run = [](int threads) {
+  // chunks: the state (state_digest.h), the plates' loads step by step and all three plate
+  // springs, bit for bit.
+  using testing_support::Digest;
+  using testing_support::Digests;
+  const auto run = [](int threads, double* first_top_load) {
     Built b;
     PanelDef def;
     def.grains = PanelGrains::large;
@@ -112,30 +115,28 @@ TEST(Panel, SameBitsOnOneTwoAndThreeThreads) {
     EXPECT_TRUE(plate_contacts_in_grain_order(b.sim.plates)) << "the threads' path";
     b.sim.threads = threads;
     b.sim.dt = 1e-6;
-    std::vector<double> values;
+    Digest loads, springs;
     for (int s = 0; s < 300; ++s) {
       b.sim.step();
-      values.push_back(b.sim.last_step().plate_load_top);
-      values.push_back(b.sim.last_step().plate_load_bottom);
+      if (s == 0) *first_top_load = b.sim.last_step().plate_load_top;
+      loads.add(b.sim.last_step().plate_load_top);
+      loads.add(b.sim.last_step().plate_load_bottom);
     }
-    const Grains& g = b.sim.grains;
-    for (std::size_t i = 0; i < g.size(); ++i)
-      for (double v : {g.x[i], g.y[i], g.theta[i], g.vx[i], g.vy[i], g.omega[i]})
-        values.push_back(v);
     for (const PlateContact& c : b.sim.plates.contacts)
-      for (double v : {c.spring, c.rolling_spring, c.moment_spring}) values.push_back(v);
-    const EnergyLedger e = b.sim.energy();
-    for (double v : {e.kinetic, e.stored, e.dissipated, e.external_work, e.boundary_work,
-                     e.rolling_force_work})
-      values.push_back(v);
-    return values;
+      for (double v : {c.spring, c.rolling_spring, c.moment_spring}) springs.add(v);
+    Digests out = testing_support::digests(b.sim);
+    out.emplace_back("plate loads, step by step", loads.value());
+    out.emplace_back("plate springs, all three", springs.value());
+    return out;
   };
-  const std::vector<double> one = run(1);
-  ASSERT_GT(one.front(), 0.0) << "the top plate carries load";
+  double top_load = 0.0;
+  const Digests one = run(1, &top_load);
+  ASSERT_GT(top_load, 0.0) << "the top plate carries load";
   for (int threads : {2, 3}) {
-    const std::vector<double> got = run(threads);
+    const Digests got = run(threads, &top_load);
     ASSERT_EQ(got.size(), one.size());
-    EXPECT_EQ(std::memcmp(got.data(), one.data(), one.size() * sizeof(double)), 0)
-        << threads << " threads";
+    for (std::size_t k = 0; k < one.size(); ++k)
+      EXPECT_EQ(got[k].second, one[k].second) << one[k].first << " differs with " << threads
+                                              << " threads";
   }
 }

@@ -22,8 +22,10 @@ results=$(mktemp)
 trap 'rm -f "$results"' EXIT
 echo "load before: $(uptime)"
 for ((k = 0; k < rounds; ++k)); do
-  order=("${scale_sizes[@]}")
-  if ((k % 2 == 1)); then order=("${scale_sizes[3]}" "${scale_sizes[2]}" "${scale_sizes[1]}" "${scale_sizes[0]}"); fi
+  order=()  # scale_sizes, reversed in odd rounds
+  for ((i = 0; i < ${#scale_sizes[@]}; ++i)); do
+    if ((k % 2 == 1)); then order=("${scale_sizes[i]}" "${order[@]}"); else order+=("${scale_sizes[i]}"); fi
+  done
   for cr in "${order[@]}"; do
     read -r columns rows <<<"$cr"
     steps=$(scale_steps "$(scale_grains "$columns" "$rows")")
