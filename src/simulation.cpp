@@ -147,7 +147,9 @@ StabilityEstimate Simulation::stability(const std::vector<PairKey>& extra,
   pairs.insert(pairs.end(), extra.begin(), extra.end());
   std::sort(pairs.begin(), pairs.end());
   pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
-  return estimate_stability(grains, walls, pairs, {&grain_contact, &wall_contact}, same_springs);
+  StabilityInput input{&grain_contact, &wall_contact};
+  input.threads = threads;
+  return estimate_stability(grains, walls, pairs, input, same_springs);
 }
 
 }  // namespace rolldem

@@ -8,6 +8,7 @@
 
 #include "contact_kinematics.h"
 #include "force_pass.h"
+#include "thread_team.h"
 
 namespace rolldem {
 
@@ -63,7 +64,15 @@ class NetworkOperator {
  public:
   NetworkOperator(const Grains& g, const Walls& walls, const std::vector<PairKey>& pairs,
                   const StabilityInput& in)
-      : grains_(g) {
+      : grains_(g),
+        threads_(std::clamp(in.threads, 1, ThreadTeam::kMaxThreads)),
+        contacts_per_run_(std::max<std::size_t>(in.contacts_per_run, 1)) {
+    dof_free_.resize(dofs());
+    dof_inertia_.resize(dofs());
+    for (std::size_t k = 0; k < dofs(); ++k) {
+      dof_free_[k] = free_dof(k);
+      dof_inertia_[k] = inertia(k);
+    }
     for (const PairKey& key : pairs) {
       LinearContact c;
       c.a = key.a;
@@ -104,34 +113,16 @@ class NetworkOperator {
   double inertia(std::size_t k) const { return k % 3 == 2 ? grains_.I[k / 3] : grains_.m[k / 3]; }
 
   // out = M^-1 (K or C) v on the free DOFs; with `second`, also second = M^-1 (second_op) v,
-  // from the same frames (each sum in the same order as alone).
+  // from the same frames. On several threads: each run of contacts_per_run contacts has its
+  // loads found in parts, one a thread, then each thread adds the run's loads onto its own rows
+  // (grains) in contact order: every row's sum is the one contact order gives on one thread, so
+  // the bits are the same on any count.
   void apply(const std::vector<double>& v, std::vector<double>& out, Operator op,
              std::vector<double>* second = nullptr, Operator second_op = Operator::damping) const {
-    std::fill(out.begin(), out.end(), 0.0);
-    if (second) std::fill(second->begin(), second->end(), 0.0);
-    const auto subtract = [](std::vector<double>& into, const LinearContact& c, const PairLoads& l) {
-      into[3 * c.a] -= l.force_a.x;
-      into[3 * c.a + 1] -= l.force_a.y;
-      into[3 * c.a + 2] -= l.moment_a;
-      if (!c.wall) {
-        into[3 * c.b] -= l.force_b.x;
-        into[3 * c.b + 1] -= l.force_b.y;
-        into[3 * c.b + 2] -= l.moment_b;
-      }
-    };
-    for (const LinearContact& c : contacts_) {
-      std::array<double, 6> q{};
-      for (int d = 0; d < 3; ++d) q[d] = v[3 * c.a + d];
-      if (!c.wall)
-        for (int d = 0; d < 3; ++d) q[3 + d] = v[3 * c.b + d];
-      const LinearFrame frame = linear_frame(c, q);
-      subtract(out, c, linear_loads(c, frame, op));
-      if (second) subtract(*second, c, linear_loads(c, frame, second_op));
-    }
-    for (std::size_t k = 0; k < out.size(); ++k) {
-      out[k] = free_dof(k) ? out[k] / inertia(k) : 0.0;
-      if (second) (*second)[k] = free_dof(k) ? (*second)[k] / inertia(k) : 0.0;
-    }
+    if (second)
+      apply_with<true>(v, out, op, second, second_op);
+    else
+      apply_with<false>(v, out, op, nullptr, second_op);
   }
 
   // Largest |eigenvalue| of M^-1 (K or C) by power iteration from a fixed pseudo-random start.
@@ -188,18 +179,102 @@ class NetworkOperator {
   }
 
  private:
+  // The frame of contact c for the DOF vector v.
+  LinearFrame frame_of(const LinearContact& c, const std::vector<double>& v) const {
+    std::array<double, 6> q{};
+    for (int d = 0; d < 3; ++d) q[d] = v[3 * c.a + d];
+    if (!c.wall)
+      for (int d = 0; d < 3; ++d) q[3 + d] = v[3 * c.b + d];
+    return linear_frame(c, q);
+  }
+
+  // Subtracts contact c's loads `l` from the rows of `into` in [first_row, end_row).
+  static void subtract(std::vector<double>& into, const LinearContact& c, const PairLoads& l,
+                       std::size_t first_row, std::size_t end_row) {
+    const auto mine = [&](std::uint32_t grain) {
+      return 3 * std::size_t{grain} >= first_row && 3 * std::size_t{grain} < end_row;
+    };
+    if (mine(c.a)) {
+      into[3 * c.a] -= l.force_a.x;
+      into[3 * c.a + 1] -= l.force_a.y;
+      into[3 * c.a + 2] -= l.moment_a;
+    }
+    if (!c.wall && mine(c.b)) {
+      into[3 * c.b] -= l.force_b.x;
+      into[3 * c.b + 1] -= l.force_b.y;
+      into[3 * c.b + 2] -= l.moment_b;
+    }
+  }
+
+  // Rows [first_row, end_row) of `sum`, the loads' sum, divided by their DOF's inertia (zero
+  // where held).
+  void divide_by_inertia(std::vector<double>& sum, std::size_t first_row,
+                         std::size_t end_row) const {
+    for (std::size_t k = first_row; k < end_row; ++k)
+      sum[k] = dof_free_[k] ? sum[k] / dof_inertia_[k] : 0.0;
+  }
+
+  // apply, built with and without the second operator.
+  template <bool kSecond>
+  void apply_with(const std::vector<double>& v, std::vector<double>& out, Operator op,
+                  std::vector<double>* second, Operator second_op) const {
+    const std::size_t n_contacts = contacts_.size(), n_rows = dofs();
+    if (threads_ == 1) {  // each contact's loads onto the rows as found
+      std::fill(out.begin(), out.end(), 0.0);
+      if constexpr (kSecond) std::fill(second->begin(), second->end(), 0.0);
+      for (const LinearContact& c : contacts_) {
+        const LinearFrame frame = frame_of(c, v);
+        subtract(out, c, linear_loads(c, frame, op), 0, n_rows);
+        if constexpr (kSecond) subtract(*second, c, linear_loads(c, frame, second_op), 0, n_rows);
+      }
+      divide_by_inertia(out, 0, n_rows);
+      if constexpr (kSecond) divide_by_inertia(*second, 0, n_rows);
+      return;
+    }
+    const std::size_t per_run = std::min(contacts_per_run_, std::max<std::size_t>(n_contacts, 1));
+    loads_.resize(per_run);
+    if constexpr (kSecond) second_loads_.resize(per_run);
+    const auto part = [this](std::size_t n, int t) { return row_part(n, t); };
+    ThreadTeam& team = ThreadTeam::local();
+    team.run(threads_, [&](int t) {
+      const std::size_t first_row = 3 * part(n_rows / 3, t), end_row = 3 * part(n_rows / 3, t + 1);
+      std::fill(out.begin() + first_row, out.begin() + end_row, 0.0);
+      if constexpr (kSecond) std::fill(second->begin() + first_row, second->begin() + end_row, 0.0);
+      for (std::size_t run = 0; run < n_contacts; run += per_run) {
+        const std::size_t run_size = std::min(per_run, n_contacts - run);
+        for (std::size_t k = part(run_size, t); k < part(run_size, t + 1); ++k) {
+          const LinearContact& c = contacts_[run + k];
+          const LinearFrame frame = frame_of(c, v);
+          loads_[k] = linear_loads(c, frame, op);
+          if constexpr (kSecond) second_loads_[k] = linear_loads(c, frame, second_op);
+        }
+        team.barrier();  // the run's loads all found
+        for (std::size_t k = 0; k < run_size; ++k) {
+          subtract(out, contacts_[run + k], loads_[k], first_row, end_row);
+          if constexpr (kSecond)
+            subtract(*second, contacts_[run + k], second_loads_[k], first_row, end_row);
+        }
+        if (run + per_run < n_contacts) team.barrier();  // before the next run's loads
+      }
+      divide_by_inertia(out, first_row, end_row);
+      if constexpr (kSecond) divide_by_inertia(*second, first_row, end_row);
+    });
+  }
+
   template <typename Apply>
   double power_iteration(const Apply& apply_op, std::vector<double>& v, const StabilityInput& in) const {
     std::vector<double> w(dofs());
     double lambda = 0.0;
+    double v_norm = std::sqrt(dot_free(v, v));
     for (int it = 0; it < in.max_iterations; ++it) {
-      const double v_norm = normalise(v);
       if (v_norm == 0.0) return 0.0;
+      divide_rows(v, v_norm);
       apply_op(v, w);
       const double next = std::sqrt(dot_free(w, w));
       v.swap(w);
       if (it > 10 && std::abs(next - lambda) <= in.tolerance * next) return next;
       lambda = next;
+      v_norm = next;  // the norm of the new v, as a second sum would find it
     }
     return lambda;
   }
@@ -208,15 +283,25 @@ class NetworkOperator {
     for (std::size_t k = 0; k < a.size(); ++k) s += a[k] * b[k];
     return s;
   }
-  double normalise(std::vector<double>& v) const {
-    const double n = std::sqrt(dot_free(v, v));
-    if (n > 0.0)
-      for (double& x : v) x /= n;
-    return n;
+  // v /= n, on the threads (each its rows, as apply splits them).
+  void divide_rows(std::vector<double>& v, double n) const {
+    const std::size_t n_grains = v.size() / 3;
+    ThreadTeam::local().run(threads_, [&](int t) {
+      const std::size_t end = 3 * row_part(n_grains, t + 1);
+      for (std::size_t k = 3 * row_part(n_grains, t); k < end; ++k) v[k] /= n;
+    });
   }
+  // The first grain of thread t's rows (and its contacts' part of a run): n t / threads.
+  std::size_t row_part(std::size_t n, int t) const { return n * t / threads_; }
 
   const Grains& grains_;
+  int threads_;                   // of apply's team runs
+  std::size_t contacts_per_run_;  // contacts whose loads apply holds at once
   std::vector<LinearContact> contacts_;
+  std::vector<std::uint8_t> dof_free_;  // free_dof(k), a DOF each
+  std::vector<double> dof_inertia_;     // inertia(k), kg or kg m^2
+  // apply's scratch: the loads of a run of contacts (and of its second operator).
+  mutable std::vector<PairLoads> loads_, second_loads_;
 };
 
 }  // namespace

@@ -2,9 +2,11 @@
 // tightness on a sticking hexagonal lattice (scenes/hex_lattice.h), where eq. 38 fails.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <random>
+#include <vector>
 
 #include "hex_lattice.h"
 #include "stability.h"
@@ -162,32 +164,93 @@ TEST(Stability, JuryPerModeWhenStiffestAndMostDampedModesDiffer) {
   EXPECT_GE(e.dt_critical, expected / 1.001);
 }
 
+namespace {
+
+// A random cluster of 30 touching grains (radii spread, some DOFs held) on a wall, and Table I's
+// law with a random k_s, in the paper's rolling mode on odd trials and the torque one on even.
+struct Cluster {
+  Pair p;
+  ContactParams c;
+};
+Cluster random_cluster(std::mt19937_64& rng, int trial) {
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  Cluster cl;
+  Pair& p = cl.p;
+  for (int k = 0; k < 30; ++k) {
+    const double r = 0.004 + 0.002 * (unit(rng) + 1) / 2;
+    p.g.add({0.05 * unit(rng), 0.02 + 0.03 * unit(rng)}, r, mass_properties(MassModel::sphere, 2000.0, r, 1.0));
+  }
+  p.walls.resize(1);
+  p.walls[0].p0 = {-1, -0.011};
+  p.walls[0].p1 = {1, -0.011};
+  for (std::uint32_t i = 0; i < p.g.size(); ++i) {
+    if (unit(rng) < -0.8) p.g.held[i] = static_cast<std::uint8_t>(1 + (trial + i) % 7);
+    for (std::uint32_t j = i + 1; j < p.g.size(); ++j)
+      if (std::hypot(p.g.x[i] - p.g.x[j], p.g.y[i] - p.g.y[j]) < 1.2 * (p.g.r[i] + p.g.r[j]))
+        p.pairs.push_back({i, j});
+    if (p.g.y[i] - p.g.r[i] < -0.005) p.pairs.push_back({i, PairKey::wall_bit});
+  }
+  cl.c.k_s = (0.05 + 0.5 * (unit(rng) + 1) / 2) * cl.c.k_n;  // Table I, both rolling mechanisms
+  cl.c.rolling_force = trial % 2 ? RollingForceMode::paper : RollingForceMode::torque;
+  return cl;
+}
+
+}  // namespace
+
 TEST(Stability, PowerEstimateNeverExceedsGershgorin) {
   std::mt19937_64 rng(8);
-  std::uniform_real_distribution<double> unit(-1.0, 1.0);
   for (int trial = 0; trial < 20; ++trial) {
-    Pair p;
-    // A random cluster of touching grains (radii spread) plus a wall under it.
-    for (int k = 0; k < 30; ++k) {
-      const double r = 0.004 + 0.002 * (unit(rng) + 1) / 2;
-      p.g.add({0.05 * unit(rng), 0.02 + 0.03 * unit(rng)}, r, mass_properties(MassModel::sphere, 2000.0, r, 1.0));
-    }
-    p.walls.resize(1);
-    p.walls[0].p0 = {-1, -0.011};
-    p.walls[0].p1 = {1, -0.011};
-    for (std::uint32_t i = 0; i < p.g.size(); ++i) {
-      if (unit(rng) < -0.8) p.g.held[i] = static_cast<std::uint8_t>(1 + (trial + i) % 7);
-      for (std::uint32_t j = i + 1; j < p.g.size(); ++j)
-        if (std::hypot(p.g.x[i] - p.g.x[j], p.g.y[i] - p.g.y[j]) < 1.2 * (p.g.r[i] + p.g.r[j]))
-          p.pairs.push_back({i, j});
-      if (p.g.y[i] - p.g.r[i] < -0.005) p.pairs.push_back({i, PairKey::wall_bit});
-    }
-    ContactParams c;  // Table I, both rolling modes
-    c.k_s = (0.05 + 0.5 * (unit(rng) + 1) / 2) * c.k_n;
-    c.rolling_force = trial % 2 ? RollingForceMode::paper : RollingForceMode::torque;
-    const StabilityEstimate e = estimate_stability(p.g, p.walls, p.pairs, {&c, &c});
+    const Cluster cl = random_cluster(rng, trial);
+    const StabilityEstimate e = estimate_stability(cl.p.g, cl.p.walls, cl.p.pairs, {&cl.c, &cl.c});
     EXPECT_GT(e.lambda_stiffness, 0.0);
     EXPECT_LE(e.lambda_stiffness, e.gershgorin_stiffness * (1 + 1e-12)) << "trial " << trial;
+  }
+}
+
+// The operator's products on several threads add each row's loads in the pairs' order, as one
+// thread does: every field the same bits on 1, 2 and 3 threads, with the loads held a whole
+// product at once or 7 contacts at a time (runs that split the pairs unevenly), the pairs in
+// no particular order (shuffled: not A's), and with dashpots clamped after (same_springs).
+TEST(Stability, SameBitsOnOneTwoAndThreeThreads) {
+  std::mt19937_64 rng(21);
+  for (int trial = 0; trial < 4; ++trial) {
+    Cluster cl = random_cluster(rng, trial);
+    std::shuffle(cl.p.pairs.begin(), cl.p.pairs.end(), rng);
+    cl.c.c_theta = 1e-3;  // the moment dashpots' mode apart from the stiffest
+    const auto fields = [](const StabilityEstimate& e) {
+      return std::vector<double>{e.lambda_stiffness, e.lambda_damping,
+                                 e.gershgorin_stiffness, e.dt_critical,
+                                 e.dt_springs_only, e.dt_dashpots_only,
+                                 e.dt_paper_eq38, e.lambda_damping_uncapped,
+                                 e.dt_uncapped};
+    };
+    StabilityInput in{&cl.c, &cl.c};
+    const StabilityEstimate one = estimate_stability(cl.p.g, cl.p.walls, cl.p.pairs, in);
+    ContactParams clamped = cl.c;
+    clamped.c_theta = 1e-4;
+    StabilityInput in_clamped{&clamped, &clamped};
+    const StabilityEstimate one_clamped =
+        estimate_stability(cl.p.g, cl.p.walls, cl.p.pairs, in_clamped, &one);
+    ASSERT_GT(cl.p.pairs.size(), 14u);
+    for (int threads : {1, 2, 3})
+      for (std::size_t per_run : {std::size_t{7}, std::size_t{16384}}) {
+        in.threads = in_clamped.threads = threads;
+        in.contacts_per_run = in_clamped.contacts_per_run = per_run;
+        const StabilityEstimate e = estimate_stability(cl.p.g, cl.p.walls, cl.p.pairs, in);
+        const StabilityEstimate e_clamped =
+            estimate_stability(cl.p.g, cl.p.walls, cl.p.pairs, in_clamped, &e);
+        const std::vector<double> expected = fields(one), got = fields(e);
+        const std::vector<double> expected_clamped = fields(one_clamped), got_clamped = fields(e_clamped);
+        for (std::size_t k = 0; k < expected.size(); ++k) {
+          EXPECT_EQ(std::memcmp(&got[k], &expected[k], sizeof(double)), 0)
+              << "field " << k << ", trial " << trial << ", " << threads << " threads, runs of "
+              << per_run << ": " << got[k] << " against " << expected[k];
+          EXPECT_EQ(std::memcmp(&got_clamped[k], &expected_clamped[k], sizeof(double)), 0)
+              << "clamped, field " << k << ", trial " << trial << ", " << threads
+              << " threads, runs of " << per_run;
+        }
+        EXPECT_EQ(e.limited_by, one.limited_by);
+      }
   }
 }
 
