@@ -24,6 +24,10 @@ struct LinearContact {
   const ContactParams* params = nullptr;
   ContactMechanisms used;  // mechanisms_used(*params), found once
   double k_n_tangent = 0.0;
+  // On several threads, the slot that takes A's (B's) loads when that grain is shared
+  // (NetworkOperator::apply), else kDirect: its rows take them as found.
+  std::uint32_t slot_a = kDirect, slot_b = kDirect;
+  static constexpr std::uint32_t kDirect = 0xFFFFFFFF;
 };
 
 // damping_uncapped: only the normal dashpot, the one no Coulomb cap bounds.
@@ -64,9 +68,7 @@ class NetworkOperator {
  public:
   NetworkOperator(const Grains& g, const Walls& walls, const std::vector<PairKey>& pairs,
                   const StabilityInput& in)
-      : grains_(g),
-        threads_(std::clamp(in.threads, 1, ThreadTeam::kMaxThreads)),
-        contacts_per_run_(std::max<std::size_t>(in.contacts_per_run, 1)) {
+      : grains_(g), threads_(std::clamp(in.threads, 1, ThreadTeam::kMaxThreads)) {
     dof_free_.resize(dofs());
     dof_inertia_.resize(dofs());
     for (std::size_t k = 0; k < dofs(); ++k) {
@@ -102,6 +104,7 @@ class NetworkOperator {
       c.k_n_tangent = nr.k_tangent;
       contacts_.push_back(c);
     }
+    if (threads_ > 1) share_rows();
   }
 
   std::size_t dofs() const { return 3 * grains_.size(); }
@@ -113,10 +116,8 @@ class NetworkOperator {
   double inertia(std::size_t k) const { return k % 3 == 2 ? grains_.I[k / 3] : grains_.m[k / 3]; }
 
   // out = M^-1 (K or C) v on the free DOFs; with `second`, also second = M^-1 (second_op) v,
-  // from the same frames. On several threads: each run of contacts_per_run contacts has its
-  // loads found in parts, one a thread, then each thread adds the run's loads onto its own rows
-  // (grains) in contact order: every row's sum is the one contact order gives on one thread, so
-  // the bits are the same on any count.
+  // from the same frames. Every row's sum in the pairs' order, on any count of threads
+  // (share_rows), so the same bits.
   void apply(const std::vector<double>& v, std::vector<double>& out, Operator op,
              std::vector<double>* second = nullptr, Operator second_op = Operator::damping) const {
     if (second)
@@ -188,22 +189,11 @@ class NetworkOperator {
     return linear_frame(c, q);
   }
 
-  // Subtracts contact c's loads `l` from the rows of `into` in [first_row, end_row).
-  static void subtract(std::vector<double>& into, const LinearContact& c, const PairLoads& l,
-                       std::size_t first_row, std::size_t end_row) {
-    const auto mine = [&](std::uint32_t grain) {
-      return 3 * std::size_t{grain} >= first_row && 3 * std::size_t{grain} < end_row;
-    };
-    if (mine(c.a)) {
-      into[3 * c.a] -= l.force_a.x;
-      into[3 * c.a + 1] -= l.force_a.y;
-      into[3 * c.a + 2] -= l.moment_a;
-    }
-    if (!c.wall && mine(c.b)) {
-      into[3 * c.b] -= l.force_b.x;
-      into[3 * c.b + 1] -= l.force_b.y;
-      into[3 * c.b + 2] -= l.moment_b;
-    }
+  // Subtracts a load (force, N; moment, N m) from grain's three rows of `into`.
+  static void subtract(std::vector<double>& into, std::uint32_t grain, Vec2 force, double moment) {
+    into[3 * grain] -= force.x;
+    into[3 * grain + 1] -= force.y;
+    into[3 * grain + 2] -= moment;
   }
 
   // Rows [first_row, end_row) of `sum`, the loads' sum, divided by their DOF's inertia (zero
@@ -214,48 +204,122 @@ class NetworkOperator {
       sum[k] = dof_free_[k] ? sum[k] / dof_inertia_[k] : 0.0;
   }
 
+  // Which thread writes each grain's rows in apply: thread t finds the loads of the contacts
+  // [part_begin(n, t), part_begin(n, t + 1)); a grain all of whose contacts are one thread's
+  // (or that has none: the thread of its index's part) is that thread's, and its rows take the
+  // loads as found, in contact order; a grain with contacts of several threads is shared: each
+  // of its contacts' loads goes to a slot of its own, and the slots are added in contact order
+  // after. So every row's sum is the one contact order gives on one thread. On pairs sorted by
+  // A (as a simulation's) only grains near the parts' cuts are shared.
+  void share_rows() {
+    const std::size_t n_contacts = contacts_.size(), n_grains = grains_.size();
+    constexpr std::uint8_t kNone = 0xFF, kShared = 0xFE;
+    static_assert(ThreadTeam::kMaxThreads < kShared);
+    owner_.assign(n_grains, kNone);
+    for (int t = 0; t < threads_; ++t)
+      for (std::size_t k = part_begin(n_contacts, t); k < part_begin(n_contacts, t + 1); ++k) {
+        const LinearContact& c = contacts_[k];
+        for (const std::uint32_t grain : {c.a, c.wall ? c.a : c.b}) {
+          std::uint8_t& o = owner_[grain];
+          o = o == kNone || o == t ? static_cast<std::uint8_t>(t) : kShared;
+        }
+      }
+    for (int t = 0; t < threads_; ++t)
+      for (std::size_t i = part_begin(n_grains, t); i < part_begin(n_grains, t + 1); ++i)
+        if (owner_[i] == kNone) owner_[i] = static_cast<std::uint8_t>(t);
+    // The slots, numbered in contact order, and each shared grain's list of them (so in contact
+    // order too).
+    std::vector<std::uint32_t> shared_index(n_grains, LinearContact::kDirect);
+    for (std::size_t i = 0; i < n_grains; ++i)
+      if (owner_[i] == kShared) {
+        shared_index[i] = static_cast<std::uint32_t>(shared_grains_.size());
+        shared_grains_.push_back(static_cast<std::uint32_t>(i));
+      }
+    std::vector<std::uint32_t> count(shared_grains_.size() + 1, 0);
+    std::uint32_t slots = 0;
+    for (LinearContact& c : contacts_) {
+      if (owner_[c.a] == kShared) {
+        c.slot_a = slots++;
+        ++count[shared_index[c.a] + 1];
+      }
+      if (!c.wall && owner_[c.b] == kShared) {
+        c.slot_b = slots++;
+        ++count[shared_index[c.b] + 1];
+      }
+    }
+    shared_offsets_.assign(count.size(), 0);
+    for (std::size_t s = 1; s < count.size(); ++s) shared_offsets_[s] = shared_offsets_[s - 1] + count[s];
+    shared_slots_.resize(slots);
+    std::vector<std::uint32_t> filled(shared_offsets_.begin(), shared_offsets_.end() - 1);
+    for (const LinearContact& c : contacts_) {
+      if (c.slot_a != LinearContact::kDirect) shared_slots_[filled[shared_index[c.a]]++] = c.slot_a;
+      if (c.slot_b != LinearContact::kDirect) shared_slots_[filled[shared_index[c.b]]++] = c.slot_b;
+    }
+    slot_loads_.resize(slots);
+    second_slot_loads_.resize(slots);
+  }
+
   // apply, built with and without the second operator.
   template <bool kSecond>
   void apply_with(const std::vector<double>& v, std::vector<double>& out, Operator op,
                   std::vector<double>* second, Operator second_op) const {
-    const std::size_t n_contacts = contacts_.size(), n_rows = dofs();
+    const std::size_t n_contacts = contacts_.size(), n_grains = grains_.size();
     if (threads_ == 1) {  // each contact's loads onto the rows as found
       std::fill(out.begin(), out.end(), 0.0);
       if constexpr (kSecond) std::fill(second->begin(), second->end(), 0.0);
       for (const LinearContact& c : contacts_) {
         const LinearFrame frame = frame_of(c, v);
-        subtract(out, c, linear_loads(c, frame, op), 0, n_rows);
-        if constexpr (kSecond) subtract(*second, c, linear_loads(c, frame, second_op), 0, n_rows);
+        const auto onto = [&c](std::vector<double>& into, const PairLoads& l) {
+          subtract(into, c.a, l.force_a, l.moment_a);
+          if (!c.wall) subtract(into, c.b, l.force_b, l.moment_b);
+        };
+        onto(out, linear_loads(c, frame, op));
+        if constexpr (kSecond) onto(*second, linear_loads(c, frame, second_op));
       }
-      divide_by_inertia(out, 0, n_rows);
-      if constexpr (kSecond) divide_by_inertia(*second, 0, n_rows);
+      divide_by_inertia(out, 0, out.size());
+      if constexpr (kSecond) divide_by_inertia(*second, 0, second->size());
       return;
     }
-    const std::size_t per_run = std::min(contacts_per_run_, std::max<std::size_t>(n_contacts, 1));
-    loads_.resize(per_run);
-    if constexpr (kSecond) second_loads_.resize(per_run);
-    const auto part = [this](std::size_t n, int t) { return row_part(n, t); };
     ThreadTeam& team = ThreadTeam::local();
     team.run(threads_, [&](int t) {
-      const std::size_t first_row = 3 * part(n_rows / 3, t), end_row = 3 * part(n_rows / 3, t + 1);
-      std::fill(out.begin() + first_row, out.begin() + end_row, 0.0);
-      if constexpr (kSecond) std::fill(second->begin() + first_row, second->begin() + end_row, 0.0);
-      for (std::size_t run = 0; run < n_contacts; run += per_run) {
-        const std::size_t run_size = std::min(per_run, n_contacts - run);
-        for (std::size_t k = part(run_size, t); k < part(run_size, t + 1); ++k) {
-          const LinearContact& c = contacts_[run + k];
-          const LinearFrame frame = frame_of(c, v);
-          loads_[k] = linear_loads(c, frame, op);
-          if constexpr (kSecond) second_loads_[k] = linear_loads(c, frame, second_op);
+      for (std::size_t i = 0; i < n_grains; ++i)
+        if (owner_[i] == t) {
+          std::fill_n(out.begin() + 3 * i, 3, 0.0);
+          if constexpr (kSecond) std::fill_n(second->begin() + 3 * i, 3, 0.0);
         }
-        team.barrier();  // the run's loads all found
-        for (std::size_t k = 0; k < run_size; ++k) {
-          subtract(out, contacts_[run + k], loads_[k], first_row, end_row);
-          if constexpr (kSecond)
-            subtract(*second, contacts_[run + k], second_loads_[k], first_row, end_row);
-        }
-        if (run + per_run < n_contacts) team.barrier();  // before the next run's loads
+      for (std::size_t k = part_begin(n_contacts, t); k < part_begin(n_contacts, t + 1); ++k) {
+        const LinearContact& c = contacts_[k];
+        const LinearFrame frame = frame_of(c, v);
+        const auto onto = [&c](std::vector<double>& into, std::vector<SlotLoads>& slots,
+                               const PairLoads& l) {
+          if (c.slot_a == LinearContact::kDirect)
+            subtract(into, c.a, l.force_a, l.moment_a);
+          else
+            slots[c.slot_a] = {l.force_a, l.moment_a};
+          if (c.wall) return;
+          if (c.slot_b == LinearContact::kDirect)
+            subtract(into, c.b, l.force_b, l.moment_b);
+          else
+            slots[c.slot_b] = {l.force_b, l.moment_b};
+        };
+        onto(out, slot_loads_, linear_loads(c, frame, op));
+        if constexpr (kSecond) onto(*second, second_slot_loads_, linear_loads(c, frame, second_op));
       }
+      team.barrier();  // every slot written
+      const std::size_t n_shared = shared_grains_.size();
+      for (std::size_t s = part_begin(n_shared, t); s < part_begin(n_shared, t + 1); ++s) {
+        const std::uint32_t grain = shared_grains_[s];
+        const auto sum = [&](std::vector<double>& into, const std::vector<SlotLoads>& slots) {
+          std::fill_n(into.begin() + 3 * grain, 3, 0.0);
+          for (std::uint32_t k = shared_offsets_[s]; k < shared_offsets_[s + 1]; ++k)
+            subtract(into, grain, slots[shared_slots_[k]].force, slots[shared_slots_[k]].moment);
+        };
+        sum(out, slot_loads_);
+        if constexpr (kSecond) sum(*second, second_slot_loads_);
+      }
+      team.barrier();  // every row summed
+      const std::size_t first_row = 3 * part_begin(n_grains, t);
+      const std::size_t end_row = 3 * part_begin(n_grains, t + 1);
       divide_by_inertia(out, first_row, end_row);
       if constexpr (kSecond) divide_by_inertia(*second, first_row, end_row);
     });
@@ -287,21 +351,28 @@ class NetworkOperator {
   void divide_rows(std::vector<double>& v, double n) const {
     const std::size_t n_grains = v.size() / 3;
     ThreadTeam::local().run(threads_, [&](int t) {
-      const std::size_t end = 3 * row_part(n_grains, t + 1);
-      for (std::size_t k = 3 * row_part(n_grains, t); k < end; ++k) v[k] /= n;
+      const std::size_t end = 3 * part_begin(n_grains, t + 1);
+      for (std::size_t k = 3 * part_begin(n_grains, t); k < end; ++k) v[k] /= n;
     });
   }
-  // The first grain of thread t's rows (and its contacts' part of a run): n t / threads.
-  std::size_t row_part(std::size_t n, int t) const { return n * t / threads_; }
+  // Where thread t's part of n items begins (of the grains' rows, the contacts, the shared grains).
+  std::size_t part_begin(std::size_t n, int t) const { return n * t / threads_; }
 
   const Grains& grains_;
-  int threads_;                   // of apply's team runs
-  std::size_t contacts_per_run_;  // contacts whose loads apply holds at once
+  int threads_;  // of apply's team runs
   std::vector<LinearContact> contacts_;
   std::vector<std::uint8_t> dof_free_;  // free_dof(k), a DOF each
   std::vector<double> dof_inertia_;     // inertia(k), kg or kg m^2
-  // apply's scratch: the loads of a run of contacts (and of its second operator).
-  mutable std::vector<PairLoads> loads_, second_loads_;
+  // On several threads (share_rows): each grain's thread, or shared; the shared grains, and
+  // from shared_offsets_[s] their slots in contact order; the slots' loads (N, N m) of apply's
+  // operator and of its second.
+  struct SlotLoads {
+    Vec2 force;
+    double moment = 0.0;
+  };
+  std::vector<std::uint8_t> owner_;
+  std::vector<std::uint32_t> shared_grains_, shared_offsets_, shared_slots_;
+  mutable std::vector<SlotLoads> slot_loads_, second_slot_loads_;
 };
 
 }  // namespace

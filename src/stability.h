@@ -15,7 +15,6 @@
 // Eq. 38 of the paper, 0.75 min sqrt(m/k_n), is reported beside it to show where it fails.
 #pragma once
 
-#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -52,10 +51,8 @@ struct StabilityInput {
   const ContactParams* wall_contact = nullptr;
   int max_iterations = 400;       // power iterations per operator
   double tolerance = 1e-6;        // relative change that ends the iteration
-  // Threads of the operator's loops (the power iterations' products): the same bits on any
-  // count. Contacts whose loads a product holds at once: 96 B of scratch each.
+  // Threads of the operator's products (the power iterations'): the same bits on any count.
   int threads = 1;
-  std::size_t contacts_per_run = 16384;
 };
 
 // `pairs`: the contacts to consider, each taken as closed in its present geometry (a pair not

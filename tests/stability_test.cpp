@@ -208,49 +208,44 @@ TEST(Stability, PowerEstimateNeverExceedsGershgorin) {
 }
 
 // The operator's products on several threads add each row's loads in the pairs' order, as one
-// thread does: every field the same bits on 1, 2 and 3 threads, with the loads held a whole
-// product at once or 7 contacts at a time (runs that split the pairs unevenly), the pairs in
-// no particular order (shuffled: not A's), and with dashpots clamped after (same_springs).
+// thread does: every field the same bits on 1, 2 and 3 threads, with the pairs sorted (few
+// grains shared between the threads' parts) and shuffled (most shared), and with dashpots
+// clamped after (same_springs).
 TEST(Stability, SameBitsOnOneTwoAndThreeThreads) {
   std::mt19937_64 rng(21);
+  const auto fields = [](const StabilityEstimate& e) {
+    return std::vector<double>{e.lambda_stiffness, e.lambda_damping,  e.gershgorin_stiffness,
+                               e.dt_critical,      e.dt_springs_only, e.dt_dashpots_only,
+                               e.dt_paper_eq38,    e.lambda_damping_uncapped, e.dt_uncapped};
+  };
   for (int trial = 0; trial < 4; ++trial) {
     Cluster cl = random_cluster(rng, trial);
-    std::shuffle(cl.p.pairs.begin(), cl.p.pairs.end(), rng);
+    if (trial % 2) std::shuffle(cl.p.pairs.begin(), cl.p.pairs.end(), rng);
     cl.c.c_theta = 1e-3;  // the moment dashpots' mode apart from the stiffest
-    const auto fields = [](const StabilityEstimate& e) {
-      return std::vector<double>{e.lambda_stiffness, e.lambda_damping,
-                                 e.gershgorin_stiffness, e.dt_critical,
-                                 e.dt_springs_only, e.dt_dashpots_only,
-                                 e.dt_paper_eq38, e.lambda_damping_uncapped,
-                                 e.dt_uncapped};
-    };
-    StabilityInput in{&cl.c, &cl.c};
-    const StabilityEstimate one = estimate_stability(cl.p.g, cl.p.walls, cl.p.pairs, in);
     ContactParams clamped = cl.c;
     clamped.c_theta = 1e-4;
-    StabilityInput in_clamped{&clamped, &clamped};
+    ASSERT_GT(cl.p.pairs.size(), 14u);
+    StabilityInput in{&cl.c, &cl.c}, in_clamped{&clamped, &clamped};
+    const StabilityEstimate one = estimate_stability(cl.p.g, cl.p.walls, cl.p.pairs, in);
     const StabilityEstimate one_clamped =
         estimate_stability(cl.p.g, cl.p.walls, cl.p.pairs, in_clamped, &one);
-    ASSERT_GT(cl.p.pairs.size(), 14u);
-    for (int threads : {1, 2, 3})
-      for (std::size_t per_run : {std::size_t{7}, std::size_t{16384}}) {
-        in.threads = in_clamped.threads = threads;
-        in.contacts_per_run = in_clamped.contacts_per_run = per_run;
-        const StabilityEstimate e = estimate_stability(cl.p.g, cl.p.walls, cl.p.pairs, in);
-        const StabilityEstimate e_clamped =
-            estimate_stability(cl.p.g, cl.p.walls, cl.p.pairs, in_clamped, &e);
-        const std::vector<double> expected = fields(one), got = fields(e);
-        const std::vector<double> expected_clamped = fields(one_clamped), got_clamped = fields(e_clamped);
-        for (std::size_t k = 0; k < expected.size(); ++k) {
-          EXPECT_EQ(std::memcmp(&got[k], &expected[k], sizeof(double)), 0)
-              << "field " << k << ", trial " << trial << ", " << threads << " threads, runs of "
-              << per_run << ": " << got[k] << " against " << expected[k];
-          EXPECT_EQ(std::memcmp(&got_clamped[k], &expected_clamped[k], sizeof(double)), 0)
-              << "clamped, field " << k << ", trial " << trial << ", " << threads
-              << " threads, runs of " << per_run;
-        }
-        EXPECT_EQ(e.limited_by, one.limited_by);
+    for (int threads : {2, 3}) {
+      in.threads = in_clamped.threads = threads;
+      const StabilityEstimate e = estimate_stability(cl.p.g, cl.p.walls, cl.p.pairs, in);
+      const StabilityEstimate e_clamped =
+          estimate_stability(cl.p.g, cl.p.walls, cl.p.pairs, in_clamped, &e);
+      const std::vector<double> expected = fields(one), got = fields(e);
+      const std::vector<double> expected_clamped = fields(one_clamped),
+                                got_clamped = fields(e_clamped);
+      for (std::size_t k = 0; k < expected.size(); ++k) {
+        EXPECT_EQ(std::memcmp(&got[k], &expected[k], sizeof(double)), 0)
+            << "field " << k << ", trial " << trial << ", " << threads << " threads: " << got[k]
+            << " against " << expected[k];
+        EXPECT_EQ(std::memcmp(&got_clamped[k], &expected_clamped[k], sizeof(double)), 0)
+            << "clamped, field " << k << ", trial " << trial << ", " << threads << " threads";
       }
+      EXPECT_EQ(e.limited_by, one.limited_by);
+    }
   }
 }
 
