@@ -1,5 +1,6 @@
-// The stability estimate: analytic two-body frequencies, the Gershgorin bound, and empirical
-// tightness on a sticking hexagonal lattice (scenes/hex_lattice.h), where eq. 38 fails.
+// The stability estimate: analytic two-body frequencies, the Gershgorin bound, the same bits on
+// any thread count, and empirical tightness on a sticking hexagonal lattice
+// (scenes/hex_lattice.h), where eq. 38 fails.
 #include <gtest/gtest.h>
 
 #include <algorithm>
