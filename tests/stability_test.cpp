@@ -210,8 +210,8 @@ TEST(Stability, PowerEstimateNeverExceedsGershgorin) {
 
 // The operator's products on several threads add each row's loads in the pairs' order, as one
 // thread does: every field the same bits on 1, 2 and 3 threads, with the pairs sorted (few
-// grains shared between the threads' parts) and shuffled (most shared), and with dashpots
-// clamped after (same_springs).
+// grains shared between the threads' parts) and shuffled (most shared), with dashpots clamped
+// after (same_springs), and with more threads than contacts.
 TEST(Stability, SameBitsOnOneTwoAndThreeThreads) {
   std::mt19937_64 rng(21);
   const auto fields = [](const StabilityEstimate& e) {
@@ -248,6 +248,16 @@ TEST(Stability, SameBitsOnOneTwoAndThreeThreads) {
       EXPECT_EQ(e.limited_by, one.limited_by);
     }
   }
+  // More threads than contacts: one pair on 3 threads (two of them with no contact).
+  const Pair pair = two_grains(1e-6);
+  const ContactParams c;
+  StabilityInput in{&c, &c};
+  const StabilityEstimate one = estimate_stability(pair.g, pair.walls, pair.pairs, in);
+  in.threads = 3;
+  const StabilityEstimate three = estimate_stability(pair.g, pair.walls, pair.pairs, in);
+  const std::vector<double> expected = fields(one), got = fields(three);
+  for (std::size_t k = 0; k < expected.size(); ++k)
+    EXPECT_EQ(std::memcmp(&got[k], &expected[k], sizeof(double)), 0) << "one pair, field " << k;
 }
 
 // ---------------------------------------------------------------- the hexagonal lattice
