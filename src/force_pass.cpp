@@ -10,6 +10,7 @@
 #include <type_traits>
 
 #include "pair_scan.h"
+#include "slot_groups.h"
 #include "thread_team.h"
 
 namespace rolldem {
@@ -220,25 +221,17 @@ void build_layout(ForcePassWorkspace& ws, const ContactStore& store, std::size_t
       }
       next_contact = std::max(next_contact, w.contact_end);
     }
-    // The slots of each shared grain, ascending (a counting sort over the ascending entries).
+    // The slots of each shared grain, ascending.
     const auto shared_index = [&](std::uint32_t entry) {
       const PairKey key = store.keys[entry / 2];
       const std::uint32_t grain = entry % 2 == 0 ? key.a : key.b;
       return std::lower_bound(ws.shared_grains.begin(), ws.shared_grains.end(), grain) -
              ws.shared_grains.begin();
     };
-    ws.shared_offsets.assign(ws.shared_grains.size() + 1, 0);
-    for (const std::uint32_t entry : ws.deferred) ++ws.shared_offsets[shared_index(entry) + 1];
-    for (std::size_t s = 0; s < ws.shared_grains.size(); ++s)
-      ws.shared_offsets[s + 1] += ws.shared_offsets[s];
-    ws.shared_slots.resize(ws.deferred.size());
-    // shared_offsets[s] serves as grain s's cursor, ending at the start of s + 1; shifted back.
-    for (std::size_t slot = 0; slot < ws.deferred.size(); ++slot)
-      ws.shared_slots[ws.shared_offsets[shared_index(ws.deferred[slot])]++] =
-          static_cast<std::uint32_t>(slot);
-    for (std::size_t s = ws.shared_grains.size(); s > 0; --s)
-      ws.shared_offsets[s] = ws.shared_offsets[s - 1];
-    ws.shared_offsets[0] = 0;
+    group_slots(
+        ws.shared_grains.size(), ws.deferred.size(),
+        [&](std::size_t slot) { return static_cast<std::size_t>(shared_index(ws.deferred[slot])); },
+        ws.shared_offsets, ws.shared_slots);
   }
   // The grains each block clears: runs in grain order, then ordered by block. On one block,
   // all of them; on several, a grain's owner, or for a grain that has none alone, a block by

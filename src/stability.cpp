@@ -8,6 +8,7 @@
 
 #include "contact_kinematics.h"
 #include "force_pass.h"
+#include "slot_groups.h"
 #include "thread_team.h"
 
 namespace rolldem {
@@ -24,8 +25,8 @@ struct LinearContact {
   const ContactParams* params = nullptr;
   ContactMechanisms used;  // mechanisms_used(*params), found once
   double k_n_tangent = 0.0;
-  // On several threads, the slot that takes A's (B's) loads when that grain is shared
-  // (NetworkOperator::apply), else kDirect: its rows take them as found.
+  // The slot that takes A's (B's) loads when that grain is shared between threads
+  // (NetworkOperator::share_rows), else kDirect: its rows take them as found.
   std::uint32_t slot_a = kDirect, slot_b = kDirect;
   static constexpr std::uint32_t kDirect = 0xFFFFFFFF;
 };
@@ -104,7 +105,7 @@ class NetworkOperator {
       c.k_n_tangent = nr.k_tangent;
       contacts_.push_back(c);
     }
-    if (threads_ > 1) share_rows();
+    share_rows();
   }
 
   std::size_t dofs() const { return 3 * grains_.size(); }
@@ -210,7 +211,7 @@ class NetworkOperator {
   // loads as found, in contact order; a grain with contacts of several threads is shared: each
   // of its contacts' loads goes to a slot of its own, and the slots are added in contact order
   // after. So every row's sum is the one contact order gives on one thread. On pairs sorted by
-  // A (as a simulation's) only grains near the parts' cuts are shared.
+  // A (as a simulation's) only grains near the parts' cuts are shared; on one thread none is.
   void share_rows() {
     const std::size_t n_contacts = contacts_.size(), n_grains = grains_.size();
     constexpr std::uint8_t kNone = 0xFF, kShared = 0xFE;
@@ -235,26 +236,20 @@ class NetworkOperator {
         shared_index[i] = static_cast<std::uint32_t>(shared_grains_.size());
         shared_grains_.push_back(static_cast<std::uint32_t>(i));
       }
-    std::vector<std::uint32_t> count(shared_grains_.size() + 1, 0);
-    std::uint32_t slots = 0;
+    std::vector<std::uint32_t> slot_group;  // each slot's shared grain (its shared_index)
     for (LinearContact& c : contacts_) {
       if (owner_[c.a] == kShared) {
-        c.slot_a = slots++;
-        ++count[shared_index[c.a] + 1];
+        c.slot_a = static_cast<std::uint32_t>(slot_group.size());
+        slot_group.push_back(shared_index[c.a]);
       }
       if (!c.wall && owner_[c.b] == kShared) {
-        c.slot_b = slots++;
-        ++count[shared_index[c.b] + 1];
+        c.slot_b = static_cast<std::uint32_t>(slot_group.size());
+        slot_group.push_back(shared_index[c.b]);
       }
     }
-    shared_offsets_.assign(count.size(), 0);
-    for (std::size_t s = 1; s < count.size(); ++s) shared_offsets_[s] = shared_offsets_[s - 1] + count[s];
-    shared_slots_.resize(slots);
-    std::vector<std::uint32_t> filled(shared_offsets_.begin(), shared_offsets_.end() - 1);
-    for (const LinearContact& c : contacts_) {
-      if (c.slot_a != LinearContact::kDirect) shared_slots_[filled[shared_index[c.a]]++] = c.slot_a;
-      if (c.slot_b != LinearContact::kDirect) shared_slots_[filled[shared_index[c.b]]++] = c.slot_b;
-    }
+    const std::size_t slots = slot_group.size();
+    group_slots(shared_grains_.size(), slots, [&](std::size_t s) { return slot_group[s]; },
+                shared_offsets_, shared_slots_);
     slot_loads_.resize(slots);
     second_slot_loads_.resize(slots);
   }
@@ -264,22 +259,6 @@ class NetworkOperator {
   void apply_with(const std::vector<double>& v, std::vector<double>& out, Operator op,
                   std::vector<double>* second, Operator second_op) const {
     const std::size_t n_contacts = contacts_.size(), n_grains = grains_.size();
-    if (threads_ == 1) {  // each contact's loads onto the rows as found
-      std::fill(out.begin(), out.end(), 0.0);
-      if constexpr (kSecond) std::fill(second->begin(), second->end(), 0.0);
-      for (const LinearContact& c : contacts_) {
-        const LinearFrame frame = frame_of(c, v);
-        const auto onto = [&c](std::vector<double>& into, const PairLoads& l) {
-          subtract(into, c.a, l.force_a, l.moment_a);
-          if (!c.wall) subtract(into, c.b, l.force_b, l.moment_b);
-        };
-        onto(out, linear_loads(c, frame, op));
-        if constexpr (kSecond) onto(*second, linear_loads(c, frame, second_op));
-      }
-      divide_by_inertia(out, 0, out.size());
-      if constexpr (kSecond) divide_by_inertia(*second, 0, second->size());
-      return;
-    }
     ThreadTeam& team = ThreadTeam::local();
     team.run(threads_, [&](int t) {
       for (std::size_t i = 0; i < n_grains; ++i)
@@ -363,7 +342,7 @@ class NetworkOperator {
   std::vector<LinearContact> contacts_;
   std::vector<std::uint8_t> dof_free_;  // free_dof(k), a DOF each
   std::vector<double> dof_inertia_;     // inertia(k), kg or kg m^2
-  // On several threads (share_rows): each grain's thread, or shared; the shared grains, and
+  // share_rows's layout: each grain's thread, or shared; the shared grains, and
   // from shared_offsets_[s] their slots in contact order; the slots' loads (N, N m) of apply's
   // operator and of its second.
   struct SlotLoads {
