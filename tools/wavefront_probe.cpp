@@ -1,0 +1,393 @@
+// rolldem-wavefront: a probe of temporal blocking for the scale target of issue 6 (the cost per
+// particle-step flat from 1e3 to 1e6 grains). One step of the engine streams every grain and
+// contact once: beyond the caches (the 1e5 and 1e6 panels) each step brings them all from memory
+// again. A sweep of S steps over the grains in a wavefront uses each segment S times while it is
+// in the cache: step s of a segment of contacts runs as soon as step s - 1 has advanced every
+// grain that segment touches, so the S steps trail each other by about one reach of the pairs
+// (B - A, a column of the panel) and a window of some S columns lives in the caches.
+//
+// The probe runs the dense hexagonal panel of rolldem-bench (perimeter held, every contact
+// closed) with a step of its own made of the engine's pieces: the force pass's SIMD kernel
+// (ContactKernel, the same lanes and bits), the loads added onto A and B in store order, and a
+// leapfrog that clears each grain's loads once it has used them; no broad phase (the panel keeps
+// its pairs) and no energy sums. Its schedules take turns on one state, round by round, with the
+// engine's own step (Simulation::step, the reference the probe's step should be near):
+//  - separate passes: all the contacts, then all the grains (the engine's order);
+//  - leapfrog fused: each segment's completed grains advanced right behind it, one step a sweep;
+//  - S = 2, 4, 8 steps a sweep (the wavefront).
+// A grain's loads are summed in the store's order in every schedule, so the state's bits do not
+// depend on it: checked first (16 steps of each from one state, every piece checked against the
+// rules by ScheduleCheck, then a digest), and the probe exits 1 if any differs.
+//
+//   rolldem-wavefront [--columns C --rows R] [--steps N] [--repeats K] [--segment CONTACTS]
+//
+// It is a measurement, not the engine: the engine would also need its broad phase's box test and
+// rebuilds, walls, plates, footings, energy ledger and threads inside the wavefront
+// (docs/benchmarks.md, session 19, says what each one asks of it).
+#include <algorithm>
+#include <chrono>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "contact_batch.h"
+#include "contact_flags.h"
+#include "force_pass.h"
+#include "hex_lattice.h"
+#include "panel.h"
+
+using namespace rolldem;
+
+namespace {
+
+struct ProbeState {
+  Grains grains;
+  ContactStore store;
+};
+
+// FNV-1a over the bits of the grains' positions, velocities and loads and the histories.
+std::uint64_t digest(const ProbeState& s) {
+  std::uint64_t h = 1469598103934665603ull;
+  const auto add = [&h](const std::vector<double>& v) {
+    for (double d : v) {
+      std::uint64_t bits;
+      std::memcpy(&bits, &d, sizeof bits);
+      for (int k = 0; k < 8; ++k) h = (h ^ ((bits >> (8 * k)) & 0xff)) * 1099511628211ull;
+    }
+  };
+  const Grains& g = s.grains;
+  for (const auto* v : {&g.x, &g.y, &g.theta, &g.vx, &g.vy, &g.omega, &g.fx, &g.fy, &g.moment})
+    add(*v);
+  const ContactHistories& c = s.store.history;
+  for (const auto* v : {&c.f_s, &c.f_r, &c.m_s, &c.u_n_prev}) add(*v);
+  return h;
+}
+
+// The probe's step, in pieces: a range of contacts (whole batches but the last) and a range of
+// grains. Same bits whichever pieces a step is cut into, as long as each step's contacts and
+// grains are taken in order.
+class ProbeStep {
+ public:
+  ProbeStep(ProbeState& s, const ContactParams& p, double dt)
+      : s_(s), kernel_(p, mechanisms_used(p), dt, SimdLevel::best), dt_(dt),
+        prefetch_(s.store.size() >= 131072) {}
+
+  // Contacts [c0, c1): the kernel, then each fast lane's loads onto its grains in order.
+  // Returns false if a lane needed the scalar law (sliding, or a contact the probe does not
+  // cover).
+  // `from_memory`: the step is the first of its sweep, so its contacts and grains come from
+  // memory, and a large store's lines are asked for ahead; later steps find them in the caches,
+  // where the requests only cost.
+  bool contacts(std::size_t c0, std::size_t c1, bool from_memory) {
+    Grains& g = s_.grains;
+    ContactStore& store = s_.store;
+    const PairKey* const keys = store.keys.data();
+    double* const fx = g.fx.data();
+    double* const fy = g.fy.data();
+    double* const moment = g.moment.data();
+    const std::size_t n_store = store.size();
+    for (std::size_t batch = c0; batch < c1; batch += ContactBatch::kLanes) {
+      const std::size_t n = std::min(ContactBatch::kLanes, c1 - batch);
+      if (prefetch_ && from_memory) prefetch(batch, n_store);
+      // Without the sliding branches, as the engine runs a batch where nothing slid lately
+      // (ForcePassWorkspace::sliding_guess: every batch of the dense panel): a lane that slides
+      // comes back for the scalar law, which the probe does not cover.
+      kernel_(batch_input(store, batch, g), n, lanes_, /*sliding=*/false);
+      for (std::size_t l = 0; l < n; ++l) {
+        if (lanes_.status[l] == ContactBatch::apart) continue;
+        if (lanes_.status[l] != ContactBatch::fast) return false;
+        const PairKey key = keys[batch + l];
+        fx[key.a] += lanes_.fa_x[l];
+        fy[key.a] += lanes_.fa_y[l];
+        moment[key.a] += lanes_.moment_a[l];
+        fx[key.b] += lanes_.fb_x[l];
+        fy[key.b] += lanes_.fb_y[l];
+        moment[key.b] += lanes_.moment_b[l];
+      }
+    }
+    return true;
+  }
+
+  // Grains [i0, i1): the leapfrog (held degrees keep their velocity), then the loads cleared for
+  // the next step's contacts.
+  void grains(std::size_t i0, std::size_t i1) {
+    Grains& g = s_.grains;
+    const double dt = dt_;
+    for (std::size_t i = i0; i < i1; ++i) {
+      const std::uint8_t held = g.held[i];
+      if (!(held & hold_x)) g.vx[i] += dt * g.fx[i] / g.m[i];
+      if (!(held & hold_y)) g.vy[i] += dt * g.fy[i] / g.m[i];
+      if (!(held & hold_theta)) g.omega[i] += dt * g.moment[i] / g.I[i];
+      g.x[i] += dt * g.vx[i];
+      g.y[i] += dt * g.vy[i];
+      g.theta[i] += dt * g.omega[i];
+      g.fx[i] = g.fy[i] = g.moment[i] = 0.0;
+    }
+  }
+
+ private:
+  // As the engine's force pass does on a large store: the keys' and histories' lines 512
+  // contacts ahead, the grains of the contact 256 ahead.
+  void prefetch(std::size_t batch, std::size_t n_store) {
+    const ContactHistories& h = s_.store.history;
+    const std::size_t c = batch + 512;
+    if (c + ContactBatch::kLanes <= n_store)
+      for (std::size_t line = 0; line < ContactBatch::kLanes; line += 8) {
+        __builtin_prefetch(s_.store.keys.data() + c + line);
+        __builtin_prefetch(h.f_s.data() + c + line, 1);
+        __builtin_prefetch(h.f_r.data() + c + line, 1);
+        __builtin_prefetch(h.m_s.data() + c + line, 1);
+        __builtin_prefetch(h.u_n_prev.data() + c + line, 1);
+      }
+    if (batch + 256 < n_store) {
+      const PairKey key = s_.store.keys[batch + 256];
+      const Grains& g = s_.grains;
+      for (const double* read : {g.x.data(), g.y.data(), g.vx.data(), g.vy.data(), g.omega.data(),
+                                 g.r.data()}) {
+        __builtin_prefetch(read + key.a);
+        __builtin_prefetch(read + key.b);
+      }
+      for (const double* written : {g.fx.data(), g.fy.data(), g.moment.data()}) {
+        __builtin_prefetch(written + key.a, 1);
+        __builtin_prefetch(written + key.b, 1);
+      }
+    }
+  }
+
+  ProbeState& s_;
+  ContactKernel kernel_;
+  ContactBatch lanes_;
+  double dt_;
+  bool prefetch_;
+};
+
+// The segments of a sweep: segment j is contacts [first[j], first[j + 1]); once a step has run
+// segments 0 .. j, the grains below complete[j] have all their contacts behind it (the store is
+// sorted by A and B > A), and it has touched no grain at or above touched[j].
+struct Segments {
+  std::vector<std::size_t> first, complete, touched;
+};
+
+Segments cut_segments(const ContactStore& store, std::size_t n_grains, std::size_t per_segment) {
+  Segments seg;
+  const std::size_t n = store.size();
+  std::size_t reach = 0;
+  for (std::size_t c0 = 0; c0 < n; c0 += per_segment) {
+    const std::size_t c1 = std::min(n, c0 + per_segment);
+    for (std::size_t c = c0; c < c1; ++c)
+      if (!store.keys[c].is_wall()) reach = std::max<std::size_t>(reach, store.keys[c].b + 1);
+    seg.first.push_back(c0);
+    seg.complete.push_back(c1 < n ? store.keys[c1].a : n_grains);
+    seg.touched.push_back(reach);
+  }
+  seg.first.push_back(n);
+  return seg;
+}
+
+// What a schedule must respect, checked contact by contact and grain by grain (for the probe's
+// own test, not timed): step s of a sweep reads and loads only grains advanced s times in it, and
+// advances a grain only once its every contact of step s is behind it. Throws std::logic_error
+// naming the first breach.
+class ScheduleCheck {
+ public:
+  explicit ScheduleCheck(const ContactStore& store, std::size_t n_grains)
+      : keys_(store.keys), contacts_of_(n_grains), steps_(n_grains), behind_(n_grains) {
+    for (const PairKey& key : keys_) {
+      ++contacts_of_[key.a];
+      if (!key.is_wall()) ++contacts_of_[key.b];
+    }
+  }
+  void start_sweep() {
+    std::fill(steps_.begin(), steps_.end(), 0);
+    std::fill(behind_.begin(), behind_.end(), 0);
+  }
+  void contacts(std::size_t c0, std::size_t c1, int step) {
+    for (std::size_t c = c0; c < c1; ++c) {
+      const PairKey key = keys_[c];
+      reads(key.a, step, c);
+      if (!key.is_wall()) reads(key.b, step, c);
+    }
+  }
+  void grains(std::size_t i0, std::size_t i1, int step) {
+    for (std::size_t i = i0; i < i1; ++i) {
+      if (steps_[i] != step || behind_[i] != contacts_of_[i])
+        throw std::logic_error("step " + std::to_string(step) + " advances grain " +
+                               std::to_string(i) + " with " + std::to_string(behind_[i]) + " of its " +
+                               std::to_string(contacts_of_[i]) + " contacts behind it, advanced " +
+                               std::to_string(steps_[i]) + " times");
+      ++steps_[i];
+      behind_[i] = 0;
+    }
+  }
+
+ private:
+  void reads(std::uint32_t grain, int step, std::size_t c) {
+    if (steps_[grain] != step)
+      throw std::logic_error("step " + std::to_string(step) + " runs contact " + std::to_string(c) +
+                             " on grain " + std::to_string(grain) + ", advanced " +
+                             std::to_string(steps_[grain]) + " times");
+    ++behind_[grain];
+  }
+  const std::vector<PairKey>& keys_;
+  std::vector<int> contacts_of_, steps_, behind_;
+};
+
+// `sweeps` sweeps of `depth` steps each. Step s of a sweep may run its next segment once step
+// s - 1 has advanced every grain that segment touches; it then advances the grains that segment
+// completed. The first step runs one segment at a time, and after each every later step as many
+// as it may, so that each trails the one before as closely as the pairs allow (the smallest
+// window of grains in the caches). Returns false as ProbeStep::contacts does. With `check`, each
+// piece is checked before it runs.
+bool run_sweeps(ProbeStep& step, const Segments& seg, int depth, int sweeps,
+                ScheduleCheck* check = nullptr) {
+  const std::size_t n_seg = seg.first.size() - 1;
+  std::vector<std::size_t> next(depth), advanced(depth);
+  for (int sweep = 0; sweep < sweeps; ++sweep) {
+    std::fill(next.begin(), next.end(), 0);
+    std::fill(advanced.begin(), advanced.end(), 0);
+    if (check) check->start_sweep();
+    while (next[depth - 1] < n_seg) {
+      for (int s = 0; s < depth; ++s) {
+        for (std::size_t& j = next[s]; j < n_seg; ++j) {
+          if (s > 0 && advanced[s - 1] < seg.touched[j]) break;
+          if (check) check->contacts(seg.first[j], seg.first[j + 1], s);
+          if (!step.contacts(seg.first[j], seg.first[j + 1], s == 0)) return false;
+          if (check) check->grains(advanced[s], seg.complete[j], s);
+          step.grains(advanced[s], seg.complete[j]);
+          advanced[s] = seg.complete[j];
+          if (s == 0) {
+            ++j;
+            break;
+          }
+        }
+      }
+    }
+  }
+  return true;
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"rolldem-wavefront: several steps a sweep over the grains (temporal blocking), "
+               "measured on the dense hexagonal panel",
+               "rolldem-wavefront"};
+  int columns = 1414, rows = 708, steps = 64, repeats = 5;
+  std::size_t per_segment = 4096;
+  app.add_option("--columns", columns, "lattice columns")->check(CLI::Range(2, 1 << 20))->capture_default_str();
+  app.add_option("--rows", rows, "grains in a long column")->check(CLI::Range(2, 1 << 20))->capture_default_str();
+  app.add_option("--steps", steps, "steps per repeat and schedule, a multiple of 8")
+      ->check(CLI::Range(8, 1 << 24))
+      ->check([](const std::string& v) {
+        return std::stol(v) % 8 == 0 ? std::string() : std::string("not a multiple of 8");
+      })
+      ->capture_default_str();
+  app.add_option("--repeats", repeats, "rounds of the schedules (medians reported)")->check(CLI::Range(1, 1000))->capture_default_str();
+  app.add_option("--segment", per_segment, "contacts a segment of the wavefront, a multiple of 16")
+      ->check(CLI::Range(16, 1 << 30))
+      ->check([](const std::string& v) {
+        return std::stol(v) % 16 == 0 ? std::string() : std::string("not a multiple of 16");
+      })
+      ->capture_default_str();
+  if (const ParseOutcome parsed = parse_command_line(app, argc, argv); !parsed.go_on())
+    return report(parsed);
+
+  Simulation sim(5e-4);
+  sim.grain_contact = sim.wall_contact = panel_contact(RollingCase::C);
+  HexLatticeDef def;
+  def.columns = columns;
+  def.rows = rows;
+  def.compression = 1e-4;
+  def.hold_perimeter = true;
+  const std::size_t n = add_hex_lattice(sim, def);
+  sim.dt = 5.8774956710469827e-07;  // rolldem-bench's --dt in tools/bench_scale.sh
+  sim.run(16);                      // the pairs built, the contacts closed
+  ProbeState start{sim.grains, sim.contacts()};
+
+  // The schedules: the engine's own step; the probe's step as the engine orders it (all the
+  // contacts, then all the grains: one segment); each segment's grains advanced right behind it
+  // (the leapfrog fused, 1 step a sweep); and the wavefront, 2, 4 and 8 steps a sweep.
+  struct Schedule {
+    const char* name;
+    int depth;  // steps a sweep; 0: the engine
+    const Segments* segments;
+  };
+  const Segments seg = cut_segments(start.store, n, per_segment);
+  const Segments whole = cut_segments(start.store, n, start.store.size() + 16);
+  const std::vector<Schedule> schedules{{"engine's step", 0, nullptr},
+                                        {"probe, separate passes", 1, &whole},
+                                        {"probe, leapfrog fused", 1, &seg},
+                                        {"probe, 2 steps a sweep", 2, &seg},
+                                        {"probe, 4 steps a sweep", 4, &seg},
+                                        {"probe, 8 steps a sweep", 8, &seg}};
+  const auto scalar_needed = [] {
+    std::fprintf(stderr, "rolldem-wavefront: a contact needs the scalar law (the probe covers "
+                         "the closed dense panel, nothing sliding, only)\n");
+    return 1;
+  };
+
+  // Every schedule of the probe, 16 steps from the same state, each piece checked: the same bits.
+  std::uint64_t first_digest = 0;
+  ScheduleCheck check(start.store, n);
+  for (std::size_t v = 1; v < schedules.size(); ++v) {
+    ProbeState s = start;
+    ProbeStep step(s, sim.grain_contact, sim.dt);
+    try {
+      if (!run_sweeps(step, *schedules[v].segments, schedules[v].depth, 16 / schedules[v].depth,
+                      &check))
+        return scalar_needed();
+    } catch (const std::logic_error& breach) {
+      std::fprintf(stderr, "rolldem-wavefront: %s: %s\n", schedules[v].name, breach.what());
+      return 1;
+    }
+    const std::uint64_t d = digest(s);
+    std::printf("16 steps, %s: digest %016llx\n", schedules[v].name,
+                static_cast<unsigned long long>(d));
+    if (v == 1) first_digest = d;
+    if (d != first_digest) {
+      std::fprintf(stderr, "rolldem-wavefront: the bits of \"%s\" differ from the separate "
+                           "passes'\n", schedules[v].name);
+      return 1;
+    }
+  }
+
+  // Timed, taking turns repeat by repeat on one state.
+  std::vector<std::vector<double>> ns(schedules.size());
+  ProbeState s = start;
+  ProbeStep step(s, sim.grain_contact, sim.dt);
+  for (int r = 0; r < repeats; ++r)
+    for (std::size_t v = 0; v < schedules.size(); ++v) {
+      const int depth = schedules[v].depth;
+      const auto t0 = std::chrono::steady_clock::now();
+      if (depth == 0) sim.run(steps);
+      else if (!run_sweeps(step, *schedules[v].segments, depth, steps / depth))
+        return scalar_needed();
+      ns[v].push_back(std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0)
+                          .count() / (double(steps) * double(n)));
+    }
+  std::size_t max_reach = 0;
+  for (std::size_t c = 0; c < start.store.size(); ++c)
+    max_reach = std::max<std::size_t>(max_reach, start.store.keys[c].b - start.store.keys[c].a);
+  std::printf("grains %zu, candidate pairs %zu, reach (B - A) up to %zu grains, segments of %zu "
+              "contacts, %d x %d steps\n",
+              n, start.store.size(), max_reach, per_segment, repeats, steps);
+  for (std::size_t v = 0; v < schedules.size(); ++v) {
+    std::vector<double> ratio;  // each repeat's rate over the separate passes' in its round
+    for (int r = 0; r < repeats; ++r) ratio.push_back(ns[1][r] / ns[v][r]);
+    std::printf("  %-24s median %.2f ns/particle-step (%.2f-%.2f), rate %.3f x the separate "
+                "passes' (median of the rounds' ratios)\n",
+                schedules[v].name, median(ns[v]), *std::min_element(ns[v].begin(), ns[v].end()),
+                *std::max_element(ns[v].begin(), ns[v].end()), median(ratio));
+  }
+  return 0;
+}
