@@ -37,6 +37,7 @@
 
 #include "contact_batch.h"
 #include "contact_flags.h"
+#include "contact_prefetch.h"
 #include "force_pass.h"
 #include "hex_lattice.h"
 #include "panel.h"
@@ -75,7 +76,7 @@ class ProbeStep {
  public:
   ProbeStep(ProbeState& s, const ContactParams& p, double dt)
       : s_(s), kernel_(p, mechanisms_used(p), dt, SimdLevel::best), dt_(dt),
-        prefetch_(s.store.size() >= 131072) {}
+        prefetch_(s.store.size() >= kPrefetchFrom) {}
 
   // Contacts [c0, c1): the kernel, then each fast lane's loads onto its grains in order.
   // Returns false if a lane needed the scalar law (sliding, or a contact the probe does not
@@ -93,7 +94,12 @@ class ProbeStep {
     const std::size_t n_store = store.size();
     for (std::size_t batch = c0; batch < c1; batch += ContactBatch::kLanes) {
       const std::size_t n = std::min(ContactBatch::kLanes, c1 - batch);
-      if (prefetch_ && from_memory) prefetch(batch, n_store);
+      if (prefetch_ && from_memory) {  // as the force pass asks on a large store
+        if (batch + kPrefetchAhead + ContactBatch::kLanes <= n_store)
+          prefetch_contacts(keys, store.history, batch + kPrefetchAhead);
+        if (batch + kPrefetchGrainsAhead < n_store)
+          prefetch_grains(g, fx, fy, moment, keys[batch + kPrefetchGrainsAhead]);
+      }
       // Without the sliding branches, as the engine runs a batch where nothing slid lately
       // (ForcePassWorkspace::sliding_guess: every batch of the dense panel): a lane that slides
       // comes back for the scalar law, which the probe does not cover.
@@ -131,34 +137,6 @@ class ProbeStep {
   }
 
  private:
-  // As the engine's force pass does on a large store: the keys' and histories' lines 512
-  // contacts ahead, the grains of the contact 256 ahead.
-  void prefetch(std::size_t batch, std::size_t n_store) {
-    const ContactHistories& h = s_.store.history;
-    const std::size_t c = batch + 512;
-    if (c + ContactBatch::kLanes <= n_store)
-      for (std::size_t line = 0; line < ContactBatch::kLanes; line += 8) {
-        __builtin_prefetch(s_.store.keys.data() + c + line);
-        __builtin_prefetch(h.f_s.data() + c + line, 1);
-        __builtin_prefetch(h.f_r.data() + c + line, 1);
-        __builtin_prefetch(h.m_s.data() + c + line, 1);
-        __builtin_prefetch(h.u_n_prev.data() + c + line, 1);
-      }
-    if (batch + 256 < n_store) {
-      const PairKey key = s_.store.keys[batch + 256];
-      const Grains& g = s_.grains;
-      for (const double* read : {g.x.data(), g.y.data(), g.vx.data(), g.vy.data(), g.omega.data(),
-                                 g.r.data()}) {
-        __builtin_prefetch(read + key.a);
-        __builtin_prefetch(read + key.b);
-      }
-      for (const double* written : {g.fx.data(), g.fy.data(), g.moment.data()}) {
-        __builtin_prefetch(written + key.a, 1);
-        __builtin_prefetch(written + key.b, 1);
-      }
-    }
-  }
-
   ProbeState& s_;
   ContactKernel kernel_;
   ContactBatch lanes_;
