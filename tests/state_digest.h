@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "bit_digest.h"
 #include "simulation.h"
 
 namespace rolldem::testing_support {
@@ -19,25 +20,7 @@ inline std::uint64_t bits(double v) {
   return u;
 }
 
-// FNV-1a over the bytes of each value: equal digests mean equal bits.
-class Digest {
- public:
-  template <typename T>
-  void add(const T& value) {
-    unsigned char bytes[sizeof(T)];
-    std::memcpy(bytes, &value, sizeof(T));
-    for (unsigned char b : bytes) hash_ = (hash_ ^ b) * 0x100000001b3ull;
-  }
-  template <typename T>
-  void add_all(const std::vector<T>& values) {
-    add(values.size());
-    for (const T& v : values) add(v);
-  }
-  std::uint64_t value() const { return hash_; }
-
- private:
-  std::uint64_t hash_ = 0xcbf29ce484222325ull;
-};
+using Digest = BitDigest;  // src/bit_digest.h
 
 // One digest per part of the state, so that a failure says which part differs.
 using Digests = std::vector<std::pair<std::string, std::uint64_t>>;

@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "bit_digest.h"
 #include "contact_flags.h"
 #include "hex_lattice.h"
 #include "panel.h"
@@ -32,21 +33,16 @@ namespace {
 // FNV-1a over the bits of the grains' state and the contact histories: the same digest means the
 // same state, bit for bit (it does not depend on --threads).
 std::uint64_t state_digest(const Simulation& sim) {
-  std::uint64_t hash = 0xcbf29ce484222325ull;
-  const auto add = [&](double v) {
-    unsigned char bytes[sizeof v];
-    std::memcpy(bytes, &v, sizeof v);
-    for (unsigned char b : bytes) hash = (hash ^ b) * 0x100000001b3ull;
-  };
+  BitDigest digest;
   const Grains& g = sim.grains;
   for (const std::vector<double>* field : {&g.x, &g.y, &g.theta, &g.vx, &g.vy, &g.omega})
-    for (double v : *field) add(v);
+    for (double v : *field) digest.add(v);
   const ContactHistories& history = sim.contacts().history;
   for (std::size_t c = 0; c < history.size(); ++c) {
     const ContactHistory h = history.get(c);
-    for (double v : {h.f_s, h.f_r, h.m_s, h.u_n_prev}) add(v);
+    for (double v : {h.f_s, h.f_r, h.m_s, h.u_n_prev}) digest.add(v);
   }
-  return hash;
+  return digest.value();
 }
 
 // CPU time of the whole process (all its threads), ns: on a machine shared with other work it

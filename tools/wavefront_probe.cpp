@@ -28,13 +28,13 @@
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
-#include <cstring>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 
+#include "bit_digest.h"
 #include "contact_batch.h"
 #include "contact_flags.h"
 #include "contact_prefetch.h"
@@ -51,22 +51,16 @@ struct ProbeState {
   ContactStore store;
 };
 
-// FNV-1a over the bits of the grains' positions, velocities and loads and the histories.
+// A digest of the grains' positions, velocities and loads and of the histories: equal digests,
+// equal bits.
 std::uint64_t digest(const ProbeState& s) {
-  std::uint64_t h = 1469598103934665603ull;
-  const auto add = [&h](const std::vector<double>& v) {
-    for (double d : v) {
-      std::uint64_t bits;
-      std::memcpy(&bits, &d, sizeof bits);
-      for (int k = 0; k < 8; ++k) h = (h ^ ((bits >> (8 * k)) & 0xff)) * 1099511628211ull;
-    }
-  };
+  BitDigest d;
   const Grains& g = s.grains;
   for (const auto* v : {&g.x, &g.y, &g.theta, &g.vx, &g.vy, &g.omega, &g.fx, &g.fy, &g.moment})
-    add(*v);
+    d.add_all(*v);
   const ContactHistories& c = s.store.history;
-  for (const auto* v : {&c.f_s, &c.f_r, &c.m_s, &c.u_n_prev}) add(*v);
-  return h;
+  for (const auto* v : {&c.f_s, &c.f_r, &c.m_s, &c.u_n_prev}) d.add_all(*v);
+  return d.value();
 }
 
 // The probe's step, in pieces: a range of contacts (whole batches but the last) and a range of
