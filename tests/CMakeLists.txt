@@ -18,8 +18,9 @@ target_compile_definitions(rolldem_tests PRIVATE ROLLDEM_TEST_DATA="${CMAKE_CURR
 add_test(NAME study_stability_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/study_stability_cli_test.sh $<TARGET_FILE:rolldem-study>)
 set_tests_properties(study_stability_cli PROPERTIES TIMEOUT 120)
 add_test(NAME study_two_body_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/study_two_body_cli_test.sh $<TARGET_FILE:rolldem-study>)
-# The wavefront probe's schedules (tools/wavefront_probe.cpp) give the plain step's bits: it exits 1
-# if any differs. Segments of 256 contacts, a few columns each, so that the steps trail each other.
+# The wavefront probe's schedules (tools/wavefront_probe.cpp) keep its rules piece by piece and give
+# the bits of its separate passes: it exits 1 if any does not. Segments of 256 contacts, a few
+# columns each, so that the steps of a sweep trail each other.
 add_test(NAME wavefront_probe COMMAND $<TARGET_FILE:rolldem-wavefront> --columns 60 --rows 30
          --segment 256 --steps 8 --repeats 1)
 add_test(NAME slope_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slope_cli_test.sh $<TARGET_FILE:rolldem-slope>)
