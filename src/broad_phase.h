@@ -110,6 +110,7 @@ class BroadPhase {
   void restore(const BroadPhaseState& state, std::size_t grain_count, std::size_t wall_count);
 
   double skin() const { return skin_; }
+  double scale() const { return scale_; }  // Box2D length units per metre (b2_aabbExtension / skin)
   // A grain moving at v is (re)inserted with its box swept along v over `seconds` (s, >= 0),
   // at most kMaxSweepSkins skins ahead on each axis, so that a fast grain stays inside its fat
   // box for up to 4 skins of travel instead of 1 and is re-inserted up to 4 times less often

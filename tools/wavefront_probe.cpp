@@ -14,7 +14,9 @@
 // engine's own step (Simulation::step, the reference the probe's step should be near):
 //  - separate passes: all the contacts, then all the grains (the engine's order);
 //  - leapfrog fused: each segment's completed grains advanced right behind it, one step a sweep;
-//  - S = 2, 4, 8 steps a sweep (the wavefront).
+//  - S = 2, 4, 8 steps a sweep (the wavefront);
+//  - the separate passes, and 8 steps a sweep, with the engine's box test (mark_grains_outside)
+//    after each advance: what the engine's step adds to a step beyond the caches.
 // A grain's loads are summed in the store's order in every schedule, so the state's bits do not
 // depend on it: checked first (16 steps of each from one state, every piece checked against the
 // rules by ScheduleCheck, then a digest), and the probe exits 1 if any differs.
@@ -35,6 +37,7 @@
 #include <CLI/CLI.hpp>
 
 #include "bit_digest.h"
+#include "broad_phase.h"
 #include "contact_batch.h"
 #include "contact_flags.h"
 #include "contact_prefetch.h"
@@ -113,9 +116,19 @@ class ProbeStep {
     return true;
   }
 
+  // With `boxes` (the broad phase's boxes as inserted, Box2D units `scale` per metre), grains()
+  // also runs the engine's box test (mark_grains_outside, as the next step's update would) on the
+  // grains it advanced; nullptr: none.
+  void set_box_test(const std::vector<b2AABB>* boxes, double scale) {
+    boxes_ = boxes;
+    scale_ = scale;
+    outside_.resize(s_.grains.size());
+  }
+
   // Grains [i0, i1): the leapfrog (held degrees keep their velocity), then the loads cleared for
-  // the next step's contacts.
-  void grains(std::size_t i0, std::size_t i1) {
+  // the next step's contacts, then the box test if set. Returns false if a grain left its box
+  // (the pairs would be rebuilt, which the probe does not do).
+  bool grains(std::size_t i0, std::size_t i1) {
     Grains& g = s_.grains;
     const double dt = dt_;
     for (std::size_t i = i0; i < i1; ++i) {
@@ -128,6 +141,10 @@ class ProbeStep {
       g.theta[i] += dt * g.omega[i];
       g.fx[i] = g.fy[i] = g.moment[i] = 0.0;
     }
+    if (!boxes_) return true;
+    mark_grains_outside(SimdLevel::best, g, *boxes_, scale_, i0, i1, outside_.data() + i0);
+    return std::none_of(outside_.begin() + i0, outside_.begin() + i1,
+                        [](std::uint8_t out) { return out != 0; });
   }
 
  private:
@@ -136,6 +153,9 @@ class ProbeStep {
   ContactBatch lanes_;
   double dt_;
   bool prefetch_;
+  const std::vector<b2AABB>* boxes_ = nullptr;
+  double scale_ = 0.0;
+  std::vector<std::uint8_t> outside_;
 };
 
 // The segments of a sweep: segment j is contacts [first[j], first[j + 1]); once a step has run
@@ -213,7 +233,7 @@ class ScheduleCheck {
 // s - 1 has advanced every grain that segment touches; it then advances the grains that segment
 // completed. The first step runs one segment at a time, and after each every later step as many
 // as it may, so that each trails the one before as closely as the pairs allow (the smallest
-// window of grains in the caches). Returns false as ProbeStep::contacts does. With `check`, each
+// window of grains in the caches). Returns false as ProbeStep::contacts and grains do. With `check`, each
 // piece is checked before it runs.
 bool run_sweeps(ProbeStep& step, const Segments& seg, int depth, int sweeps,
                 ScheduleCheck* check = nullptr) {
@@ -230,7 +250,7 @@ bool run_sweeps(ProbeStep& step, const Segments& seg, int depth, int sweeps,
           if (check) check->contacts(seg.first[j], seg.first[j + 1], s);
           if (!step.contacts(seg.first[j], seg.first[j + 1], s == 0)) return false;
           if (check) check->grains(advanced[s], seg.complete[j], s);
-          step.grains(advanced[s], seg.complete[j]);
+          if (!step.grains(advanced[s], seg.complete[j])) return false;
           advanced[s] = seg.complete[j];
           if (s == 0) {
             ++j;
@@ -288,23 +308,37 @@ int main(int argc, char** argv) {
 
   // The schedules: the engine's own step; the probe's step as the engine orders it (all the
   // contacts, then all the grains: one segment); each segment's grains advanced right behind it
-  // (the leapfrog fused, 1 step a sweep); and the wavefront, 2, 4 and 8 steps a sweep.
+  // (the leapfrog fused, 1 step a sweep); the wavefront, 2, 4 and 8 steps a sweep; and the
+  // separate passes and 8 steps a sweep with the engine's box test after each advance (in
+  // separate passes, a third pass over the grains, as the engine runs it at the next step's
+  // start; in the sweep, on the grains just advanced).
   struct Schedule {
     const char* name;
     int depth;  // steps a sweep; 0: the engine
     const Segments* segments;
+    bool box_test;
   };
   const Segments seg = cut_segments(start.store, n, per_segment);
   const Segments whole = cut_segments(start.store, n, start.store.size() + 16);
-  const std::vector<Schedule> schedules{{"engine's step", 0, nullptr},
-                                        {"probe, separate passes", 1, &whole},
-                                        {"probe, leapfrog fused", 1, &seg},
-                                        {"probe, 2 steps a sweep", 2, &seg},
-                                        {"probe, 4 steps a sweep", 4, &seg},
-                                        {"probe, 8 steps a sweep", 8, &seg}};
-  const auto scalar_needed = [] {
-    std::fprintf(stderr, "rolldem-wavefront: a contact needs the scalar law (the probe covers "
-                         "the closed dense panel, nothing sliding, only)\n");
+  const std::vector<Schedule> schedules{{"engine's step", 0, nullptr, false},
+                                        {"probe, separate passes", 1, &whole, false},
+                                        {"probe, leapfrog fused", 1, &seg, false},
+                                        {"probe, 2 steps a sweep", 2, &seg, false},
+                                        {"probe, 4 steps a sweep", 4, &seg, false},
+                                        {"probe, 8 steps a sweep", 8, &seg, false},
+                                        {"separate, box test", 1, &whole, true},
+                                        {"8 a sweep, box test", 8, &seg, true}};
+  const std::vector<b2AABB> boxes = sim.broad_phase().state().grain_boxes;
+  const double scale = sim.broad_phase().scale();
+  const auto run_schedule = [&](ProbeStep& step, const Schedule& schedule, int steps,
+                                ScheduleCheck* check) {
+    step.set_box_test(schedule.box_test ? &boxes : nullptr, scale);
+    return run_sweeps(step, *schedule.segments, schedule.depth, steps / schedule.depth, check);
+  };
+  const auto not_covered = [] {
+    std::fprintf(stderr, "rolldem-wavefront: a contact needs the scalar law, or a grain left its "
+                         "box (the probe covers the closed dense panel, nothing sliding, at rest "
+                         "in its pairs, only)\n");
     return 1;
   };
 
@@ -315,9 +349,7 @@ int main(int argc, char** argv) {
     ProbeState s = start;
     ProbeStep step(s, sim.grain_contact, sim.dt);
     try {
-      if (!run_sweeps(step, *schedules[v].segments, schedules[v].depth, 16 / schedules[v].depth,
-                      &check))
-        return scalar_needed();
+      if (!run_schedule(step, schedules[v], 16, &check)) return not_covered();
     } catch (const std::logic_error& breach) {
       std::fprintf(stderr, "rolldem-wavefront: %s: %s\n", schedules[v].name, breach.what());
       return 1;
@@ -342,8 +374,8 @@ int main(int argc, char** argv) {
       const int depth = schedules[v].depth;
       const auto t0 = std::chrono::steady_clock::now();
       if (depth == 0) sim.run(steps);
-      else if (!run_sweeps(step, *schedules[v].segments, depth, steps / depth))
-        return scalar_needed();
+      else if (!run_schedule(step, schedules[v], steps, nullptr))
+        return not_covered();
       ns[v].push_back(std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0)
                           .count() / (double(steps) * double(n)));
     }
