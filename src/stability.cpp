@@ -9,6 +9,7 @@
 #include "contact_kinematics.h"
 #include "force_pass.h"
 #include "slot_groups.h"
+#include "thread_balance.h"
 #include "thread_team.h"
 
 namespace rolldem {
@@ -334,8 +335,9 @@ class NetworkOperator {
       for (std::size_t k = 3 * part_begin(n_grains, t); k < end; ++k) v[k] /= n;
     });
   }
-  // Where thread t's part of n items begins (of the grains' rows, the contacts, the shared grains).
-  std::size_t part_begin(std::size_t n, int t) const { return n * t / threads_; }
+  // Where thread t's part of n items begins (of the grains' rows, the contacts, the shared
+  // grains): the even cut the step's loops use without a balance (thread_balance.h).
+  std::size_t part_begin(std::size_t n, int t) const { return cut_begin(nullptr, threads_, t, n); }
 
   const Grains& grains_;
   int threads_;  // of apply's team runs

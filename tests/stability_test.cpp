@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstring>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "hex_lattice.h"
@@ -214,10 +215,18 @@ TEST(Stability, PowerEstimateNeverExceedsGershgorin) {
 // after (same_springs), and with more threads than contacts.
 TEST(Stability, SameBitsOnOneTwoAndThreeThreads) {
   std::mt19937_64 rng(21);
-  const auto fields = [](const StabilityEstimate& e) {
-    return std::vector<double>{e.lambda_stiffness, e.lambda_damping,  e.gershgorin_stiffness,
-                               e.dt_critical,      e.dt_springs_only, e.dt_dashpots_only,
-                               e.dt_paper_eq38,    e.lambda_damping_uncapped, e.dt_uncapped};
+  // Every field of `got` with the bits of `expected`'s.
+  const auto expect_same_bits = [](const StabilityEstimate& expected, const StabilityEstimate& got,
+                                   const std::string& context) {
+    const auto fields = [](const StabilityEstimate& e) {
+      return std::vector<double>{e.lambda_stiffness, e.lambda_damping,  e.gershgorin_stiffness,
+                                 e.dt_critical,      e.dt_springs_only, e.dt_dashpots_only,
+                                 e.dt_paper_eq38,    e.lambda_damping_uncapped, e.dt_uncapped};
+    };
+    const std::vector<double> want = fields(expected), have = fields(got);
+    for (std::size_t k = 0; k < want.size(); ++k)
+      EXPECT_EQ(std::memcmp(&have[k], &want[k], sizeof(double)), 0)
+          << context << ", field " << k << ": " << have[k] << " against " << want[k];
   };
   for (int trial = 0; trial < 4; ++trial) {
     Cluster cl = random_cluster(rng, trial);
@@ -235,16 +244,10 @@ TEST(Stability, SameBitsOnOneTwoAndThreeThreads) {
       const StabilityEstimate e = estimate_stability(cl.p.g, cl.p.walls, cl.p.pairs, in);
       const StabilityEstimate e_clamped =
           estimate_stability(cl.p.g, cl.p.walls, cl.p.pairs, in_clamped, &e);
-      const std::vector<double> expected = fields(one), got = fields(e);
-      const std::vector<double> expected_clamped = fields(one_clamped),
-                                got_clamped = fields(e_clamped);
-      for (std::size_t k = 0; k < expected.size(); ++k) {
-        EXPECT_EQ(std::memcmp(&got[k], &expected[k], sizeof(double)), 0)
-            << "field " << k << ", trial " << trial << ", " << threads << " threads: " << got[k]
-            << " against " << expected[k];
-        EXPECT_EQ(std::memcmp(&got_clamped[k], &expected_clamped[k], sizeof(double)), 0)
-            << "clamped, field " << k << ", trial " << trial << ", " << threads << " threads";
-      }
+      const std::string context =
+          "trial " + std::to_string(trial) + ", " + std::to_string(threads) + " threads";
+      expect_same_bits(one, e, context);
+      expect_same_bits(one_clamped, e_clamped, "clamped, " + context);
       EXPECT_EQ(e.limited_by, one.limited_by);
     }
   }
@@ -254,10 +257,7 @@ TEST(Stability, SameBitsOnOneTwoAndThreeThreads) {
   StabilityInput in{&c, &c};
   const StabilityEstimate one = estimate_stability(pair.g, pair.walls, pair.pairs, in);
   in.threads = 3;
-  const StabilityEstimate three = estimate_stability(pair.g, pair.walls, pair.pairs, in);
-  const std::vector<double> expected = fields(one), got = fields(three);
-  for (std::size_t k = 0; k < expected.size(); ++k)
-    EXPECT_EQ(std::memcmp(&got[k], &expected[k], sizeof(double)), 0) << "one pair, field " << k;
+  expect_same_bits(one, estimate_stability(pair.g, pair.walls, pair.pairs, in), "one pair");
 }
 
 // ---------------------------------------------------------------- the hexagonal lattice

@@ -21,10 +21,9 @@
 #include <string>
 #include <vector>
 
+#include "bench_panel.h"
 #include "bit_digest.h"
 #include "contact_flags.h"
-#include "hex_lattice.h"
-#include "panel.h"
 
 using namespace rolldem;
 
@@ -102,7 +101,7 @@ int main(int argc, char** argv) {
   int steps = 2000, repeats = 7, columns = 100, rows = 50;
   std::vector<int> thread_counts{1}, one_thread_cpus;
   std::string rolling = "C";
-  double compression = 1e-4, dt_given = 0.0;
+  double compression = kBenchCompression, dt_given = 0.0;
   std::string lammps_data;
   app.add_option("--steps", steps, "steps per repeat")->check(CLI::Range(1, 1 << 30))->capture_default_str();
   app.add_option("--repeats", repeats, "timed repeats (median reported)")->check(CLI::Range(1, 1000))->capture_default_str();
@@ -165,20 +164,13 @@ int main(int argc, char** argv) {
     return sched_setaffinity(0, sizeof set, &set) == 0;
   };
 
-  Simulation sim(5e-4);
+  Simulation sim(kBenchSkin);
   const RollingCase rc = rolling == "none" ? RollingCase::none
                          : rolling == "A"  ? RollingCase::A
                          : rolling == "B"  ? RollingCase::B
                                            : RollingCase::C;
   sim.threads = thread_counts.front();
-  sim.grain_contact = sim.wall_contact = panel_contact(rc);  // Table I with the rolling case
-  HexLatticeDef def;
-  def.columns = columns;
-  def.rows = rows;
-  def.compression = compression;
-  def.hold_perimeter = true;
-  sim.grains.reserve(std::size_t(columns) * std::size_t(rows));
-  const std::size_t n = add_hex_lattice(sim, def);
+  const std::size_t n = add_bench_panel(sim, columns, rows, rc, compression);
   std::vector<double> x0, y0;  // the packing as built, for --write-lammps-data only
   if (!lammps_data.empty()) x0 = sim.grains.x, y0 = sim.grains.y;
   sim.dt = 1e-7;

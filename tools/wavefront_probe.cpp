@@ -36,14 +36,13 @@
 
 #include <CLI/CLI.hpp>
 
+#include "bench_panel.h"
 #include "bit_digest.h"
 #include "broad_phase.h"
 #include "contact_batch.h"
 #include "contact_flags.h"
 #include "contact_prefetch.h"
 #include "force_pass.h"
-#include "hex_lattice.h"
-#include "panel.h"
 
 using namespace rolldem;
 
@@ -294,14 +293,8 @@ int main(int argc, char** argv) {
   if (const ParseOutcome parsed = parse_command_line(app, argc, argv); !parsed.go_on())
     return report(parsed);
 
-  Simulation sim(5e-4);
-  sim.grain_contact = sim.wall_contact = panel_contact(RollingCase::C);
-  HexLatticeDef def;
-  def.columns = columns;
-  def.rows = rows;
-  def.compression = 1e-4;
-  def.hold_perimeter = true;
-  const std::size_t n = add_hex_lattice(sim, def);
+  Simulation sim(kBenchSkin);
+  const std::size_t n = add_bench_panel(sim, columns, rows, RollingCase::C);
   sim.dt = 5.8774956710469827e-07;  // rolldem-bench's --dt in tools/bench_scale.sh
   sim.run(16);                      // the pairs built, the contacts closed
   ProbeState start{sim.grains, sim.contacts()};
