@@ -31,8 +31,8 @@ std::string format(const char* fmt, double v) {
 constexpr double kNearContact = 1e-2;
 
 // Pairs touching now (to within a relative gap `tolerance`), taken as closed contacts.
-std::vector<PairKey> touching_pairs(const Simulation& sim, double tolerance) {
-  std::vector<PairKey> out;
+PairList touching_pairs(const Simulation& sim, double tolerance) {
+  PairList out;
   const Grains& g = sim.grains;
   for (const PairKey& key : sim.contacts().keys) {
     if (key.is_wall()) continue;
@@ -67,7 +67,7 @@ double stable_c_theta(const Simulation& sim, double dt, const StabilityEstimate&
 Timestep choose_dt(Simulation& sim, const SceneRunOptions& o) {
   Timestep t;
   // Pairs within 1% of touching count as contacts: a random packing starts with micron gaps.
-  const std::vector<PairKey> touching = touching_pairs(sim, kNearContact);
+  const PairList touching = touching_pairs(sim, kNearContact);
   t.estimate = sim.stability(touching);
   t.c_theta_given = t.c_theta_used = sim.grain_contact.c_theta;
   if (o.dt > 0.0) {
@@ -289,7 +289,9 @@ RunState fresh_state(Simulation& sim, const SceneProbe& probe, const SceneRunOpt
   if (o.before_loading && std::isfinite(sim.dt))
     if (const std::string why = o.before_loading(sim); !why.empty()) throw std::runtime_error(why);
   st.strain_ref = strain_reference(sim.grains, touching_pairs(sim, kNearContact), kNearContact);
-  st.reference = {sim.grains.x, sim.grains.y, sim.grains.theta};
+  const Grains& g = sim.grains;
+  st.reference = {
+      {g.x.begin(), g.x.end()}, {g.y.begin(), g.y.end()}, {g.theta.begin(), g.theta.end()}};
   write_reference(o.out, sim.grains);
   st.reach = energy_reach_of(sim);
   const EnergyLedger e0 = sim.energy();

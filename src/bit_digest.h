@@ -18,8 +18,8 @@ class BitDigest {
     for (unsigned char b : bytes) hash_ = (hash_ ^ b) * 0x100000001b3ull;
   }
   // The count, then each value.
-  template <typename T>
-  void add_all(const std::vector<T>& values) {
+  template <typename T, typename Allocator>
+  void add_all(const std::vector<T, Allocator>& values) {
     add(values.size());
     for (const T& v : values) add(v);
   }

@@ -149,9 +149,8 @@ bool BroadPhase::update(const Grains& grains, const Walls& walls, int threads, S
   return update(grains, walls, threads, pairs_, simd);
 }
 
-bool BroadPhase::update(const Grains& grains, const Walls& walls, int threads,
-                        std::vector<PairKey>& pairs, SimdLevel simd,
-                        const ThreadBalance* balance) {
+bool BroadPhase::update(const Grains& grains, const Walls& walls, int threads, PairList& pairs,
+                        SimdLevel simd, const ThreadBalance* balance) {
   moved_bodies_.clear();
   edits_.clear();
   const bool grown = grain_proxy_.size() < grains.size() || wall_proxy_.size() < walls.size();
@@ -235,7 +234,7 @@ bool BroadPhase::update(const Grains& grains, const Walls& walls, int threads,
   const auto proxy_of = [&](std::uint32_t body) {
     return (body & PairKey::wall_bit) ? wall_proxy_[body & ~PairKey::wall_bit] : grain_proxy_[body];
   };
-  const auto query = [&](std::uint32_t body, std::vector<PairKey>& into) {
+  const auto query = [&](std::uint32_t body, PairList& into) {
     query_body_ = body;
     query_into_ = &into;
     tree_->Query(this, tree_->GetFatAABB(proxy_of(body)));
@@ -318,13 +317,13 @@ bool BroadPhase::update(const Grains& grains, const Walls& walls, int threads,
   // pair twice: its buffers then have room for up to twice the pairs, 16 bytes a pair kept for
   // nothing. Give them back, and likewise the list of moved bodies when it named every body
   // (4 bytes a grain); other rebuilds, the usual ones, keep their buffers and allocate nothing.
-  for (std::vector<PairKey>* v : {&before_, &found_, &lost_, &added_})
-    if (v->capacity() > pairs.size() + pairs.size() / 2 + 1024) std::vector<PairKey>().swap(*v);
+  for (PairList* v : {&before_, &found_, &lost_, &added_})
+    if (v->capacity() > pairs.size() + pairs.size() / 2 + 1024) PairList().swap(*v);
   if (grown && moved_bodies_.capacity() > 1024) std::vector<std::uint32_t>().swap(moved_bodies_);
   return true;
 }
 
-void BroadPhase::count_pairs(const std::vector<PairKey>& pairs, std::size_t grain_count,
+void BroadPhase::count_pairs(const PairList& pairs, std::size_t grain_count,
                              std::size_t wall_count) {
   pair_count_.assign(grain_count + wall_count, 0);
   for (const PairKey& p : pairs) count_pair(p, +1, grain_count);

@@ -69,7 +69,7 @@ void mark_grains_outside(SimdLevel level, const Grains& g, const std::vector<b2A
 // answer, sorted, depends only on those fat boxes. The tree's shape is not needed.
 struct BroadPhaseState {
   std::vector<b2AABB> grain_boxes, wall_boxes;  // as last inserted, Box2D units
-  std::vector<PairKey> pairs;                   // the candidate pairs, sorted
+  PairList pairs;                               // the candidate pairs, sorted
   std::int64_t reinsertions = 0;
 };
 
@@ -91,18 +91,18 @@ class BroadPhase {
   // result does not depend on the count.
   bool update(const Grains& grains, const Walls& walls, int threads = 1,
               SimdLevel simd = SimdLevel::best);
-  const std::vector<PairKey>& pairs() const { return pairs_; }
+  const PairList& pairs() const { return pairs_; }
 
   // The same, on a pair list kept by the caller (the contact store's keys, so that the pairs
   // are stored once): `pairs` holds the candidates this broad phase last gave, and is edited in
   // place into the new ones; edits() then turns any array kept in its order (the histories)
   // likewise, until the next update. Once used so, pairs() is not kept up to date: hand it
   // over first with take_pairs().
-  bool update(const Grains& grains, const Walls& walls, int threads, std::vector<PairKey>& pairs,
+  bool update(const Grains& grains, const Walls& walls, int threads, PairList& pairs,
               SimdLevel simd = SimdLevel::best, const ThreadBalance* balance = nullptr);
   const PairEdits& edits() const { return edits_; }
   // Moves the pair list out (after restore(), to an owner that passes it to update()).
-  std::vector<PairKey> take_pairs() { return std::move(pairs_); }
+  PairList take_pairs() { return std::move(pairs_); }
 
   BroadPhaseState state() const;
   // A fresh tree holding `state`'s boxes; throws std::invalid_argument if its sizes do not
@@ -149,8 +149,7 @@ class BroadPhase {
   std::int32_t create_proxy(const b2AABB& box, std::uint32_t body);
   void add_proxies(const Grains& grains, const Walls& walls);
   // pair_count_ counted afresh from `pairs`.
-  void count_pairs(const std::vector<PairKey>& pairs, std::size_t grain_count,
-                   std::size_t wall_count);
+  void count_pairs(const PairList& pairs, std::size_t grain_count, std::size_t wall_count);
   // Both bodies of `p` in one pair more (change +1) or less (-1).
   void count_pair(PairKey p, int change, std::size_t grain_count);
 
@@ -177,13 +176,13 @@ class BroadPhase {
   std::vector<BoxTestScratch> box_test_;
   std::vector<std::size_t> box_test_first_;    // thread k's grains from box_test_first_[k]
   std::vector<std::uint32_t> moved_bodies_;
-  std::vector<PairKey> pairs_;
+  PairList pairs_;
   // An update's pairs of the moved bodies: before (`before_`) and after (`found_`) their
   // re-insertion; of these, the ones that went and the ones that came.
-  std::vector<PairKey> before_, found_, lost_, added_;
+  PairList before_, found_, lost_, added_;
   PairEdits edits_;
   std::uint32_t query_body_ = 0;
-  std::vector<PairKey>* query_into_ = nullptr;  // where QueryCallback writes (set a query)
+  PairList* query_into_ = nullptr;  // where QueryCallback writes (set a query)
   std::int64_t reinsertions_ = 0;
   std::int64_t pairs_before_lookups_ = 0;
   std::int64_t list_scans_ = 0;

@@ -64,8 +64,8 @@ class CheckpointWriter {
     field(static_cast<std::uint64_t>(s.size()));
     payload_ += s;
   }
-  template <typename T>
-  void field(const std::vector<T>& v) {
+  template <typename T, typename Allocator>
+  void field(const std::vector<T, Allocator>& v) {
     field(static_cast<std::uint64_t>(v.size()));
     for (const T& e : v) field(e);
   }
@@ -105,8 +105,8 @@ class CheckpointReader {
     s.resize(length());
     take(s.data(), s.size());
   }
-  template <typename T>
-  void field(std::vector<T>& v) {
+  template <typename T, typename Allocator>
+  void field(std::vector<T, Allocator>& v) {
     v.resize(length());
     for (T& e : v) field(e);
   }

@@ -53,7 +53,7 @@ ContactHistory ContactStore::fresh() {
   return h;
 }
 
-void ContactStore::adopt(const std::vector<PairKey>& sorted_keys) {
+void ContactStore::adopt(const PairList& sorted_keys) {
   PairEdits edits;
   edits.plan_between(keys, sorted_keys);
   keys = sorted_keys;

@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <vector>
 
+#include "aligned_vector.h"
 #include "contact_law.h"
 #include "pair_edits.h"
 #include "pair_key.h"
@@ -16,10 +17,11 @@ namespace rolldem {
 // force pass's lanes read and write consecutive contacts' values with one vector load or store
 // each (contact_batch.h) instead of picking them out of interleaved records.
 struct ContactHistories {
-  std::vector<double> f_s;       // sliding spring force, N
-  std::vector<double> f_r;       // rolling-force spring, N
-  std::vector<double> m_s;       // rolling-moment spring, N m
-  std::vector<double> u_n_prev;  // overlap at the previous step, m (NaN: unknown)
+  // Each on a cache line (aligned_vector.h): a batch's 16 values are two whole lines.
+  AlignedVector<double> f_s;       // sliding spring force, N
+  AlignedVector<double> f_r;       // rolling-force spring, N
+  AlignedVector<double> m_s;       // rolling-moment spring, N m
+  AlignedVector<double> u_n_prev;  // overlap at the previous step, m (NaN: unknown)
 
   std::size_t size() const { return f_s.size(); }
   bool empty() const { return f_s.empty(); }
@@ -42,14 +44,14 @@ struct ContactHistories {
 };
 
 struct ContactStore {
-  std::vector<PairKey> keys;
+  AlignedVector<PairKey> keys;  // on a cache line (aligned_vector.h)
   ContactHistories history;
 
   // A new pair's history: no spring force, and a previous overlap unknown (NaN), which the
   // force pass fills from the motion.
   static ContactHistory fresh();
   // Replaces the candidate set by `sorted_keys`, keeping the histories of pairs in both.
-  void adopt(const std::vector<PairKey>& sorted_keys);
+  void adopt(const PairList& sorted_keys);
   std::size_t size() const { return keys.size(); }
 };
 

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "aligned_vector.h"
 #include "vec2.h"
 
 namespace rolldem {
@@ -32,16 +33,17 @@ enum HeldDof : std::uint8_t {
 
 struct Grains {
   // State at the current step n (positions) and half step n - 1/2 (velocities, leapfrog).
-  std::vector<double> x, y, theta;     // m, m, rad
-  std::vector<double> vx, vy, omega;   // m/s, m/s, rad/s
-  std::vector<double> r, m, I;         // m, kg, kg m^2
-  std::vector<std::uint8_t> held;      // HeldDof bits
+  // Each array on a cache line (aligned_vector.h).
+  AlignedVector<double> x, y, theta;    // m, m, rad
+  AlignedVector<double> vx, vy, omega;  // m/s, m/s, rad/s
+  AlignedVector<double> r, m, I;        // m, kg, kg m^2
+  AlignedVector<std::uint8_t> held;     // HeldDof bits
   // Loads of the step: contact forces accumulate here, then external ones are added.
-  std::vector<double> fx, fy, moment;  // N, N, N m
+  AlignedVector<double> fx, fy, moment;  // N, N, N m
   // Constant external loads per grain (an applied force or moment): all three empty while no
   // grain has one, so that a scene without them neither stores nor streams them (24 B a grain;
   // the 1e6 panel's step 5% faster, docs/benchmarks.md session 15); else one a grain.
-  std::vector<double> fx_ext, fy_ext, moment_ext;  // N, N, N m
+  AlignedVector<double> fx_ext, fy_ext, moment_ext;  // N, N, N m
 
   std::size_t size() const { return x.size(); }
   bool has_external_loads() const { return !fx_ext.empty(); }

@@ -257,7 +257,7 @@ int first_chunk_advanced(const ThreadBalance* balance, int threads, int t) {
 }
 
 // An external load array for StepArrays: null when no grain has one.
-const double* external(const std::vector<double>& loads) {
+const double* external(const AlignedVector<double>& loads) {
   return loads.empty() ? nullptr : loads.data();
 }
 

@@ -5,8 +5,7 @@
 
 namespace rolldem {
 
-void PairEdits::plan(const std::vector<PairKey>& list, const std::vector<PairKey>& lost,
-                     const std::vector<PairKey>& added) {
+void PairEdits::plan(const PairList& list, const PairList& lost, const PairList& added) {
   old_size_ = list.size();
   new_size_ = old_size_ - lost.size() + added.size();
   // Both searches go forwards: the keys looked for ascend.
@@ -38,8 +37,7 @@ void PairEdits::plan(const std::vector<PairKey>& list, const std::vector<PairKey
   plan_moves();
 }
 
-void PairEdits::plan_between(const std::vector<PairKey>& before,
-                             const std::vector<PairKey>& after) {
+void PairEdits::plan_between(const PairList& before, const PairList& after) {
   old_size_ = before.size();
   new_size_ = after.size();
   removed_.clear();

@@ -21,10 +21,9 @@ class PairEdits {
   // The edits that turn `list` (sorted, unique) into `list` without `lost` and with `added`
   // (both sorted, unique, and no pair in both). O((lost + added) log n). Throws
   // std::logic_error if a lost pair is not in `list` or an added one is.
-  void plan(const std::vector<PairKey>& list, const std::vector<PairKey>& lost,
-            const std::vector<PairKey>& added);
+  void plan(const PairList& list, const PairList& lost, const PairList& added);
   // The edits that turn sorted, unique `before` into sorted, unique `after`. O(n).
-  void plan_between(const std::vector<PairKey>& before, const std::vector<PairKey>& after);
+  void plan_between(const PairList& before, const PairList& after);
   void clear();
 
   bool empty() const { return removed_.empty() && inserted_.empty(); }
@@ -55,8 +54,8 @@ class PairEdits {
   // Brings `v`, in the order of the list before (old_size() entries), into the order of the
   // list after: every kept entry moved to its new position, resized to new_size(). The entries
   // at the inserted positions are left as they were found, for the caller to fill.
-  template <class T>
-  void move_kept(std::vector<T>& v) const {
+  template <class T, class Allocator>
+  void move_kept(std::vector<T, Allocator>& v) const {
     static_assert(std::is_trivially_copyable_v<T>);
     if (new_size_ > old_size_) v.resize(new_size_);
     for (const Move& m : moves_)

@@ -3,6 +3,8 @@
 
 #include <cstdint>
 
+#include "aligned_vector.h"
+
 namespace rolldem {
 
 // A candidate pair: a grain index, and either a larger grain index or a wall.
@@ -16,5 +18,9 @@ struct PairKey {
   friend bool operator==(PairKey l, PairKey r) { return l.a == r.a && l.b == r.b; }
   friend bool operator<(PairKey l, PairKey r) { return l.packed() < r.packed(); }
 };
+
+// A list of pairs (the store's keys, the broad phase's candidates), on a cache line
+// (aligned_vector.h): the kernel loads a batch's 16 keys as two whole lines.
+using PairList = AlignedVector<PairKey>;
 
 }  // namespace rolldem

@@ -71,7 +71,7 @@ constexpr ScanFn scan_avx512 = scan_one_at_a_time;  // no x86-64-v4 build elsewh
 
 }  // namespace
 
-void scan_pair_runs(SimdLevel level, const std::vector<PairKey>& keys, std::size_t run,
+void scan_pair_runs(SimdLevel level, const PairList& keys, std::size_t run,
                     std::vector<std::uint32_t>& reach, std::vector<std::uint32_t>& walls) {
   const ScanFn scan =
       build_for<ScanFn>(level, scan_one_at_a_time, scan_one_at_a_time, scan_avx512);

@@ -17,7 +17,7 @@ namespace rolldem {
 // vector (scalar, the layout's read of the main job's 15500 pairs took 11-17 us of its 15-18);
 // the others read them one at a time. Every build gives the same answers.
 constexpr std::size_t kMaxRun = 1024;
-void scan_pair_runs(SimdLevel level, const std::vector<PairKey>& keys, std::size_t run,
+void scan_pair_runs(SimdLevel level, const PairList& keys, std::size_t run,
                     std::vector<std::uint32_t>& reach, std::vector<std::uint32_t>& walls);
 
 }  // namespace rolldem

@@ -139,9 +139,9 @@ void Simulation::restore(const SimulationInternals& state) {
   steps_ = state.steps;
 }
 
-StabilityEstimate Simulation::stability(const std::vector<PairKey>& extra,
+StabilityEstimate Simulation::stability(const PairList& extra,
                                         const StabilityEstimate* same_springs) const {
-  std::vector<PairKey> pairs;
+  PairList pairs;
   for (std::size_t c = 0; c < store_.size(); ++c)
     if (store_.history.u_n_prev[c] > 0.0) pairs.push_back(store_.keys[c]);
   pairs.insert(pairs.end(), extra.begin(), extra.end());

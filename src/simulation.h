@@ -89,7 +89,7 @@ class Simulation {
 
   // Stability of the present network: the closed contacts, plus `extra` pairs taken as closed;
   // `same_springs` as for estimate_stability.
-  StabilityEstimate stability(const std::vector<PairKey>& extra = {},
+  StabilityEstimate stability(const PairList& extra = {},
                               const StabilityEstimate* same_springs = nullptr) const;
 
   // Steps of motion a re-inserted grain's broad-phase box is swept over (BroadPhase::
@@ -120,7 +120,7 @@ class Simulation {
   ThreadBalance& balance_for_threads();
   // Forward Euler's kick: the contact loads of the step before (N, N, N m), copied from grains
   // before the force pass overwrites them (grains, and so checkpoints, hold them between steps).
-  std::vector<double> previous_fx_, previous_fy_, previous_moment_;
+  AlignedVector<double> previous_fx_, previous_fy_, previous_moment_;
   // The plates' friction of the step, contact by contact, when the integrator's threads apply
   // it (Simulation::step).
   std::vector<PlateContactOutcome> plate_outcomes_;

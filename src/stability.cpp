@@ -68,7 +68,7 @@ inline PairLoads linear_loads(const LinearContact& c, const LinearFrame& lf, Ope
 
 class NetworkOperator {
  public:
-  NetworkOperator(const Grains& g, const Walls& walls, const std::vector<PairKey>& pairs,
+  NetworkOperator(const Grains& g, const Walls& walls, const PairList& pairs,
                   const StabilityInput& in)
       : grains_(g), threads_(std::clamp(in.threads, 1, ThreadTeam::kMaxThreads)) {
     dof_free_.resize(dofs());
@@ -365,8 +365,7 @@ double paper_eq38_dt(const Grains& grains, double k_n) {
 }
 
 StabilityEstimate estimate_stability(const Grains& grains, const Walls& walls,
-                                     const std::vector<PairKey>& pairs,
-                                     const StabilityInput& in,
+                                     const PairList& pairs, const StabilityInput& in,
                                      const StabilityEstimate* same_springs) {
   StabilityEstimate e;
   const NetworkOperator op(grains, walls, pairs, in);

@@ -63,8 +63,7 @@ struct StabilityInput {
 // lambda_damping_uncapped, dt_uncapped) is taken from it, the same bits a fresh estimate finds,
 // and only the rest computed (the main job's setup 0.79 -> 0.72 s).
 StabilityEstimate estimate_stability(const Grains& grains, const Walls& walls,
-                                     const std::vector<PairKey>& pairs,
-                                     const StabilityInput& input,
+                                     const PairList& pairs, const StabilityInput& input,
                                      const StabilityEstimate* same_springs = nullptr);
 
 // The paper's eq. 38: 0.75 min_i sqrt(m_i / k_n), s.

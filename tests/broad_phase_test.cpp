@@ -30,8 +30,8 @@ using namespace rolldem;
 namespace {
 
 // Pairs that touch now (overlap >= 0, boundary included), in the broad phase's key order.
-std::vector<PairKey> touching_pairs(const Grains& g, const Walls& walls) {
-  std::vector<PairKey> out;
+PairList touching_pairs(const Grains& g, const Walls& walls) {
+  PairList out;
   for (std::uint32_t i = 0; i < g.size(); ++i) {
     for (std::uint32_t j = i + 1; j < g.size(); ++j) {
       const double dx = g.x[i] - g.x[j], dy = g.y[i] - g.y[j], reach = g.r[i] + g.r[j];
@@ -72,7 +72,7 @@ struct CheckStats {
 // skins then, `grain_reach`. `slack` covers the float rounding of the boxes.
 CheckStats check_candidates(const BroadPhase& bp, const Grains& g, const Walls& walls,
                             double slack, const std::string& where, double grain_reach = 2.0) {
-  const std::vector<PairKey>& pairs = bp.pairs();
+  const PairList& pairs = bp.pairs();
   for (std::size_t c = 1; c < pairs.size(); ++c)
     EXPECT_TRUE(pairs[c - 1] < pairs[c]) << where << ": candidates not sorted and unique at " << c;
   for (const PairKey& p : pairs) {
@@ -88,7 +88,7 @@ CheckStats check_candidates(const BroadPhase& bp, const Grains& g, const Walls& 
         << where << ": far candidate " << p.a << "," << (p.b & ~PairKey::wall_bit)
         << (p.is_wall() ? " (wall)" : "");
   }
-  const std::vector<PairKey> touching = touching_pairs(g, walls);
+  const PairList touching = touching_pairs(g, walls);
   int reported = 0;
   for (const PairKey& t : touching) {
     if (!std::binary_search(pairs.begin(), pairs.end(), t) && reported++ < 5)
@@ -102,7 +102,7 @@ CheckStats check_candidates(const BroadPhase& bp, const Grains& g, const Walls& 
 // which the broad phase relies on to find a moving body's pairs by querying its box.
 void expect_pairs_are_the_overlapping_tree_boxes(const BroadPhase& bp, const std::string& where) {
   const BroadPhaseState s = bp.state();
-  std::vector<PairKey> overlapping;
+  PairList overlapping;
   for (std::uint32_t i = 0; i < s.grain_boxes.size(); ++i) {
     const b2AABB box = tree_box_of(s.grain_boxes[i]);
     for (std::uint32_t j = i + 1; j < s.grain_boxes.size(); ++j)
@@ -117,11 +117,11 @@ void expect_pairs_are_the_overlapping_tree_boxes(const BroadPhase& bp, const std
 
 // `edits` turn the list `before` into `after`: the kept pairs moved in place, the removed ones
 // not in `after`, the inserted ones not in `before`.
-void expect_edits_turn(const PairEdits& edits, const std::vector<PairKey>& before,
-                       const std::vector<PairKey>& after, const std::string& where) {
+void expect_edits_turn(const PairEdits& edits, const PairList& before, const PairList& after,
+                       const std::string& where) {
   ASSERT_EQ(edits.old_size(), before.size()) << where;
   ASSERT_EQ(edits.new_size(), after.size()) << where;
-  std::vector<PairKey> edited = before;
+  PairList edited = before;
   edits.move_kept(edited);
   edits.for_each_inserted([&](std::uint32_t c) {
     EXPECT_FALSE(std::binary_search(before.begin(), before.end(), after[c])) << where;
@@ -192,7 +192,7 @@ void run_random_motion(std::uint64_t seed, double skin, int steps, double sweep_
   BroadPhase external(skin);
   set_times(external);
   external.set_query_cost(0.0);
-  std::vector<PairKey> external_pairs;
+  PairList external_pairs;
   ThreadBalance uneven(3);
   uneven.set_shares({1.0, 4.0, 2.0});
   // From two thirds on, a copy restored from bp's state (as a checkpoint does) must give the
@@ -208,7 +208,7 @@ void run_random_motion(std::uint64_t seed, double skin, int steps, double sweep_
     }
     const bool rebuilt = bp.update(g, walls);
     rebuilds += rebuilt;
-    const std::vector<PairKey> before = external_pairs;
+    const PairList before = external_pairs;
     ASSERT_EQ(external.update(g, walls, 3, external_pairs, SimdLevel::best, &uneven), rebuilt)
         << "step " << step;
     ASSERT_EQ(external_pairs, bp.pairs()) << "step " << step;
@@ -377,7 +377,7 @@ TEST(BroadPhase, NoUpdateWhenNothingMoves) {
   g.add({0.5, 0.5}, 0.005, unit_mass());
   BroadPhase bp(1e-3);
   EXPECT_TRUE(bp.update(g, walls));
-  const std::vector<PairKey> expected{{0, 1}, {0, PairKey::wall_bit}, {1, PairKey::wall_bit}};
+  const PairList expected{{0, 1}, {0, PairKey::wall_bit}, {1, PairKey::wall_bit}};
   EXPECT_EQ(bp.pairs(), expected);
   EXPECT_FALSE(bp.update(g, walls));
   g.x[1] += 0.5e-3;  // within the skin: no re-insertion
@@ -398,7 +398,7 @@ TEST(BroadPhase, OnlyABodyInSomePairIsLookedUpForItsPairsBefore) {
   g.add({1.0, 1.0}, 0.005, unit_mass());     // alone
   BroadPhase bp(1e-3);
   ASSERT_TRUE(bp.update(g, {}));
-  EXPECT_EQ(bp.pairs(), std::vector<PairKey>({{0, 1}}));
+  EXPECT_EQ(bp.pairs(), PairList({{0, 1}}));
   EXPECT_EQ(bp.pairs_before_lookups(), 0);  // a full rebuild asks none
   for (int step = 0; step < 20; ++step) {  // 2 skins a step: a re-insertion every step
     g.x[2] += 2e-3;
@@ -522,7 +522,7 @@ TEST(BroadPhase, MovableButNotCopyable) {
     g.y[k] = 0.004 * (k % 2);
   }
   moved.update(g, walls);
-  const std::vector<PairKey> touching = touching_pairs(g, walls);
+  const PairList touching = touching_pairs(g, walls);
   ASSERT_FALSE(touching.empty());
   for (const PairKey& t : touching)
     EXPECT_TRUE(std::binary_search(moved.pairs().begin(), moved.pairs().end(), t))

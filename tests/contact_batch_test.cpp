@@ -25,7 +25,7 @@ namespace {
 // A batch's contacts and grains: contact l joins grains keys[l].a and keys[l].b (or a wall).
 struct Lanes {
   std::vector<double> x, y, vx, vy, omega, r;
-  std::vector<PairKey> keys;
+  PairList keys;
   ContactHistories history;  // the kernel writes it in place
   BatchInput input() {
     return {keys.data(),     history.f_s.data(),      history.f_r.data(),

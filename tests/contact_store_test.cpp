@@ -31,7 +31,7 @@ TEST(ContactStore, AdoptKeepsNewAndDrops) {
   for (std::size_t c = 0; c < store.size(); ++c) store.history.set(c, marked(c + 1.0));
 
   // Keep (0,3) and the wall pair, drop (0,1) and (1,2), add (0,2) and (3,4).
-  const std::vector<PairKey> next{{0, 2}, {0, 3}, {2, PairKey::wall_bit | 0}, {3, 4}};
+  const PairList next{{0, 2}, {0, 3}, {2, PairKey::wall_bit | 0}, {3, 4}};
   store.adopt(next);
   ASSERT_EQ(store.size(), 4u);
   EXPECT_EQ(store.keys, next);
@@ -61,7 +61,7 @@ TEST(ContactStore, RandomAdoptionsAgainstAMap) {
   double tag = 1.0;
   for (int round = 0; round < 300; ++round) {
     // Next candidate set: some of the present keys, plus new ones.
-    std::vector<PairKey> next;
+    PairList next;
     for (const PairKey& k : store.keys)
       if (unit(rng) < 0.8) next.push_back(k);
     for (int extra = 0; extra < 10; ++extra) {
@@ -77,7 +77,7 @@ TEST(ContactStore, RandomAdoptionsAgainstAMap) {
     store.adopt(next);
     ASSERT_EQ(store.keys, next);
     ASSERT_EQ(store.history.size(), next.size());
-    std::vector<PairKey> lost, added;
+    PairList lost, added;
     std::set_difference(followed.keys.begin(), followed.keys.end(), next.begin(), next.end(),
                         std::back_inserter(lost));
     std::set_difference(next.begin(), next.end(), followed.keys.begin(), followed.keys.end(),

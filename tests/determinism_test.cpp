@@ -341,7 +341,7 @@ TEST(Determinism, ThreadedPassEqualsTheSerialScatterBitForBit) {
   walls[0].p0 = {-0.01, 0.0};
   walls[0].p1 = {0.31, 0.0};
   walls[0].velocity = {0.02, 0.0};
-  std::vector<PairKey> keys;
+  PairList keys;
   for (std::uint32_t i = 0; i < grains.size(); ++i) {
     for (std::uint32_t j = i + 1; j < grains.size(); ++j) {
       const double dx = grains.x[i] - grains.x[j], dy = grains.y[i] - grains.y[j];
@@ -393,7 +393,7 @@ TEST(Determinism, DenseLatticePassEqualsTheSerialScatterBitForBit) {
       grains.vy[i] = 0.01 * unit(rng);
       grains.omega[i] = 5.0 * unit(rng);
     }
-  std::vector<PairKey> keys;
+  PairList keys;
   for (std::uint32_t i = 0; i < grains.size(); ++i)
     for (std::uint32_t j = i + 1; j < grains.size(); ++j) {
       const double dx = grains.x[i] - grains.x[j], dy = grains.y[i] - grains.y[j];

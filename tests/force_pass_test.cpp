@@ -127,7 +127,7 @@ namespace {
 struct PassSnapshot {
   Grains before;                     // positions and velocities the force pass saw
   std::vector<ContactLoads> record;  // per candidate pair, in the store's order
-  std::vector<PairKey> keys;
+  PairList keys;
 };
 
 // Runs `warmup` steps (to build histories), then one more step recording its loads.

@@ -367,7 +367,7 @@ TEST(Integrators, EveryThreadCountGivesTheSameBits) {
       sim.threads = threads;
       sim.integrator = method;
       sim.run(200);
-      std::vector<double> state = sim.grains.x;
+      std::vector<double> state(sim.grains.x.begin(), sim.grains.x.end());
       state.insert(state.end(), sim.grains.omega.begin(), sim.grains.omega.end());
       state.push_back(sim.energy().balance());
       if (reference.empty()) reference = state;

@@ -15,16 +15,15 @@ using namespace rolldem;
 
 namespace {
 
-std::vector<PairKey> difference(const std::vector<PairKey>& l, const std::vector<PairKey>& r) {
-  std::vector<PairKey> out;
+PairList difference(const PairList& l, const PairList& r) {
+  PairList out;
   std::set_difference(l.begin(), l.end(), r.begin(), r.end(), std::back_inserter(out));
   return out;
 }
 
 // Both plans of before -> after give the same edits, and those edits carry an array of tags
 // (one per pair, in the list's order) into the order of `after`.
-void expect_edits(const std::vector<PairKey>& before, const std::vector<PairKey>& after,
-                  const std::string& where) {
+void expect_edits(const PairList& before, const PairList& after, const std::string& where) {
   PairEdits between, planned;
   between.plan_between(before, after);
   planned.plan(before, difference(before, after), difference(after, before));
@@ -55,9 +54,9 @@ void expect_edits(const std::vector<PairKey>& before, const std::vector<PairKey>
       EXPECT_LT((*runs)[k - 1].end, (*runs)[k].begin) << where;
 }
 
-std::vector<PairKey> random_list(std::mt19937_64& rng, std::size_t universe, double keep) {
+PairList random_list(std::mt19937_64& rng, std::size_t universe, double keep) {
   std::uniform_real_distribution<double> unit(0.0, 1.0);
-  std::vector<PairKey> out;
+  PairList out;
   for (std::uint32_t a = 0; a < universe; ++a)
     for (std::uint32_t b = a + 1; b < a + 4; ++b)
       if (unit(rng) < keep) out.push_back({a, b});
@@ -70,13 +69,13 @@ TEST(PairEdits, RandomEditsAgainstTheirDefinition) {
   std::mt19937_64 rng(17);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   for (int round = 0; round < 400; ++round) {
-    const std::vector<PairKey> before = random_list(rng, 60, unit(rng));
+    const PairList before = random_list(rng, 60, unit(rng));
     // A few changes (as a rebuild makes them) or many (as a full one does).
     const double change = round % 2 == 0 ? 0.05 : unit(rng);
-    std::vector<PairKey> after;
+    PairList after;
     for (const PairKey& p : before)
       if (unit(rng) >= change) after.push_back(p);
-    const std::vector<PairKey> extra = random_list(rng, 60, change);
+    const PairList extra = random_list(rng, 60, change);
     after.insert(after.end(), extra.begin(), extra.end());
     std::sort(after.begin(), after.end());
     after.erase(std::unique(after.begin(), after.end()), after.end());
@@ -86,7 +85,7 @@ TEST(PairEdits, RandomEditsAgainstTheirDefinition) {
 }
 
 TEST(PairEdits, EmptyAndWholeLists) {
-  const std::vector<PairKey> some{{0, 1}, {0, 2}, {1, PairKey::wall_bit}, {3, 4}};
+  const PairList some{{0, 1}, {0, 2}, {1, PairKey::wall_bit}, {3, 4}};
   expect_edits({}, {}, "empty to empty");
   expect_edits({}, some, "empty to some");
   expect_edits(some, {}, "some to empty");
@@ -100,7 +99,7 @@ TEST(PairEdits, EmptyAndWholeLists) {
 }
 
 TEST(PairEdits, PlanRefusesEditsThatDoNotFitTheList) {
-  const std::vector<PairKey> list{{0, 1}, {0, 2}, {3, 4}};
+  const PairList list{{0, 1}, {0, 2}, {3, 4}};
   PairEdits edits;
   EXPECT_THROW(edits.plan(list, {{1, 2}}, {}), std::logic_error);  // not there to remove
   EXPECT_THROW(edits.plan(list, {}, {{0, 2}}), std::logic_error);  // there already

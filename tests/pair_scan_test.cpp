@@ -14,7 +14,7 @@ using namespace rolldem;
 
 namespace {
 
-void expect_scan(const std::vector<PairKey>& keys, std::size_t run, const std::string& where) {
+void expect_scan(const PairList& keys, std::size_t run, const std::string& where) {
   std::vector<std::uint32_t> want_reach, want_walls;
   std::uint32_t reach = 0;
   for (std::size_t c = 0; c < keys.size(); ++c) {
@@ -39,11 +39,11 @@ TEST(PairScan, EveryBuildAgainstTheDefinition) {
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   for (int round = 0; round < 300; ++round) {
     // Sorted keys as the broad phase makes them: A ascending, a grain B above A or a wall.
-    std::vector<PairKey> keys;
+    PairList keys;
     const double wall_share = round % 3 == 0 ? 0.5 : 0.02;
     const std::size_t n = static_cast<std::size_t>(unit(rng) * 700);
     for (std::uint32_t a = 0; keys.size() < n; a += 1 + static_cast<std::uint32_t>(rng() % 3)) {
-      std::vector<PairKey> of_a;
+      PairList of_a;
       for (int k = 0; k < 4; ++k)
         of_a.push_back(unit(rng) < wall_share
                            ? PairKey{a, PairKey::wall_bit | static_cast<std::uint32_t>(rng() % 5)}

@@ -29,7 +29,7 @@ ContactParams springs_only(NormalLaw law, double k_s_over_k_n) {
 struct Pair {
   Grains g;
   Walls walls;
-  std::vector<PairKey> pairs;
+  PairList pairs;
 };
 
 // A (r 5 mm) on B (r 3 mm) along a tilted normal, overlapping by `overlap`; spheres, rho 2000.

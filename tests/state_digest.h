@@ -28,7 +28,7 @@ using Digests = std::vector<std::pair<std::string, std::uint64_t>>;
 inline Digests digests(const Simulation& sim) {
   const Grains& g = sim.grains;
   Digests out;
-  const auto field = [&](const char* name, const std::vector<double>& v) {
+  const auto field = [&](const char* name, const AlignedVector<double>& v) {
     Digest d;
     d.add_all(v);
     out.emplace_back(name, d.value());

@@ -34,7 +34,7 @@ namespace {
 std::uint64_t state_digest(const Simulation& sim) {
   BitDigest digest;
   const Grains& g = sim.grains;
-  for (const std::vector<double>* field : {&g.x, &g.y, &g.theta, &g.vx, &g.vy, &g.omega})
+  for (const AlignedVector<double>* field : {&g.x, &g.y, &g.theta, &g.vx, &g.vy, &g.omega})
     for (double v : *field) digest.add(v);
   const ContactHistories& history = sim.contacts().history;
   for (std::size_t c = 0; c < history.size(); ++c) {
@@ -172,7 +172,10 @@ int main(int argc, char** argv) {
   sim.threads = thread_counts.front();
   const std::size_t n = add_bench_panel(sim, columns, rows, rc, compression);
   std::vector<double> x0, y0;  // the packing as built, for --write-lammps-data only
-  if (!lammps_data.empty()) x0 = sim.grains.x, y0 = sim.grains.y;
+  if (!lammps_data.empty()) {
+    x0.assign(sim.grains.x.begin(), sim.grains.x.end());
+    y0.assign(sim.grains.y.begin(), sim.grains.y.end());
+  }
   sim.dt = 1e-7;
   sim.step();
   const std::size_t rss_built = proc_status_bytes("VmRSS");

@@ -224,7 +224,7 @@ class ScheduleCheck {
                              std::to_string(steps_[grain]) + " times");
     ++behind_[grain];
   }
-  const std::vector<PairKey>& keys_;
+  const PairList& keys_;
   std::vector<int> contacts_of_, steps_, behind_;
 };
 

@@ -109,7 +109,7 @@ StableDtSearch measure_stable_dt(const SimulationFactory& build,
 
 StabilityEstimate setup_estimate(Simulation& sim, double near_contact) {
   sim.update_pairs();
-  std::vector<PairKey> near;
+  PairList near;
   const Grains& g = sim.grains;
   for (const PairKey& key : sim.contacts().keys) {
     if (key.is_wall()) continue;

@@ -1,0 +1,50 @@
+#include "aligned_vector.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdint>
+
+#include "contact_store.h"
+#include "grains.h"
+
+namespace rolldem {
+namespace {
+
+bool on_a_line(const void* p) { return reinterpret_cast<std::uintptr_t>(p) % kCacheLine == 0; }
+
+TEST(AlignedVector, StartsOnACacheLineAtEverySizeAndAfterGrowing) {
+  for (std::size_t n : {1u, 3u, 8u, 100u, 1000u, 40000u}) {  // 40000 doubles: glibc's mmap range
+    AlignedVector<double> v(n, 1.0);
+    EXPECT_TRUE(on_a_line(v.data())) << n;
+    v.resize(3 * n + 1);
+    EXPECT_TRUE(on_a_line(v.data())) << 3 * n + 1;
+    EXPECT_EQ(v[n - 1], 1.0);
+    const AlignedVector<double> copy = v;
+    EXPECT_TRUE(on_a_line(copy.data())) << "copy of " << v.size();
+    AlignedVector<std::uint8_t> bytes(n);
+    EXPECT_TRUE(on_a_line(bytes.data())) << n << " bytes";
+  }
+}
+
+// The arrays the leapfrog, the box test and the kernel load as vectors.
+TEST(AlignedVector, TheStreamedArraysOfGrainsAndStoreStartOnALine) {
+  Grains g;
+  for (int i = 0; i < 37; ++i) g.add({0.01 * i, 0.0}, 0.005, {1.0, 1e-5});
+  g.set_external_load(3, {1.0, 0.0}, 0.0);
+  for (const auto* field : {&g.x, &g.y, &g.theta, &g.vx, &g.vy, &g.omega, &g.r, &g.m, &g.I,
+                            &g.fx, &g.fy, &g.moment, &g.fx_ext, &g.fy_ext, &g.moment_ext})
+    EXPECT_TRUE(on_a_line(field->data()));
+  EXPECT_TRUE(on_a_line(g.held.data()));
+  ContactStore store;
+  for (std::uint32_t c = 0; c < 37; ++c) {
+    store.keys.push_back({c, c + 1});
+    store.history.push_back(ContactStore::fresh());
+  }
+  EXPECT_TRUE(on_a_line(store.keys.data()));
+  const ContactHistories& h = store.history;
+  for (const auto* field : {&h.f_s, &h.f_r, &h.m_s, &h.u_n_prev})
+    EXPECT_TRUE(on_a_line(field->data()));
+}
+
+}  // namespace
+}  // namespace rolldem
