@@ -1,8 +1,8 @@
 // Arrays that the passes stream with vector loads, allocated on a cache line (64 bytes), so that
 // eight doubles from an index that is a multiple of eight lie in one line rather than across two.
-// glibc's malloc aligns to 16 bytes (a large block starts 16 bytes into its pages): every vector
-// load of the leapfrog and of the kernel's histories straddled two lines. Aligned, the dense
-// panel's step 1.7% faster and the 1e6 panel's 1.5% (docs/benchmarks.md, session 20).
+// glibc's malloc aligns to 16 bytes (a large block starts 16 bytes into its pages): three in four
+// of the leapfrog's and the kernel's vector loads and stores straddled two lines. Aligned, the
+// dense panel's step 2-3% faster and the 1e6 panel's 3% (docs/benchmarks.md, session 20).
 #pragma once
 
 #include <cstddef>

@@ -44,7 +44,7 @@ struct ContactHistories {
 };
 
 struct ContactStore {
-  AlignedVector<PairKey> keys;  // on a cache line (aligned_vector.h)
+  PairList keys;  // on a cache line (pair_key.h)
   ContactHistories history;
 
   // A new pair's history: no spring force, and a previous overlap unknown (NaN), which the
