@@ -31,6 +31,7 @@ endif()
 
 # The engine: physics in double precision; Box2D only for candidate pairs.
 add_library(rolldem_core
+  src/aligned_vector.cpp
   src/contact_law.cpp
   src/grains.cpp
   src/walls.cpp

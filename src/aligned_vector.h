@@ -13,6 +13,16 @@ namespace rolldem {
 
 inline constexpr std::size_t kCacheLine = 64;  // bytes
 
+// Blocks from kPagesFrom bytes on are whole pages of their own (mmap), given back to the system
+// when freed (munmap). Taken from glibc's heap by its aligned operator new, they left the heap
+// 12 MB larger in some runs of the 1e6 panel than in others (368 against 355 B/grain resident;
+// the same run with and without `--threads 1` given; glibc's own blocks 355 always): the holes
+// that aligned blocks leave in the heap depend on every allocation before them
+// (docs/benchmarks.md, session 20).
+inline constexpr std::size_t kPagesFrom = std::size_t{1} << 20;  // bytes
+void* allocate_pages(std::size_t bytes);                         // throws std::bad_alloc
+void free_pages(void* block, std::size_t bytes) noexcept;
+
 template <typename T>
 struct CacheLineAllocator {
   using value_type = T;
@@ -20,9 +30,17 @@ struct CacheLineAllocator {
   template <typename U>
   CacheLineAllocator(const CacheLineAllocator<U>&) {}
   T* allocate(std::size_t n) {
-    return static_cast<T*>(::operator new(n * sizeof(T), std::align_val_t(kCacheLine)));
+    const std::size_t bytes = n * sizeof(T);
+    if (bytes >= kPagesFrom) return static_cast<T*>(allocate_pages(bytes));
+    return static_cast<T*>(::operator new(bytes, std::align_val_t(kCacheLine)));
   }
-  void deallocate(T* p, std::size_t) { ::operator delete(p, std::align_val_t(kCacheLine)); }
+  void deallocate(T* p, std::size_t n) noexcept {
+    const std::size_t bytes = n * sizeof(T);
+    if (bytes >= kPagesFrom)
+      free_pages(p, bytes);
+    else
+      ::operator delete(p, std::align_val_t(kCacheLine));
+  }
   template <typename U>
   bool operator==(const CacheLineAllocator<U>&) const {
     return true;

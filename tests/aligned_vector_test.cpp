@@ -13,12 +13,14 @@ namespace {
 bool on_a_line(const void* p) { return reinterpret_cast<std::uintptr_t>(p) % kCacheLine == 0; }
 
 TEST(AlignedVector, StartsOnACacheLineAtEverySizeAndAfterGrowing) {
-  for (std::size_t n : {1u, 3u, 8u, 100u, 1000u, 40000u}) {  // 40000 doubles: glibc's mmap range
+  // 40000 doubles: glibc's mmap range; 200000: whole pages of their own (kPagesFrom).
+  for (std::size_t n : {1u, 3u, 8u, 100u, 1000u, 40000u, 200000u}) {
     AlignedVector<double> v(n, 1.0);
     EXPECT_TRUE(on_a_line(v.data())) << n;
     v.resize(3 * n + 1);
     EXPECT_TRUE(on_a_line(v.data())) << 3 * n + 1;
     EXPECT_EQ(v[n - 1], 1.0);
+    EXPECT_EQ(v[3 * n], 0.0);
     const AlignedVector<double> copy = v;
     EXPECT_TRUE(on_a_line(copy.data())) << "copy of " << v.size();
     AlignedVector<std::uint8_t> bytes(n);
