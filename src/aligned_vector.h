@@ -2,7 +2,8 @@
 // eight doubles from an index that is a multiple of eight lie in one line rather than across two.
 // glibc's malloc aligns to 16 bytes (a large block starts 16 bytes into its pages): three in four
 // of the leapfrog's and the kernel's vector loads and stores straddled two lines. Aligned, the
-// dense panel's step 1-3% faster (the 1e6 panel's within the noise; docs/benchmarks.md, session 20).
+// dense panel's step 1-3% faster, the 1e6 panel's within the noise (docs/benchmarks.md,
+// session 20).
 #pragma once
 
 #include <cstddef>
