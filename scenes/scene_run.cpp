@@ -128,7 +128,7 @@ std::string snapshot_name(double displacement) {
 
 // Where the grains were when loading began: the origin of snapshot displacements and rotations.
 struct ReferencePositions {
-  std::vector<double> x, y, theta;  // m, m, rad
+  AlignedVector<double> x, y, theta;  // m, m, rad (copies of the grains' arrays)
 };
 
 void write_snapshot(const std::filesystem::path& dir, double displacement, const Grains& g,
@@ -289,9 +289,7 @@ RunState fresh_state(Simulation& sim, const SceneProbe& probe, const SceneRunOpt
   if (o.before_loading && std::isfinite(sim.dt))
     if (const std::string why = o.before_loading(sim); !why.empty()) throw std::runtime_error(why);
   st.strain_ref = strain_reference(sim.grains, touching_pairs(sim, kNearContact), kNearContact);
-  const Grains& g = sim.grains;
-  st.reference = {
-      {g.x.begin(), g.x.end()}, {g.y.begin(), g.y.end()}, {g.theta.begin(), g.theta.end()}};
+  st.reference = {sim.grains.x, sim.grains.y, sim.grains.theta};
   write_reference(o.out, sim.grains);
   st.reach = energy_reach_of(sim);
   const EnergyLedger e0 = sim.energy();

@@ -67,8 +67,8 @@ std::size_t proc_status_bytes(const char* field) {
 // benchmark (the perimeter) are type 2, the others type 1; the density gives rolldem's mass for a
 // sphere (LAMMPS's 4/3 pi r^3 rho; the input sets the mass again explicitly). The title line
 // carries what the input needs: dt, the mass and the skin.
-bool write_lammps_data(const std::string& path, const Grains& g, const std::vector<double>& x0,
-                       const std::vector<double>& y0, double dt, double skin) {
+bool write_lammps_data(const std::string& path, const Grains& g, const AlignedVector<double>& x0,
+                       const AlignedVector<double>& y0, double dt, double skin) {
   std::FILE* f = std::fopen(path.c_str(), "w");
   if (!f) return false;
   double x_lo = x0[0], x_hi = x0[0], y_lo = y0[0], y_hi = y0[0], r_max = 0.0;
@@ -171,11 +171,8 @@ int main(int argc, char** argv) {
                                            : RollingCase::C;
   sim.threads = thread_counts.front();
   const std::size_t n = add_bench_panel(sim, columns, rows, rc, compression);
-  std::vector<double> x0, y0;  // the packing as built, for --write-lammps-data only
-  if (!lammps_data.empty()) {
-    x0.assign(sim.grains.x.begin(), sim.grains.x.end());
-    y0.assign(sim.grains.y.begin(), sim.grains.y.end());
-  }
+  AlignedVector<double> x0, y0;  // the packing as built, for --write-lammps-data only
+  if (!lammps_data.empty()) x0 = sim.grains.x, y0 = sim.grains.y;
   sim.dt = 1e-7;
   sim.step();
   const std::size_t rss_built = proc_status_bytes("VmRSS");
