@@ -16,10 +16,14 @@
 //  - leapfrog fused: each segment's completed grains advanced right behind it, one step a sweep;
 //  - S = 2, 4, 8 steps a sweep (the wavefront);
 //  - the separate passes, and 8 steps a sweep, with the engine's box test (mark_grains_outside)
-//    after each advance: what the engine's step adds to a step beyond the caches.
+//    after each advance: what the engine's step adds to a step beyond the caches;
+//  - the traffic alone (the separate passes with and without the box test, and 8 steps a sweep):
+//    every load and store of those schedules, with their prefetch, and none of their arithmetic,
+//    the state left as it was: what the memory adds to the step's loads and stores by themselves.
 // A grain's loads are summed in the store's order in every schedule, so the state's bits do not
 // depend on it: checked first (16 steps of each from one state, every piece checked against the
-// rules by ScheduleCheck, then a digest), and the probe exits 1 if any differs.
+// rules by ScheduleCheck, then a digest; the traffic alone must leave the digest of the state it
+// started from, its loads cleared), and the probe exits 1 if any differs.
 //
 //   rolldem-wavefront [--columns C --rows R] [--steps N] [--repeats K] [--segment CONTACTS]
 //
@@ -43,6 +47,7 @@
 #include "contact_flags.h"
 #include "contact_prefetch.h"
 #include "force_pass.h"
+#include "simd_level.h"
 
 using namespace rolldem;
 
@@ -65,6 +70,49 @@ std::uint64_t digest(const ProbeState& s) {
   return d.value();
 }
 
+// What ProbeStep::grains() reads and writes, without the leapfrog (ProbeStep::set_traffic_only):
+// each grain's mass, inertia, held bits and loads read and the loads cleared (+0: a sum from +0 is
+// never -0), its positions and velocities written back times `one` (1, exact). `zero` is 0; the
+// compiler sees neither. Built for each instruction set (simd_level.h), as the engine's leapfrog.
+[[gnu::always_inline]] inline void replay_grain_range(Grains& g, std::size_t i0, std::size_t i1,
+                                                      double one, double zero) {
+  double* __restrict fx = g.fx.data();
+  double* __restrict fy = g.fy.data();
+  double* __restrict moment = g.moment.data();
+  double* __restrict x = g.x.data();
+  double* __restrict y = g.y.data();
+  double* __restrict theta = g.theta.data();
+  double* __restrict vx = g.vx.data();
+  double* __restrict vy = g.vy.data();
+  double* __restrict omega = g.omega.data();
+  const double* __restrict m = g.m.data();
+  const double* __restrict inertia = g.I.data();
+  const std::uint8_t* __restrict held = g.held.data();
+  for (std::size_t i = i0; i < i1; ++i) {
+    const double cleared =
+        (m[i] + inertia[i] + fx[i] + fy[i] + moment[i] + double(held[i])) * zero + 0.0;
+    vx[i] *= one;
+    vy[i] *= one;
+    omega[i] *= one;
+    x[i] *= one;
+    y[i] *= one;
+    theta[i] *= one;
+    fx[i] = fy[i] = moment[i] = cleared;
+  }
+}
+using ReplayGrainsFn = void (*)(Grains&, std::size_t, std::size_t, double, double);
+void replay_grains_baseline(Grains& g, std::size_t i0, std::size_t i1, double one, double zero) {
+  replay_grain_range(g, i0, i1, one, zero);
+}
+ROLLDEM_BUILD_AVX2 void replay_grains_avx2(Grains& g, std::size_t i0, std::size_t i1, double one,
+                                           double zero) {
+  replay_grain_range(g, i0, i1, one, zero);
+}
+ROLLDEM_BUILD_AVX512 void replay_grains_avx512(Grains& g, std::size_t i0, std::size_t i1,
+                                               double one, double zero) {
+  replay_grain_range(g, i0, i1, one, zero);
+}
+
 // The probe's step, in pieces: a range of contacts (whole batches but the last) and a range of
 // grains. Same bits whichever pieces a step is cut into, as long as each step's contacts and
 // grains are taken in order.
@@ -72,7 +120,16 @@ class ProbeStep {
  public:
   ProbeStep(ProbeState& s, const ContactParams& p, double dt)
       : s_(s), kernel_(p, mechanisms_used(p), dt, SimdLevel::best), dt_(dt),
-        prefetch_(s.store.size() >= kPrefetchFrom) {}
+        prefetch_(s.store.size() >= kPrefetchFrom), one_(kOpaqueOne), zero_(one_ - one_),
+        replay_grains_(build_for<ReplayGrainsFn>(SimdLevel::best, replay_grains_baseline,
+                                                 replay_grains_avx2, replay_grains_avx512)) {}
+
+  // The traffic alone: contacts() and grains() then make every load and store of the step, in
+  // its order and with its prefetch, and none of its arithmetic (replay_contacts,
+  // replay_grain_range); the state's bits stay as they were, the loads cleared. In the caches
+  // that is what the step's loads and stores cost by themselves; beyond them, the difference is
+  // what the memory adds to them.
+  void set_traffic_only(bool on) { traffic_only_ = on; }
 
   // Contacts [c0, c1): the kernel, then each fast lane's loads onto its grains in order.
   // Returns false if a lane needed the scalar law (sliding, or a contact the probe does not
@@ -81,6 +138,7 @@ class ProbeStep {
   // memory, and a large store's lines are asked for ahead; later steps find them in the caches,
   // where the requests only cost.
   bool contacts(std::size_t c0, std::size_t c1, bool from_memory) {
+    if (traffic_only_) return replay_contacts(c0, c1, from_memory);
     Grains& g = s_.grains;
     ContactStore& store = s_.store;
     const PairKey* const keys = store.keys.data();
@@ -130,15 +188,19 @@ class ProbeStep {
   bool grains(std::size_t i0, std::size_t i1) {
     Grains& g = s_.grains;
     const double dt = dt_;
-    for (std::size_t i = i0; i < i1; ++i) {
-      const std::uint8_t held = g.held[i];
-      if (!(held & hold_x)) g.vx[i] += dt * g.fx[i] / g.m[i];
-      if (!(held & hold_y)) g.vy[i] += dt * g.fy[i] / g.m[i];
-      if (!(held & hold_theta)) g.omega[i] += dt * g.moment[i] / g.I[i];
-      g.x[i] += dt * g.vx[i];
-      g.y[i] += dt * g.vy[i];
-      g.theta[i] += dt * g.omega[i];
-      g.fx[i] = g.fy[i] = g.moment[i] = 0.0;
+    if (traffic_only_) {
+      replay_grains_(g, i0, i1, one_, zero_);
+    } else {
+      for (std::size_t i = i0; i < i1; ++i) {
+        const std::uint8_t held = g.held[i];
+        if (!(held & hold_x)) g.vx[i] += dt * g.fx[i] / g.m[i];
+        if (!(held & hold_y)) g.vy[i] += dt * g.fy[i] / g.m[i];
+        if (!(held & hold_theta)) g.omega[i] += dt * g.moment[i] / g.I[i];
+        g.x[i] += dt * g.vx[i];
+        g.y[i] += dt * g.vy[i];
+        g.theta[i] += dt * g.omega[i];
+        g.fx[i] = g.fy[i] = g.moment[i] = 0.0;
+      }
     }
     if (!boxes_) return true;
     mark_grains_outside(SimdLevel::best, g, *boxes_, scale_, i0, i1, outside_.data() + i0);
@@ -147,11 +209,67 @@ class ProbeStep {
   }
 
  private:
+  // What contacts() reads and writes, without the law: each contact's key, A's and B's six
+  // fields, its four histories and A's and B's loads. The values read are folded into a product
+  // with zero_ (0, which the compiler cannot see), added to the loads (x + -0 or +0 is x, and a
+  // sum of loads from +0 is never -0); each history is written back times one_ (exact). So the
+  // state's bits stay as they were. Returns false on a wall's contact (the panel has none).
+  bool replay_contacts(std::size_t c0, std::size_t c1, bool from_memory) {
+    Grains& g = s_.grains;
+    ContactStore& store = s_.store;
+    ContactHistories& h = store.history;
+    const PairKey* const keys = store.keys.data();
+    double* const fx = g.fx.data();
+    double* const fy = g.fy.data();
+    double* const moment = g.moment.data();
+    const double* const x = g.x.data();
+    const double* const y = g.y.data();
+    const double* const vx = g.vx.data();
+    const double* const vy = g.vy.data();
+    const double* const omega = g.omega.data();
+    const double* const r = g.r.data();
+    const std::size_t n_store = store.size();
+    for (std::size_t batch = c0; batch < c1; batch += ContactBatch::kLanes) {
+      const std::size_t n = std::min(ContactBatch::kLanes, c1 - batch);
+      if (prefetch_ && from_memory) {  // as contacts() asks
+        if (batch + kPrefetchAhead + ContactBatch::kLanes <= n_store)
+          prefetch_contacts(keys, h, batch + kPrefetchAhead);
+        if (batch + kPrefetchGrainsAhead < n_store)
+          prefetch_grains(g, fx, fy, moment, keys[batch + kPrefetchGrainsAhead]);
+      }
+      for (std::size_t c = batch; c < batch + n; ++c) {
+        const PairKey key = keys[c];
+        if (key.is_wall()) return false;
+        const std::uint32_t a = key.a, b = key.b;
+        const double nothing = ((x[a] + y[a] + vx[a] + vy[a] + omega[a] + r[a]) +
+                                (x[b] + y[b] + vx[b] + vy[b] + omega[b] + r[b])) *
+                               zero_;
+        h.f_s[c] *= one_;
+        h.f_r[c] *= one_;
+        h.m_s[c] *= one_;
+        h.u_n_prev[c] *= one_;
+        fx[a] += nothing;
+        fy[a] += nothing;
+        moment[a] += nothing;
+        fx[b] += nothing;
+        fy[b] += nothing;
+        moment[b] += nothing;
+      }
+    }
+    return true;
+  }
+
+  // 1, read at run time: no compiler folds x * one_ or x * zero_ away.
+  static inline volatile double kOpaqueOne = 1.0;
+
   ProbeState& s_;
   ContactKernel kernel_;
   ContactBatch lanes_;
   double dt_;
   bool prefetch_;
+  double one_, zero_;
+  ReplayGrainsFn replay_grains_;
+  bool traffic_only_ = false;
   const std::vector<b2AABB>* boxes_ = nullptr;
   double scale_ = 0.0;
   std::vector<std::uint8_t> outside_;
@@ -310,6 +428,7 @@ int main(int argc, char** argv) {
     int depth;  // steps a sweep; 0: the engine
     const Segments* segments;
     bool box_test;
+    bool traffic_only = false;  // ProbeStep::set_traffic_only
   };
   const Segments seg = cut_segments(start.store, n, per_segment);
   const Segments whole = cut_segments(start.store, n, start.store.size() + 16);
@@ -320,12 +439,16 @@ int main(int argc, char** argv) {
                                         {"probe, 4 steps a sweep", 4, &seg, false},
                                         {"probe, 8 steps a sweep", 8, &seg, false},
                                         {"separate, box test", 1, &whole, true},
-                                        {"8 a sweep, box test", 8, &seg, true}};
+                                        {"8 a sweep, box test", 8, &seg, true},
+                                        {"traffic only, separate", 1, &whole, false, true},
+                                        {"traffic, separate, box", 1, &whole, true, true},
+                                        {"traffic only, 8 a sweep", 8, &seg, false, true}};
   const std::vector<b2AABB> boxes = sim.broad_phase().state().grain_boxes;
   const double scale = sim.broad_phase().scale();
   const auto run_schedule = [&](ProbeStep& step, const Schedule& schedule, int steps,
                                 ScheduleCheck* check) {
     step.set_box_test(schedule.box_test ? &boxes : nullptr, scale);
+    step.set_traffic_only(schedule.traffic_only);
     return run_sweeps(step, *schedule.segments, schedule.depth, steps / schedule.depth, check);
   };
   const auto not_covered = [] {
@@ -335,8 +458,13 @@ int main(int argc, char** argv) {
     return 1;
   };
 
-  // Every schedule of the probe, 16 steps from the same state, each piece checked: the same bits.
+  // Every schedule of the probe, 16 steps from the same state, each piece checked: the same bits
+  // (the traffic alone: the state as it was, its loads cleared).
   std::uint64_t first_digest = 0;
+  ProbeState at_rest = start;
+  for (auto* loads : {&at_rest.grains.fx, &at_rest.grains.fy, &at_rest.grains.moment})
+    std::fill(loads->begin(), loads->end(), 0.0);
+  const std::uint64_t at_rest_digest = digest(at_rest);
   ScheduleCheck check(start.store, n);
   for (std::size_t v = 1; v < schedules.size(); ++v) {
     ProbeState s = start;
@@ -351,9 +479,10 @@ int main(int argc, char** argv) {
     std::printf("16 steps, %s: digest %016llx\n", schedules[v].name,
                 static_cast<unsigned long long>(d));
     if (v == 1) first_digest = d;
-    if (d != first_digest) {
-      std::fprintf(stderr, "rolldem-wavefront: the bits of \"%s\" differ from the separate "
-                           "passes'\n", schedules[v].name);
+    if (d != (schedules[v].traffic_only ? at_rest_digest : first_digest)) {
+      std::fprintf(
+          stderr, "rolldem-wavefront: the bits of \"%s\" differ from %s\n", schedules[v].name,
+          schedules[v].traffic_only ? "the state it started from" : "the separate passes'");
       return 1;
     }
   }
