@@ -5,10 +5,24 @@
 // plus writes; a write is counted once, as STREAM does). It first estimates the core's clock from
 // a chain of dependent integer adds (one a cycle; the VM has no cycle counter), best of 400
 // short runs (a shared machine preempts long ones).
+//
+// Then the paced stream: 14 arrays (as many as the force pass streams) read, modified and
+// written element by element, with `work` dependent multiply-adds on each element's sum between
+// the reads and the writes, in the caches (1000 elements) and beyond them (1e6, 112 MB), in 4 KiB
+// pages and in 2 MiB ones (madvise; the pages the kernel gave are printed): what the memory adds
+// to a pass that needs only a fraction of the bandwidth.
+//
+//   rolldem-stream [passes]
+#include <sys/mman.h>
+
 #include <algorithm>
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
+#include <new>
+#include <string>
 #include <vector>
 
 namespace {
@@ -37,6 +51,102 @@ double clock_hz() {
 #else
   return 0.0;
 #endif
+}
+
+// `count` arrays of `n` doubles in their own mapping, each at its own 5-line offset in its page
+// (as rolldem-stream's sum spaces them), in 2 MiB pages if `huge` (madvise: the kernel may
+// still give 4 KiB ones; huge_page_kib says).
+class PacedArrays {
+ public:
+  PacedArrays(int count, std::size_t n, bool huge) : bytes_(n * sizeof(double) + 2 * kHuge) {
+    for (int k = 0; k < count; ++k) {
+      void* raw = mmap(nullptr, bytes_, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+      if (raw == MAP_FAILED) throw std::bad_alloc();
+      mappings_.push_back(raw);
+      const auto aligned = (reinterpret_cast<std::uintptr_t>(raw) + kHuge - 1) & ~(kHuge - 1);
+      if (huge) madvise(reinterpret_cast<void*>(aligned), bytes_ - kHuge, MADV_HUGEPAGE);
+      double* a = reinterpret_cast<double*>(aligned + (k * 5 * 64) % 4096);
+      for (std::size_t i = 0; i < n; ++i) a[i] = 1.0 + 1e-9 * double(i);
+      arrays_.push_back(a);
+    }
+  }
+  ~PacedArrays() {
+    for (void* m : mappings_) munmap(m, bytes_);
+  }
+  PacedArrays(const PacedArrays&) = delete;
+  PacedArrays& operator=(const PacedArrays&) = delete;
+  double* operator[](int k) const { return arrays_[k]; }
+
+ private:
+  static constexpr std::uintptr_t kHuge = std::uintptr_t(2) << 20;
+  std::size_t bytes_;
+  std::vector<void*> mappings_;
+  std::vector<double*> arrays_;
+};
+
+// This process's anonymous memory in huge pages, KiB (smaps_rollup; -1 if unreadable).
+long huge_page_kib() {
+  std::ifstream in("/proc/self/smaps_rollup");
+  for (std::string key; in >> key;) {
+    long value = 0;
+    if (key == "AnonHugePages:" && in >> value) return value;
+  }
+  return -1;
+}
+
+constexpr int kPacedArrays = 14;
+
+// One pass of the paced stream over elements [0, n): ns an element, best of `passes` (each of
+// `reps` sweeps). The writes keep every value (times one); the sum of the reads, after `work`
+// dependent multiply-adds, is added as zero times itself, so nothing can be left out.
+double paced_ns(const PacedArrays& arrays, std::size_t n, int work, int passes, std::size_t reps,
+                double one) {
+  const double zero = one - one;
+  double best = 1e300;
+  for (int p = 0; p < passes; ++p) {
+    const auto t0 = std::chrono::steady_clock::now();
+    for (std::size_t r = 0; r < reps; ++r)
+      for (std::size_t i = 0; i < n; ++i) {
+        double s0 = 0.0, s1 = 0.0;
+        for (int k = 0; k < kPacedArrays; k += 2) {
+          s0 += arrays[k][i];
+          s1 += arrays[k + 1][i];
+        }
+        for (int w = 0; w < work; ++w) {
+          s0 = s0 * one + zero;
+          s1 = s1 * one + zero;
+        }
+        const double nothing = (s0 + s1) * zero;
+        for (int k = 0; k < kPacedArrays; ++k) arrays[k][i] = arrays[k][i] * one + nothing;
+      }
+    best = std::min(best, seconds_since(t0));
+  }
+  return best / (double(reps) * double(n)) * 1e9;
+}
+
+void print_paced_stream(int passes) {
+  static volatile double opaque_one = 1.0;  // the compiler folds neither one nor zero away
+  const double one = opaque_one;
+  constexpr std::size_t kInCache = 1000, kBeyond = 1000000;
+  std::printf(
+      "\npaced stream, %d arrays read, modified and written (112 B an element, read and written), ns an "
+      "element (best of %d):\n",
+      kPacedArrays, passes);
+  std::printf(
+      "work | %zu elements (L2) | %zu (4 KiB pages) | %zu (2 MiB pages) | beyond / in "
+      "L2 (4 KiB, 2 MiB) | GB/s beyond\n",
+      kInCache, kBeyond, kBeyond);
+  const PacedArrays in_cache(kPacedArrays, kInCache, false);
+  const PacedArrays small_pages(kPacedArrays, kBeyond, false);
+  const PacedArrays huge_pages(kPacedArrays, kBeyond, true);
+  for (int work : {0, 8, 32}) {
+    const double cached = paced_ns(in_cache, kInCache, work, passes, kBeyond / kInCache, one);
+    const double small = paced_ns(small_pages, kBeyond, work, passes, 1, one);
+    const double huge = paced_ns(huge_pages, kBeyond, work, passes, 1, one);
+    std::printf("%4d | %20.2f | %17.2f | %17.2f | %10.3f, %.3f | %.1f\n", work, cached, small, huge,
+                small / cached, huge / cached, 2.0 * 8.0 * kPacedArrays / small);
+  }
+  std::printf("in 2 MiB pages: %ld KiB of this process's memory\n", huge_page_kib());
 }
 
 int main(int argc, char** argv) {
@@ -80,5 +190,6 @@ int main(int argc, char** argv) {
                 2.0 * bytes / best_copy * 1e-9, 3.0 * bytes / best_triad * 1e-9,
                 sink == 0.12345 ? " " : "");
   }
+  print_paced_stream(passes);
   return 0;
 }
