@@ -129,8 +129,8 @@ void print_paced_stream(int passes) {
   const double one = opaque_one;
   constexpr std::size_t kInCache = 1000, kBeyond = 1000000;
   std::printf(
-      "\npaced stream, %d arrays read, modified and written (112 B an element, read and written), ns an "
-      "element (best of %d):\n",
+      "\npaced stream, %d arrays read, modified and written (112 B an element, read and "
+      "written), ns an element (best of %d):\n",
       kPacedArrays, passes);
   std::printf(
       "work | %zu elements (L2) | %zu (4 KiB pages) | %zu (2 MiB pages) | beyond / in "
