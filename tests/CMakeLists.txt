@@ -23,4 +23,8 @@ add_test(NAME study_two_body_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/study_two_b
 # columns each, so that the steps of a sweep trail each other.
 add_test(NAME wavefront_probe COMMAND $<TARGET_FILE:rolldem-wavefront> --columns 60 --rows 30
          --segment 256 --steps 8 --repeats 1)
+# rolldem-stream's one argument: a count of passes it checks before it measures anything.
+add_test(NAME stream_cli COMMAND $<TARGET_FILE:rolldem-stream> 20x)
+set_tests_properties(stream_cli PROPERTIES PASS_REGULAR_EXPRESSION
+                     "rolldem-stream: passes must be a whole number from 1 to 1000")
 add_test(NAME slope_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slope_cli_test.sh $<TARGET_FILE:rolldem-slope>)

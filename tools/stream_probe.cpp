@@ -6,7 +6,7 @@
 // a chain of dependent integer adds (one a cycle; the VM has no cycle counter), best of 400
 // short runs (a shared machine preempts long ones).
 //
-// Then the paced stream: 14 arrays (as many as the force pass streams) read, modified and
+// Then the paced stream: 14 arrays (about as many as the force pass streams) read, modified and
 // written element by element, with `work` dependent multiply-adds on each element's sum between
 // the reads and the writes, in the caches (1000 elements) and beyond them (1e6, 112 MB), in 4 KiB
 // pages and in 2 MiB ones (madvise; the pages the kernel gave are printed): what the memory adds
@@ -54,8 +54,8 @@ double clock_hz() {
 }
 
 // `count` arrays of `n` doubles in their own mapping, each at its own 5-line offset in its page
-// (as rolldem-stream's sum spaces them), in 2 MiB pages if `huge` (madvise: the kernel may
-// still give 4 KiB ones; huge_page_kib says).
+// (so that the arrays' elements i do not share a cache set), in 2 MiB pages if `huge` (madvise:
+// the kernel may still give 4 KiB ones; huge_page_kib says).
 class PacedArrays {
  public:
   PacedArrays(int count, std::size_t n, bool huge) : bytes_(n * sizeof(double) + 2 * kHuge) {
@@ -98,7 +98,8 @@ constexpr int kPacedArrays = 14;
 
 // One pass of the paced stream over elements [0, n): ns an element, best of `passes` (each of
 // `reps` sweeps). The writes keep every value (times one); the sum of the reads, after `work`
-// dependent multiply-adds, is added as zero times itself, so nothing can be left out.
+// dependent multiply-adds, is multiplied by zero and added to each write, so that no read or
+// operation can be left out.
 double paced_ns(const PacedArrays& arrays, std::size_t n, int work, int passes, std::size_t reps,
                 double one) {
   const double zero = one - one;
@@ -150,7 +151,15 @@ void print_paced_stream(int passes) {
 }
 
 int main(int argc, char** argv) {
-  const int passes = argc > 1 ? std::atoi(argv[1]) : 20;
+  char* end = nullptr;
+  const long parsed = argc > 1 ? std::strtol(argv[1], &end, 10) : 20;
+  if (argc > 2 || (argc > 1 && (end == argv[1] || *end != '\0')) || parsed < 1 || parsed > 1000) {
+    std::fprintf(stderr,
+                 "rolldem-stream: passes must be a whole number from 1 to 1000 (usage: "
+                 "rolldem-stream [passes])\n");
+    return 2;
+  }
+  const int passes = static_cast<int>(parsed);
   std::printf("clock (dependent adds): %.2f GHz\n", clock_hz() * 1e-9);
   std::printf("working set | sum GB/s | copy GB/s | triad GB/s   (one thread, best of %d)\n", passes);
   for (std::size_t kib : {64u, 256u, 1024u, 4096u, 16384u, 65536u, 262144u}) {
