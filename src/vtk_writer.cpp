@@ -1,6 +1,9 @@
 #include "vtk_writer.h"
 
+#include <algorithm>
+#include <cctype>
 #include <cstdio>
+#include <stdexcept>
 #include <string>
 
 #include "atomic_file.h"
@@ -9,6 +12,18 @@ namespace rolldem {
 
 void write_grains_vtk(const std::filesystem::path& path, const Grains& g,
                       const std::vector<NamedField>& fields, const std::string& title) {
+  if (title.find('\n') != std::string::npos || title.size() > 255)
+    throw std::invalid_argument("VTK title must be one line of at most 255 characters");
+  for (const auto& [name, values] : fields) {
+    if (name.empty() ||
+        std::any_of(name.begin(), name.end(), [](unsigned char c) { return std::isspace(c) != 0; }))
+      throw std::invalid_argument("VTK field name '" + name +
+                                  "' must be non-empty, without spaces");
+    if (values == nullptr || values->size() != g.size())
+      throw std::invalid_argument("VTK field '" + name + "' has " +
+                                  std::to_string(values ? values->size() : 0) + " values for " +
+                                  std::to_string(g.size()) + " grains");
+  }
   std::string out;
   out.reserve(64 * g.size() * (2 + fields.size()));
   char line[128];
