@@ -20,9 +20,11 @@ void ProgressMeter::update(double fraction, long long count) {
   drawn_ = true;
   const double elapsed = std::chrono::duration<double>(now - start_).count();
   const double rate = elapsed > 0.0 ? count / elapsed : 0.0;
-  const double left = fraction > 0.0 ? elapsed * (1.0 - fraction) / fraction : 0.0;
-  std::fprintf(stderr, "\r%5.1f%%  %.0f %s/s  %.0f s left   ", 100.0 * fraction, rate, unit_.c_str(),
-               left);
+  // The time left at the rate so far; not known before any progress.
+  char left[32] = "time left unknown";
+  if (fraction > 0.0)
+    std::snprintf(left, sizeof left, "%.0f s left", elapsed * (1.0 - fraction) / fraction);
+  std::fprintf(stderr, "\r%5.1f%%  %.0f %s/s  %s   ", 100.0 * fraction, rate, unit_.c_str(), left);
   std::fflush(stderr);
 }
 
