@@ -12,6 +12,10 @@
 // pages and in 2 MiB ones (madvise; the pages the kernel gave are printed): what the memory adds
 // to a pass that needs only a fraction of the bandwidth.
 //
+// Last, how many streams the hardware prefetchers follow: the same read-modify-write with no
+// work between, over 14 to 28 arrays of one double an element, 28 arrays with every line asked
+// for (software prefetch) 64 elements ahead, and the 28 doubles as 7 arrays of four.
+//
 //   rolldem-stream [passes]
 #include <sys/mman.h>
 
@@ -150,6 +154,69 @@ void print_paced_stream(int passes) {
   std::printf("in 2 MiB pages: %ld KiB of this process's memory\n", huge_page_kib());
 }
 
+// The read-modify-write of kArrays arrays of kWidth doubles an element, no work between: ns an
+// element (best of `passes`, each of `reps` sweeps over [0, n)). kAhead > 0: each array's line
+// kAhead elements ahead asked for (software prefetch, for writing) as an element starts a line.
+template <int kArrays, int kWidth, std::size_t kAhead>
+double streams_ns(const PacedArrays& arrays, std::size_t n, int passes, std::size_t reps,
+                  double one) {
+  const double zero = one - one;
+  double* p[kArrays];
+  for (int k = 0; k < kArrays; ++k) p[k] = arrays[k];
+  double best = 1e300;
+  for (int pass = 0; pass < passes; ++pass) {
+    const auto t0 = std::chrono::steady_clock::now();
+    for (std::size_t r = 0; r < reps; ++r)
+      for (std::size_t i = 0; i < n; ++i) {
+        if constexpr (kAhead > 0)
+          if (i * kWidth % 8 == 0)
+            for (int k = 0; k < kArrays; ++k) __builtin_prefetch(p[k] + (i + kAhead) * kWidth, 1);
+        double s0 = 0.0, s1 = 0.0;
+        for (int k = 0; k < kArrays; ++k)
+          for (int w = 0; w < kWidth; ++w) ((k * kWidth + w) % 2 ? s1 : s0) += p[k][i * kWidth + w];
+        const double nothing = (s0 + s1) * zero;
+        for (int k = 0; k < kArrays; ++k)
+          for (int w = 0; w < kWidth; ++w)
+            p[k][i * kWidth + w] = p[k][i * kWidth + w] * one + nothing;
+      }
+    best = std::min(best, seconds_since(t0));
+  }
+  return best / (double(reps) * double(n)) * 1e9;
+}
+
+template <int kArrays, int kWidth, std::size_t kAhead>
+void print_streams_row(int passes, double one) {
+  constexpr std::size_t kInCache = 1000, kBeyond = 1000000;
+  // The prefetch's reach past the end stays inside the mapping (PacedArrays pads it by 2 MiB).
+  static_assert(kAhead * kWidth * sizeof(double) < (std::size_t(1) << 20));
+  const PacedArrays in_cache(kArrays, kInCache * kWidth, false);
+  const PacedArrays beyond(kArrays, kBeyond * kWidth, false);
+  const double cached =
+      streams_ns<kArrays, kWidth, kAhead>(in_cache, kInCache, passes, kBeyond / kInCache, one);
+  const double far = streams_ns<kArrays, kWidth, kAhead>(beyond, kBeyond, passes, 1, one);
+  char ahead[32] = "none";
+  if (kAhead > 0) std::snprintf(ahead, sizeof ahead, "%zu elements", kAhead);
+  std::printf("%6d x %d | %12s | %14.2f | %14.2f | %7.3f | %+6.2f\n", kArrays, kWidth, ahead,
+              cached, far, far / cached, far - cached);
+}
+
+void print_streams(int passes) {
+  static volatile double opaque_one = 1.0;
+  const double one = opaque_one;
+  std::printf(
+      "\nstreams the prefetchers follow: arrays read, modified and written, no work between, ns "
+      "an element (best of %d):\n",
+      passes);
+  std::printf(
+      "arrays x doubles | prefetch | 1000 elements | 1e6 elements | beyond / in | added ns\n");
+  print_streams_row<14, 1, 0>(passes, one);
+  print_streams_row<20, 1, 0>(passes, one);
+  print_streams_row<24, 1, 0>(passes, one);
+  print_streams_row<28, 1, 0>(passes, one);
+  print_streams_row<28, 1, 64>(passes, one);
+  print_streams_row<7, 4, 0>(passes, one);
+}
+
 int main(int argc, char** argv) {
   char* end = nullptr;
   const long parsed = argc > 1 ? std::strtol(argv[1], &end, 10) : 20;
@@ -200,5 +267,6 @@ int main(int argc, char** argv) {
                 sink == 0.12345 ? " " : "");
   }
   print_paced_stream(passes);
+  print_streams(passes);
   return 0;
 }
