@@ -28,3 +28,5 @@ add_test(NAME stream_cli COMMAND $<TARGET_FILE:rolldem-stream> 20x)
 set_tests_properties(stream_cli PROPERTIES PASS_REGULAR_EXPRESSION
                      "rolldem-stream: passes must be a whole number from 1 to 1000")
 add_test(NAME slope_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slope_cli_test.sh $<TARGET_FILE:rolldem-slope>)
+# The field maps' colour scales (tools/plot_common.py), with the Python the pictures use.
+add_test(NAME plot_common COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/plot_common_test.py)

@@ -9,7 +9,8 @@ import glob
 import os
 import re
 
-from plot_common import draw_grains, grains_outside_view, percentile_bound, read_columns, save_png
+from plot_common import (draw_grains, field_norm, grains_outside_view, read_columns, save_png,
+                         symlog_ticks)
 from plot_slope import strain_snapshots
 import matplotlib.pyplot as plt  # noqa: E402
 
@@ -57,12 +58,14 @@ def field_maps(folder, title):
         for key, name, cmap in FIELDS:
             values = d[key]
             fig, ax = plt.subplots(figsize=(8, 5.5), constrained_layout=True)
-            bound = percentile_bound(values)
-            limits = (-bound, bound) if cmap == "coolwarm" else (0.0, bound)
-            disks = draw_grains(ax, d, values, cmap, limits)
+            norm, scale = field_norm(values, signed=cmap == "coolwarm")
+            shown = [max(v, norm.vmin) for v in values] if scale == "log scale" else values
+            disks = draw_grains(ax, d, shown, cmap, norm)
             ax.set_xlabel("x (m)")
             ax.set_ylabel("y (m)")
-            fig.colorbar(disks, ax=ax, shrink=0.8, label=name)
+            bar = fig.colorbar(disks, ax=ax, shrink=0.8, label=f"{name}, {scale}" if scale else name)
+            if scale.startswith("symmetric"):
+                bar.set_ticks(symlog_ticks(norm))
             ax.set_title(f"{title}: {name} at {label.replace('mm', ' mm')}{note}", fontsize=10)
             save_png(fig, os.path.join(folder, f"{key.replace('_', '-')}-{label}.png"))
 
