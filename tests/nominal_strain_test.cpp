@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <initializer_list>
 #include <numbers>
 #include <vector>
 
@@ -21,6 +22,24 @@ double pair_strain_closed_form(double lambda, double dangle) {
   const double dd = (lambda * c - 1.0) * (lambda * c - 1.0) + s * s + lambda * lambda * s * s +
                     (c - 1.0) * (c - 1.0);
   return std::sqrt(2.0 / 3.0 * dd);
+}
+
+// The means of the pair strain and of lambda - 1 over branches at phi = k pi / 3 for each k of
+// `sixths`, stretched by 1 + eps along x: a branch at phi becomes ((1 + eps) cos phi, sin phi),
+// so lambda is its length over 1 and dangle its angle less phi.
+struct Means {
+  double effective = 0.0, volumetric = 0.0;
+};
+Means stretched_means(double eps, std::initializer_list<double> sixths) {
+  Means m;
+  for (const double k : sixths) {
+    const double phi = k * std::numbers::pi / 3.0;
+    const double bx = (1.0 + eps) * std::cos(phi), by = std::sin(phi);
+    const double lambda = std::hypot(bx, by);
+    m.effective += pair_strain_closed_form(lambda, std::atan2(by, bx) - phi) / sixths.size();
+    m.volumetric += (lambda - 1.0) / sixths.size();
+  }
+  return m;
 }
 
 // A grain at the origin and six neighbours around it, 2r apart at 0, 60, ..., 300 degrees
@@ -109,36 +128,22 @@ TEST(NominalStrains, RigidTranslationLeavesNone) {
 }
 
 TEST(NominalStrains, UniformStretchIsTheMeanOverTheNeighbours) {
-  // The cell stretched by 1 + eps along x: a branch at phi becomes
-  // ((1 + eps) cos phi, sin phi), so lambda = |that| and dangle = its angle - phi.
+  // The cell stretched by 1 + eps along x; the centre's branches lie at 0, 60, ..., 300 degrees.
   const double r = 0.005, eps = 0.03;
   Grains g = hexagonal_cell(r);
   const StrainReference ref = strain_reference(g, all_pairs(g), 1e-6);
   for (std::size_t i = 0; i < g.size(); ++i) g.x[i] *= 1.0 + eps;
   const GrainStrains s = nominal_strains(g, ref);
-  double effective = 0.0, volumetric = 0.0;
-  for (int k = 0; k < 6; ++k) {
-    const double phi = k * std::numbers::pi / 3.0;
-    const double bx = (1.0 + eps) * std::cos(phi), by = std::sin(phi);
-    const double lambda = std::hypot(bx, by);
-    effective += pair_strain_closed_form(lambda, std::atan2(by, bx) - phi) / 6.0;
-    volumetric += (lambda - 1.0) / 6.0;
-  }
-  EXPECT_NEAR(s.effective[0], effective, 1e-12);
-  EXPECT_NEAR(s.volumetric[0], volumetric, 1e-12);
+  const Means centre = stretched_means(eps, {0.0, 1.0, 2.0, 3.0, 4.0, 5.0});
+  EXPECT_NEAR(s.effective[0], centre.effective, 1e-12);
+  EXPECT_NEAR(s.volumetric[0], centre.volumetric, 1e-12);
   EXPECT_GT(s.volumetric[0], 0.0);
   // A rim grain has three neighbours, the centre and the two rim grains beside it. For the one
   // on the x axis (grain 1) the branches lie at 180 degrees (from the centre) and at -60 and +60
   // (from the rim grains at 60 and 300 degrees); a branch and its reverse stretch and turn alike.
-  double rim_effective = 0.0, rim_volumetric = 0.0;
-  for (const double phi : {std::numbers::pi, -std::numbers::pi / 3.0, std::numbers::pi / 3.0}) {
-    const double bx = (1.0 + eps) * std::cos(phi), by = std::sin(phi);
-    const double lambda = std::hypot(bx, by);
-    rim_effective += pair_strain_closed_form(lambda, std::atan2(by, bx) - phi) / 3.0;
-    rim_volumetric += (lambda - 1.0) / 3.0;
-  }
-  EXPECT_NEAR(s.effective[1], rim_effective, 1e-12);
-  EXPECT_NEAR(s.volumetric[1], rim_volumetric, 1e-12);
+  const Means rim = stretched_means(eps, {3.0, -1.0, 1.0});
+  EXPECT_NEAR(s.effective[1], rim.effective, 1e-12);
+  EXPECT_NEAR(s.volumetric[1], rim.volumetric, 1e-12);
 }
 
 TEST(NominalStrains, RigidRotationGivesTheRotationsShareEverywhere) {
