@@ -1,5 +1,7 @@
 #include "broad_phase.h"
 
+#include <box2d/b2_common.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -8,8 +10,7 @@
 #include <stdexcept>
 #include <string>
 
-#include <box2d/b2_common.h>
-
+#include "grain_records.h"
 #include "integrator.h"
 #include "thread_team.h"
 
@@ -150,7 +151,7 @@ bool BroadPhase::update(const Grains& grains, const Walls& walls, int threads, S
 }
 
 bool BroadPhase::update(const Grains& grains, const Walls& walls, int threads, PairList& pairs,
-                        SimdLevel simd, const ThreadBalance* balance) {
+                        SimdLevel simd, const ThreadBalance* balance, double* grain_records) {
   moved_bodies_.clear();
   edits_.clear();
   const bool grown = grain_proxy_.size() < grains.size() || wall_proxy_.size() < walls.size();
@@ -196,19 +197,21 @@ bool BroadPhase::update(const Grains& grains, const Walls& walls, int threads, P
         if (t.flags[i]) found(begin + i);
     }
   };
-  // Marks and counts each thread's grains outside now, or within `ahead` seconds.
-  const auto run_box_test = [&](double ahead) {
+  // Marks and counts each thread's grains outside now, or within `ahead` seconds; writes their
+  // records too when given `records`.
+  const auto run_box_test = [&](double ahead, double* records) {
     ThreadTeam::local().run(blocks, [&](int k) {
       BoxTestScratch& mine = box_test_[k];
       const std::size_t begin = box_test_first_[k], end = box_test_first_[k + 1];
       mark_grains_outside(simd, grains, grain_inserted_, scale_, begin, end, mine.flags.data(),
                           ahead);
+      if (records) write_grain_records(simd, grain_fields(grains), begin, end, records);
       std::size_t outside = 0;
       scan(mine, begin, end, [&](std::size_t) { ++outside; });
       mine.outside = outside;
     });
   };
-  run_box_test(0.0);
+  run_box_test(0.0, grain_records);
   // When some grain has left its box, the pairs are rebuilt: with them the boxes of the
   // grains that would leave within the anticipation time (set_anticipation_time), so that the
   // next rebuilds come fewer (a flying grain leaves its box every few tens of steps, each at
@@ -216,7 +219,7 @@ bool BroadPhase::update(const Grains& grains, const Walls& walls, int threads, P
   if (!grown && anticipation_time_ > 0.0 &&
       std::any_of(box_test_.begin(), box_test_.end(),
                   [](const BoxTestScratch& t) { return t.outside > 0; }))
-    run_box_test(anticipation_time_);
+    run_box_test(anticipation_time_, nullptr);
   // The bodies whose boxes leave: the grains found outside, and the walls by the same test.
   // On a full rebuild every body is queried (moved_bodies_ names all), else only these.
   const std::size_t first_leaving = moved_bodies_.size();

@@ -97,9 +97,12 @@ class BroadPhase {
   // are stored once): `pairs` holds the candidates this broad phase last gave, and is edited in
   // place into the new ones; edits() then turns any array kept in its order (the histories)
   // likewise, until the next update. Once used so, pairs() is not kept up to date: hand it
-  // over first with take_pairs().
+  // over first with take_pairs(). `grain_records`, when set (kGrainRecordDoubles a grain):
+  // the box test's threads also write each grain's record there (grain_records.h) from the same
+  // fields, as they test it.
   bool update(const Grains& grains, const Walls& walls, int threads, PairList& pairs,
-              SimdLevel simd = SimdLevel::best, const ThreadBalance* balance = nullptr);
+              SimdLevel simd = SimdLevel::best, const ThreadBalance* balance = nullptr,
+              double* grain_records = nullptr);
   const PairEdits& edits() const { return edits_; }
   // Moves the pair list out (after restore(), to an owner that passes it to update()).
   PairList take_pairs() { return std::move(pairs_); }

@@ -5,6 +5,8 @@
 #include <cstring>
 #include <limits>
 
+#include "grain_records.h"
+
 namespace rolldem {
 
 namespace {
@@ -44,11 +46,13 @@ template <bool kCapped>
   }
 }
 
-// The A grains' fields, lane by lane, for a batch whose A grains lie within kSpan consecutive
-// grains (the store is sorted by A, so a full batch usually does): one vector load a field from
-// the first lane's A and a permute a half-batch, instead of a load a lane and field.
+// One side's (A's or B's) grain fields, lane by lane, staged for a batch. A's for a batch whose A
+// grains lie within kSpan consecutive grains (the store is sorted by A, so a full batch usually
+// does): one vector load a field from the first lane's A and a permute a half-batch, instead of
+// a load a lane and field (stage_a_side). Both sides' from the grains' records when the pass
+// has them (stage_side_records).
 constexpr std::size_t kSpan = 8;
-struct ASide {
+struct SideFields {
   alignas(64) double x[ContactBatch::kLanes], y[ContactBatch::kLanes];
   alignas(64) double vx[ContactBatch::kLanes], vy[ContactBatch::kLanes];
   alignas(64) double omega[ContactBatch::kLanes], r[ContactBatch::kLanes];
@@ -70,7 +74,8 @@ typedef std::int64_t SpanIndices __attribute__((vector_size(8 * kSpan)));
 
 // Fills `a` for the n lanes of `in` and returns true, or returns false when the batch is short
 // or its A grains do not lie within kSpan grains that exist.
-[[gnu::always_inline]] inline bool stage_a_side(const BatchInput& in, std::size_t n, ASide& a) {
+[[gnu::always_inline]] inline bool stage_a_side(const BatchInput& in, std::size_t n,
+                                                SideFields& a) {
   static_assert(ContactBatch::kLanes == 2 * kSpan);
   if (n != ContactBatch::kLanes) return false;
   const std::uint32_t first = in.keys[0].a;
@@ -94,14 +99,40 @@ typedef std::int64_t SpanIndices __attribute__((vector_size(8 * kSpan)));
   return true;
 }
 
+// Fills `side` for a full batch from the grains' records (grain_records.h): kB, each lane's B
+// grain (its A for a wall, as lane() reads it), else its A. Each half's eight records loaded
+// whole and transposed into six fields of eight lanes.
+template <bool kB>
+[[gnu::always_inline]] inline void stage_side_records(const BatchInput& in, SideFields& side) {
+  static_assert(ContactBatch::kLanes == 16 && kGrainRecordBytes == sizeof(EightDoubles));
+  for (std::size_t half = 0; half < 2; ++half) {
+    EightDoubles records[8], fields[8];
+    for (std::size_t l = 0; l < 8; ++l) {
+      const PairKey key = in.keys[8 * half + l];
+      const std::uint32_t grain = kB && !key.is_wall() ? key.b : key.a;
+      std::memcpy(&records[l], in.records + kGrainRecordDoubles * grain, sizeof records[l]);
+    }
+    transpose8(records, fields);
+    std::memcpy(side.x + 8 * half, &fields[0], sizeof fields[0]);
+    std::memcpy(side.y + 8 * half, &fields[1], sizeof fields[1]);
+    std::memcpy(side.vx + 8 * half, &fields[2], sizeof fields[2]);
+    std::memcpy(side.vy + 8 * half, &fields[3], sizeof fields[3]);
+    std::memcpy(side.omega + 8 * half, &fields[4], sizeof fields[4]);
+    std::memcpy(side.r + 8 * half, &fields[5], sizeof fields[5]);
+  }
+}
+
 // One lane: disk_disk_frame, the first-met overlap, contact_law<M>, rolling_force_excess_work
 // and distribute_loads, each step as in the scalar functions (MODEL.md sections 2-4). kStagedA:
-// A's fields from `a_side` (stage_a_side), else from the grains by index. kSliding: the
+// A's fields from `a_side`, else from the grains by index; kStagedB likewise B's from `b_side`
+// (staged from the records only, with A's). kSliding: the
 // branches where the sliding cap or the total cap binds too; without (for a batch where no
 // contact slid at the last steps), a lane that slides goes to the scalar law.
-template <ContactMechanisms M, bool kPaper, bool kStagedA, bool kSliding>
-[[gnu::always_inline]] inline void lane(const BatchInput& __restrict in, ContactBatch& __restrict b, std::size_t l,
-                                        const LaneParams& p, const ASide& __restrict a_side) {
+template <ContactMechanisms M, bool kPaper, bool kStagedA, bool kSliding, bool kStagedB>
+[[gnu::always_inline]] inline void lane(const BatchInput& __restrict in, ContactBatch& __restrict b,
+                                        std::size_t l, const LaneParams& p,
+                                        const SideFields& __restrict a_side,
+                                        const SideFields& __restrict b_side) {
   // The key as one 8-byte load (A the low half, B the high; stage_a_side's static_assert): when
   // a lane reads only one half, GCC peels the loop "for gaps" and a 16-lane batch runs scalar.
   std::uint64_t key;
@@ -120,12 +151,19 @@ template <ContactMechanisms M, bool kPaper, bool kStagedA, bool kSliding>
     a_x = in.x[i], a_y = in.y[i], a_vx = in.vx[i], a_vy = in.vy[i], a_omega = in.omega[i];
     r_a = in.r[i];
   }
+  double b_x, b_y, b_vx, b_vy, b_omega, r_b;
+  if constexpr (kStagedB) {
+    b_x = b_side.x[l], b_y = b_side.y[l], b_vx = b_side.vx[l], b_vy = b_side.vy[l];
+    b_omega = b_side.omega[l], r_b = b_side.r[l];
+  } else {
+    b_x = in.x[j], b_y = in.y[j], b_vx = in.vx[j], b_vy = in.vy[j], b_omega = in.omega[j];
+    r_b = in.r[j];
+  }
   // motion_of: displacements over the step.
   const double a_dx = a_vx * p.dt, a_dy = a_vy * p.dt, a_dtheta = a_omega * p.dt;
-  const double b_dx = in.vx[j] * p.dt, b_dy = in.vy[j] * p.dt, b_dtheta = in.omega[j] * p.dt;
-  const double r_b = in.r[j];
+  const double b_dx = b_vx * p.dt, b_dy = b_vy * p.dt, b_dtheta = b_omega * p.dt;
   // The pass's apart test, then disk_disk_frame.
-  const double branch_x = a_x - in.x[j], branch_y = a_y - in.y[j];
+  const double branch_x = a_x - b_x, branch_y = a_y - b_y;
   const double distance_sq = branch_x * branch_x + branch_y * branch_y;
   const double reach = r_a + r_b;
   const bool apart = (distance_sq >= reach * reach) & !(h_u_n_prev > 0.0) & !wall;
@@ -252,81 +290,101 @@ template <ContactMechanisms M, bool kPaper, bool kStagedA, bool kSliding>
   in.u_n_prev[l] = apart ? std::numeric_limits<double>::quiet_NaN() : fast ? u_n : h_u_n_prev;
 }
 
-template <ContactMechanisms M, bool kStagedA, bool kSliding>
+template <ContactMechanisms M, bool kStagedA, bool kSliding, bool kStagedB = false>
 [[gnu::always_inline]] inline void lanes_of(const BatchInput& __restrict in, std::size_t n,
                                             ContactBatch& __restrict b, const LaneParams& p,
-                                            const ASide& __restrict a_side) {
+                                            const SideFields& __restrict a_side,
+                                            const SideFields& __restrict b_side) {
   if (p.paper) {
 #pragma omp simd
     for (std::size_t l = 0; l < n; ++l)
-      lane<M, true, kStagedA, kSliding>(in, b, l, p, a_side);
+      lane<M, true, kStagedA, kSliding, kStagedB>(in, b, l, p, a_side, b_side);
   } else {
 #pragma omp simd
     for (std::size_t l = 0; l < n; ++l)
-      lane<M, false, kStagedA, kSliding>(in, b, l, p, a_side);
+      lane<M, false, kStagedA, kSliding, kStagedB>(in, b, l, p, a_side, b_side);
   }
 }
 
-// kPermute (the AVX-512 build, whose permutes take 8 doubles): A's fields staged when the batch
-// allows (stage_a_side).
-template <ContactMechanisms M, bool kPermute, bool kSliding>
+// kPermute (the AVX-512 build, whose permutes and transposes take 8 doubles): with kRecords, a
+// full batch's A and B fields staged from the grains' records; else A's when the batch allows
+// (stage_a_side). The same values either way, so the same bits.
+template <ContactMechanisms M, bool kPermute, bool kSliding, bool kRecords>
 [[gnu::always_inline]] inline void lanes(const BatchInput& __restrict in, std::size_t n,
                                          ContactBatch& __restrict b, const LaneParams& p) {
-  ASide a_side;
-  if (kPermute && stage_a_side(in, n, a_side))
-    lanes_of<M, true, kSliding>(in, n, b, p, a_side);
+  SideFields a_side, b_side;
+  if (kPermute && kRecords && n == ContactBatch::kLanes) {
+    stage_side_records<false>(in, a_side);
+    stage_side_records<true>(in, b_side);
+    lanes_of<M, true, kSliding, true>(in, n, b, p, a_side, b_side);
+  } else if (kPermute && stage_a_side(in, n, a_side))
+    lanes_of<M, true, kSliding>(in, n, b, p, a_side, b_side);
   else
-    lanes_of<M, false, kSliding>(in, n, b, p, a_side);
+    lanes_of<M, false, kSliding>(in, n, b, p, a_side, b_side);
 }
 
 // One build of the kernel per instruction set; the bodies are the same source.
 using Kernel = ContactKernel::Entry;
 
-template <bool kPermute, bool kSliding>
+template <bool kPermute, bool kSliding, bool kRecords>
 [[gnu::always_inline]] inline void dispatch_mechanisms(const BatchInput& in, std::size_t n,
                                                        ContactBatch& b, const LaneParams& p,
                                                        ContactMechanisms m) {
   if (m.rolling_force && m.rolling_moment)
-    return lanes<ContactMechanisms{true, true}, kPermute, kSliding>(in, n, b, p);
+    return lanes<ContactMechanisms{true, true}, kPermute, kSliding, kRecords>(in, n, b, p);
   if (m.rolling_force)
-    return lanes<ContactMechanisms{true, false}, kPermute, kSliding>(in, n, b, p);
+    return lanes<ContactMechanisms{true, false}, kPermute, kSliding, kRecords>(in, n, b, p);
   if (m.rolling_moment)
-    return lanes<ContactMechanisms{false, true}, kPermute, kSliding>(in, n, b, p);
-  lanes<ContactMechanisms{false, false}, kPermute, kSliding>(in, n, b, p);
+    return lanes<ContactMechanisms{false, true}, kPermute, kSliding, kRecords>(in, n, b, p);
+  lanes<ContactMechanisms{false, false}, kPermute, kSliding, kRecords>(in, n, b, p);
 }
 
-// Each build with the sliding branches and without, as functions apart (one function holding
-// both ran the branched one 5% slower).
+// Each build with the sliding branches and without, and the AVX-512 one with the records and
+// without, as functions apart (one function holding both sliding variants ran the branched one
+// 5% slower; one holding the records' path too ran the 1e6 panel, which has none, 3% slower).
 template <bool kSliding>
 void kernel_baseline(const BatchInput& in, std::size_t n, ContactBatch& b, const LaneParams& p,
                      ContactMechanisms m) {
-  dispatch_mechanisms<false, kSliding>(in, n, b, p, m);
+  dispatch_mechanisms<false, kSliding, false>(in, n, b, p, m);
 }
 template <bool kSliding>
 ROLLDEM_BUILD_AVX2 void kernel_avx2(const BatchInput& in, std::size_t n, ContactBatch& b,
                                     const LaneParams& p, ContactMechanisms m) {
-  dispatch_mechanisms<false, kSliding>(in, n, b, p, m);
+  dispatch_mechanisms<false, kSliding, false>(in, n, b, p, m);
 }
-template <bool kSliding>
+template <bool kSliding, bool kRecords>
 ROLLDEM_BUILD_AVX512 void kernel_avx512(const BatchInput& in, std::size_t n, ContactBatch& b,
                                         const LaneParams& p, ContactMechanisms m) {
-  dispatch_mechanisms<true, kSliding>(in, n, b, p, m);
+  dispatch_mechanisms<true, kSliding, kRecords>(in, n, b, p, m);
 }
 
 }  // namespace
 
 ContactKernel::ContactKernel(const ContactParams& p, ContactMechanisms m, double dt,
                              SimdLevel level)
-    : params_{dt,      1.0 / dt, p.normal_law == NormalLaw::exponential ? 1 : 0,
+    : params_{dt,
+              1.0 / dt,
+              p.normal_law == NormalLaw::exponential ? 1 : 0,
               p.rolling_force == RollingForceMode::paper,
-              p.k_n,   p.c_n,    p.k_s,
-              p.c_s,   p.mu_s,   p.k_r,
-              p.c_r,   p.mu_r,   p.k_theta,
-              p.c_theta, p.rolling_eccentricity},
+              p.k_n,
+              p.c_n,
+              p.k_s,
+              p.c_s,
+              p.mu_s,
+              p.k_r,
+              p.c_r,
+              p.mu_r,
+              p.k_theta,
+              p.c_theta,
+              p.rolling_eccentricity},
       mechanisms_(m),
       with_sliding_(build_for<Kernel>(level, kernel_baseline<true>, kernel_avx2<true>,
-                                      kernel_avx512<true>)),
+                                      kernel_avx512<true, false>)),
       without_sliding_(build_for<Kernel>(level, kernel_baseline<false>, kernel_avx2<false>,
-                                         kernel_avx512<false>)) {}
+                                         kernel_avx512<false, false>)),
+      with_sliding_records_(build_for<Kernel>(level, kernel_baseline<true>, kernel_avx2<true>,
+                                              kernel_avx512<true, true>)),
+      without_sliding_records_(build_for<Kernel>(level, kernel_baseline<false>, kernel_avx2<false>,
+                                                 kernel_avx512<false, true>)) {}
 
 }  // namespace rolldem

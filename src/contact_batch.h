@@ -23,9 +23,9 @@ namespace rolldem {
 // and histories, ContactHistories' arrays from the batch's first contact) and the grains
 // (structure of arrays, grains.h; SI units). The lanes gather their grains by index (the AVX-512
 // build loads a full batch's A grains as one vector a field and permutes it, when they lie within
-// 8 consecutive grains) and load and store the histories as vectors: a fast lane's new history
-// and an apart lane's cleared one are written back; every other lane's is left as it was, for
-// the scalar law to read.
+// 8 consecutive grains; or, given `records`, loads both sides' records whole and transposes them)
+// and load and store the histories as vectors: a fast lane's new history and an apart lane's
+// cleared one are written back; every other lane's is left as it was, for the scalar law to read.
 struct BatchInput {
   const PairKey* keys = nullptr;  // the batch's first contact's
   double *f_s = nullptr, *f_r = nullptr, *m_s = nullptr;  // N, N, N m
@@ -34,6 +34,9 @@ struct BatchInput {
   const double *vx = nullptr, *vy = nullptr, *omega = nullptr;  // m/s, rad/s (half step)
   const double* r = nullptr;                                    // m
   std::size_t n_grains = 0;  // the grain arrays' length
+  // The same fields as records (grain_records.h), read by the AVX-512 build's full batches; or
+  // nullptr. The arrays above are read either way (the other builds, short batches).
+  const double* records = nullptr;
 };
 
 // The batch of `store` starting at contact `first`, over the grains `g`.
@@ -85,15 +88,18 @@ class ContactKernel {
   // branches where the sliding cap or the total cap binds too; without (for a batch expected
   // to have no sliding contact: 8% faster on the dense panel, docs/benchmarks.md), a lane that
   // slides is left to the scalar law. Either way every result is the scalar path's.
+  // With in.records, the build that reads them (the AVX-512 one; the others read the arrays).
   void operator()(const BatchInput& in, std::size_t n, ContactBatch& out,
                   bool sliding = true) const {
-    (sliding ? with_sliding_ : without_sliding_)(in, n, out, params_, mechanisms_);
+    const Entry entry = in.records ? (sliding ? with_sliding_records_ : without_sliding_records_)
+                                   : (sliding ? with_sliding_ : without_sliding_);
+    entry(in, n, out, params_, mechanisms_);
   }
 
  private:
   Params params_;
   ContactMechanisms mechanisms_;
-  Entry with_sliding_, without_sliding_;
+  Entry with_sliding_, without_sliding_, with_sliding_records_, without_sliding_records_;
 };
 
 }  // namespace rolldem

@@ -262,7 +262,8 @@ ForcePassStats force_pass_impl(Grains& g, Walls& walls, ContactStore& store,
     const ContactParams pg = *in.grain_contact;
     const ContactParams pw = *in.wall_contact;
     const PairKey* const keys = store.keys.data();
-    const bool prefetch = store.size() >= kPrefetchFrom;
+    const double* const grain_records = in.grain_records;
+    const bool prefetch = store.size() >= kPrefetchFrom && grain_records == nullptr;
     const std::size_t* const block_first = ws.block_first.data();
     ContactHistories& history = store.history;
     const std::uint32_t* const deferred = ws.deferred.data();
@@ -440,7 +441,11 @@ ForcePassStats force_pass_impl(Grains& g, Walls& walls, ContactStore& store,
           }
           // Stage 1, the fast path over the batch.
           std::uint8_t& expect_sliding = sliding_guess[batch / kBatch];
-          if (fast_path) kernel(batch_input(store, batch, g), n_batch, lanes, expect_sliding > 0);
+          if (fast_path) {
+            BatchInput batch_in = batch_input(store, batch, g);
+            batch_in.records = grain_records;
+            kernel(batch_in, n_batch, lanes, expect_sliding > 0);
+          }
           std::size_t batch_active = 0, batch_sliding = 0;
           // Each slot's energy terms, for energy_batch_sum: the fast lanes' where the kernel left
           // them (added as the vectors it stored), the others' written below, zero where open

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "grain_records.h"
+
 namespace rolldem {
 
 Simulation::Simulation(double skin) : broad_phase_(skin) {}
@@ -23,10 +25,10 @@ void Simulation::step(std::vector<ContactLoads>* record) {
     w.force = {};
     w.moment = 0.0;
   }
-  const ForcePassStats pass =
-      force_pass(grains, walls, store_,
-                 {&grain_contact, &wall_contact, dt, record, threads, &force_workspace_, simd,
-                  &balance, /*clear_loads=*/true});
+  const ForcePassStats pass = force_pass(
+      grains, walls, store_,
+      {&grain_contact, &wall_contact, dt, record, threads, &force_workspace_, simd, &balance,
+       /*clear_loads=*/true, grain_records_.empty() ? nullptr : grain_records_.data()});
   balance.adapt();
   const Vec2 body_acceleration = body_force.at(time_);
   // The plates' friction: by each of the integrator's threads on the grains it advances, just
@@ -94,10 +96,17 @@ bool Simulation::update_pairs() {
   // The candidate pairs are kept once, as the store's keys: the broad phase edits them in
   // place, and the histories follow its edits. A re-insertion that changes no pair changes
   // nothing here either. A moving grain's box is swept along its velocity over kSweepSteps
-  // steps, and re-inserted with a rebuild when it would leave within kAnticipationSteps.
+  // steps, and re-inserted with a rebuild when it would leave within kAnticipationSteps. The
+  // box test writes the grains' records as it reads their fields, for this step's force pass.
   broad_phase_.set_sweep_time(kSweepSteps * dt);
   broad_phase_.set_anticipation_time(kAnticipationSteps * dt);
-  if (!broad_phase_.update(grains, walls, threads, store_.keys, simd, &balance_for_threads()))
+  if (grain_records_pay(simd, grains.size()))
+    grain_records_.resize(kGrainRecordDoubles * grains.size());
+  else
+    grain_records_.clear();
+  double* const records = grain_records_.empty() ? nullptr : grain_records_.data();
+  if (!broad_phase_.update(grains, walls, threads, store_.keys, simd, &balance_for_threads(),
+                           records))
     return false;
   if (!broad_phase_.edits().empty()) {
     store_.history.follow(broad_phase_.edits());

@@ -1,7 +1,9 @@
 // The force pass's SIMD fast path (src/contact_batch.h) against the scalar functions it
 // replaces, lane by lane and bit for bit, on random two-disk contacts: every build this CPU
 // runs, every mechanism set, both rolling-force modes and both normal laws, with the sliding
-// branches and without.
+// branches and without, with the grains' records and without.
+#include "contact_batch.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -12,9 +14,9 @@
 #include <string>
 #include <vector>
 
-#include "contact_batch.h"
 #include "contact_store.h"
 #include "force_pass.h"
+#include "grain_records.h"
 #include "state_digest.h"
 
 using namespace rolldem;
@@ -172,8 +174,10 @@ void check_lane(const Lanes& in, const ContactHistory& h, const ContactBatch& ou
   EXPECT_EQ(bits(out.moment_b[l]), bits(loads.moment_b));
 }
 
+// With `records`, the kernel is given the grains' records too (grain_records.h: the AVX-512
+// build's full batches read them instead of the arrays).
 template <ContactMechanisms M>
-void check_level(SimdLevel level, const ContactParams& p, bool sliding_branches) {
+void check_level(SimdLevel level, const ContactParams& p, bool sliding_branches, bool records) {
   const double dt = 2e-7;
   std::mt19937_64 rng(17);
   Tally tally;
@@ -192,7 +196,14 @@ void check_level(SimdLevel level, const ContactParams& p, bool sliding_branches)
         add_random_contact(rng, in, p.k_n, static_cast<std::uint32_t>(l / 3));
     }
     const std::vector<ContactHistory> before = in.history.records();
-    ContactKernel(p, M, dt, level)(in.input(), n, out, sliding_branches);
+    std::vector<double> grain_records(kGrainRecordDoubles * in.x.size());
+    write_grain_records(
+        SimdLevel::baseline,
+        {in.x.data(), in.y.data(), in.vx.data(), in.vy.data(), in.omega.data(), in.r.data()}, 0,
+        in.x.size(), grain_records.data());
+    BatchInput kernel_in = in.input();
+    if (records) kernel_in.records = grain_records.data();
+    ContactKernel(p, M, dt, level)(kernel_in, n, out, sliding_branches);
     for (std::size_t l = 0; l < n; ++l)
       check_lane<M>(in, before[l], out, l, p, dt, sliding_branches, tally);
     if (::testing::Test::HasFailure()) return;
@@ -231,13 +242,15 @@ TEST(ContactBatch, LanesEqualTheScalarPathBitForBit) {
          {ContactParams{}, torque_linear, paper_linear, torque_exponential}) {
       SCOPED_TRACE(std::string(p.normal_law == NormalLaw::linear ? "linear, " : "exponential, ") +
                    (p.rolling_force == RollingForceMode::paper ? "paper" : "torque"));
-      for (const bool sliding_branches : {true, false}) {
-        SCOPED_TRACE(sliding_branches ? "with the sliding branches" : "without them");
-        check_level<ContactMechanisms{true, true}>(level, p, sliding_branches);
-        check_level<ContactMechanisms{true, false}>(level, p, sliding_branches);
-        check_level<ContactMechanisms{false, true}>(level, p, sliding_branches);
-        check_level<ContactMechanisms{false, false}>(level, p, sliding_branches);
-      }
+      for (const bool sliding_branches : {true, false})
+        for (const bool records : {false, true}) {
+          SCOPED_TRACE(sliding_branches ? "with the sliding branches" : "without them");
+          SCOPED_TRACE(records ? "with the grains' records" : "without records");
+          check_level<ContactMechanisms{true, true}>(level, p, sliding_branches, records);
+          check_level<ContactMechanisms{true, false}>(level, p, sliding_branches, records);
+          check_level<ContactMechanisms{false, true}>(level, p, sliding_branches, records);
+          check_level<ContactMechanisms{false, false}>(level, p, sliding_branches, records);
+        }
     }
   }
   EXPECT_GE(levels_run, 1);

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "force_pass.h"
+#include "grain_records.h"
 #include "hex_lattice.h"
 #include "simulation.h"
 #include "state_digest.h"
@@ -230,8 +231,8 @@ void expect_shared_grains_as_marked_by_every_contact(const ForcePassWorkspace& w
 // 64 threads (0 counts as 1; 64 leaves each block one run of contacts or none), each run against
 // the serial scatter bit for bit: the grains' loads, the histories, the walls' reactions, the
 // energy terms and the counts; with the workspace's first guess that a batch may slide, and with
-// the guess that none does (the kernel without its sliding branches). Returns the serial
-// scatter's stats.
+// the guess that none does (the kernel without its sliding branches), with the grains' records
+// and without. Returns the serial scatter's stats.
 ForcePassStats expect_pass_equals_serial_scatter(const Grains& grains, const Walls& walls,
                                                  const ContactStore& initial,
                                                  const ContactParams& p) {
@@ -245,6 +246,11 @@ ForcePassStats expect_pass_equals_serial_scatter(const Grains& grains, const Wal
           ? serial_scatter<ContactMechanisms{false, false}>(g_ref, w_ref, s_ref, p, dt)
           : serial_scatter<ContactMechanisms{true, true}>(g_ref, w_ref, s_ref, p, dt);
   EXPECT_GT(s_ref.size(), 4 * ForcePassWorkspace::kEnergyRun) << "several energy runs";
+  // The records the box test would write (grain_records.h), read by the AVX-512 build's full
+  // batches, ignored by the others.
+  AlignedVector<double> grain_records(kGrainRecordDoubles * grains.size());
+  write_grain_records(SimdLevel::baseline, grain_fields(grains), 0, grains.size(),
+                      grain_records.data());
   for (SimdLevel level :
        {SimdLevel::scalar, SimdLevel::baseline, SimdLevel::avx2, SimdLevel::avx512}) {
     if (!simd_level_supported(level)) continue;
@@ -252,9 +258,11 @@ ForcePassStats expect_pass_equals_serial_scatter(const Grains& grains, const Wal
     // Each thread count cut evenly, and (uneven) by a ThreadBalance's shares of 1, 2, 3, ...
     for (auto [threads, uneven] : {std::pair{0, false}, {1, false}, {2, false}, {2, true},
                                    {3, false}, {3, true}, {4, false}, {64, false}, {64, true}}) {
-      for (const bool guess_sliding : {true, false}) {
+      for (auto [guess_sliding, records] :
+           {std::pair{true, false}, {false, false}, {true, true}, {false, true}}) {
         SCOPED_TRACE(uneven ? "uneven cuts" : "even cuts");
         SCOPED_TRACE(guess_sliding ? "batches may slide" : "guessed not to slide");
+        SCOPED_TRACE(records ? "with the grains' records" : "without records");
         Grains g = grains;
         Walls w = walls;
         ContactStore s = initial;
@@ -282,6 +290,7 @@ ForcePassStats expect_pass_equals_serial_scatter(const Grains& grains, const Wal
         in.simd = level;
         in.balance = &balance;
         in.clear_loads = pass_clears;
+        if (records) in.grain_records = grain_records.data();
         const ForcePassStats got = force_pass(g, w, s, in);
         if (uneven && threads < 64) {  // 64 blocks: most of them empty, either way
           EXPECT_LT(workspace.block_first[1] - workspace.block_first[0],
@@ -483,5 +492,36 @@ TEST(Determinism, LooseBoxWithWallsSameBitsOnOneTwoAndThreeThreads) {
     ASSERT_EQ(record.size(), reference_record.size());
     EXPECT_EQ(record_digest(record), record_digest(reference_record))
         << "recorded loads differ with " << threads << " threads";
+  }
+}
+
+// The whole step on each build this CPU runs against the scalar path: the AVX-512 one reads the
+// grains' records, which the box test writes each step (grain_records.h), so a record left
+// stale (grains moved between steps by the caller, as a scene's setup does, or re-inserted by a
+// rebuild) would change the bits. The loose box rebuilds its pairs many times; halfway, every
+// grain is moved by hand between two steps.
+TEST(Determinism, EveryBuildGivesTheScalarPathsBitsThroughTheRecords) {
+  Digests reference;
+  for (SimdLevel level :
+       {SimdLevel::scalar, SimdLevel::baseline, SimdLevel::avx2, SimdLevel::avx512}) {
+    if (!simd_level_supported(level)) continue;
+    SCOPED_TRACE(simd_level_name(level));
+    for (int threads : {1, 2}) {
+      Simulation sim = loose_box(threads);
+      sim.simd = level;
+      int rebuilds = 0;
+      for (int s = 0; s < 1000; ++s) {
+        if (s == 500)
+          for (std::size_t i = 0; i < sim.grains.size(); ++i) sim.grains.x[i] += 1e-5;
+        sim.step();
+        rebuilds += sim.last_step().pairs_rebuilt;
+      }
+      ASSERT_GT(rebuilds, 10);
+      const Digests got = digests(sim);
+      if (reference.empty())
+        reference = got;
+      else
+        expect_same(reference, got, threads);
+    }
   }
 }
