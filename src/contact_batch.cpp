@@ -122,6 +122,20 @@ template <bool kB>
   }
 }
 
+// A lane's grain's fields: staged (lane l of `side`) or from the arrays by index.
+struct LaneGrain {
+  double x, y, vx, vy, omega, r;
+};
+template <bool kStaged>
+[[gnu::always_inline]] inline LaneGrain lane_grain(const BatchInput& __restrict in,
+                                                   const SideFields& __restrict side,
+                                                   std::size_t l, std::uint32_t index) {
+  if constexpr (kStaged)
+    return {side.x[l], side.y[l], side.vx[l], side.vy[l], side.omega[l], side.r[l]};
+  else
+    return {in.x[index], in.y[index], in.vx[index], in.vy[index], in.omega[index], in.r[index]};
+}
+
 // One lane: disk_disk_frame, the first-met overlap, contact_law<M>, rolling_force_excess_work
 // and distribute_loads, each step as in the scalar functions (MODEL.md sections 2-4). kStagedA:
 // A's fields from `a_side`, else from the grains by index; kStagedB likewise B's from `b_side`
@@ -143,22 +157,11 @@ template <ContactMechanisms M, bool kPaper, bool kStagedA, bool kSliding, bool k
   const std::uint32_t i = key_a, j = wall ? key_a : key_b;
   const double h_f_s = in.f_s[l], h_f_r = in.f_r[l], h_m_s = in.m_s[l];
   const double h_u_n_prev = in.u_n_prev[l];
-  double a_x, a_y, a_vx, a_vy, a_omega, r_a;
-  if constexpr (kStagedA) {
-    a_x = a_side.x[l], a_y = a_side.y[l], a_vx = a_side.vx[l], a_vy = a_side.vy[l];
-    a_omega = a_side.omega[l], r_a = a_side.r[l];
-  } else {
-    a_x = in.x[i], a_y = in.y[i], a_vx = in.vx[i], a_vy = in.vy[i], a_omega = in.omega[i];
-    r_a = in.r[i];
-  }
-  double b_x, b_y, b_vx, b_vy, b_omega, r_b;
-  if constexpr (kStagedB) {
-    b_x = b_side.x[l], b_y = b_side.y[l], b_vx = b_side.vx[l], b_vy = b_side.vy[l];
-    b_omega = b_side.omega[l], r_b = b_side.r[l];
-  } else {
-    b_x = in.x[j], b_y = in.y[j], b_vx = in.vx[j], b_vy = in.vy[j], b_omega = in.omega[j];
-    r_b = in.r[j];
-  }
+  const LaneGrain a = lane_grain<kStagedA>(in, a_side, l, i);
+  const LaneGrain b_grain = lane_grain<kStagedB>(in, b_side, l, j);
+  const double a_x = a.x, a_y = a.y, a_vx = a.vx, a_vy = a.vy, a_omega = a.omega, r_a = a.r;
+  const double b_x = b_grain.x, b_y = b_grain.y, b_vx = b_grain.vx, b_vy = b_grain.vy;
+  const double b_omega = b_grain.omega, r_b = b_grain.r;
   // motion_of: displacements over the step.
   const double a_dx = a_vx * p.dt, a_dy = a_vy * p.dt, a_dtheta = a_omega * p.dt;
   const double b_dx = b_vx * p.dt, b_dy = b_vy * p.dt, b_dtheta = b_omega * p.dt;
