@@ -4,8 +4,8 @@
 // gathers six fields from six arrays a grain. The arrays stay the state of record; the records
 // are a copy the broad phase's box test writes at the start of every step (BroadPhase::update),
 // so nothing that moves a grain between steps can leave them stale. Measured (docs/benchmarks.md,
-// session 22), the same bits: 990 grains 6-7% faster, the dense panel (4950) 4-5%, 9941 grains
-// 1-3%, 1e5 and 1e6 nothing (64 B a grain more to write and read from memory).
+// session 22), the same bits: 990 grains 6-7% faster, the dense panel (4950) 4-7% (6% on 2
+// threads), 9941 grains 4%; at 1e5 nothing, and at 1e6 4-5% only with no software prefetch.
 #pragma once
 
 #include <cstddef>
