@@ -39,15 +39,12 @@ b2AABB grain_box_of(double x, double y, double r, double scale) {
   return scaled_box(x - r, y - r, x + r, y + r, scale);
 }
 
-// The grains' arrays the box test reads (the velocities only to look ahead).
-struct MarkArrays {
-  const double *x, *y, *r, *vx, *vy;  // m, m, m, m/s, m/s
-};
+// The box test reads x, y, r of GrainFields (grain_records.h), and vx, vy only to look ahead.
 
 // One loop over the grains' arrays that the compiler vectorizes (mark_grains_outside). kAhead:
 // a grain is marked too when its box would have left at x + v ahead (ahead in s).
 template <bool kAhead>
-[[gnu::always_inline]] inline void mark_outside(const MarkArrays& a, double ahead,
+[[gnu::always_inline]] inline void mark_outside(const GrainFields& a, double ahead,
                                                 const b2AABB* __restrict inserted, double scale,
                                                 std::uint8_t* __restrict outside,
                                                 std::size_t begin, std::size_t end) {
@@ -67,21 +64,21 @@ template <bool kAhead>
 }
 
 // One build of it per instruction set and kAhead; the bodies are the same source.
-using MarkFn = void (*)(const MarkArrays&, double, const b2AABB*, double, std::uint8_t*,
+using MarkFn = void (*)(const GrainFields&, double, const b2AABB*, double, std::uint8_t*,
                         std::size_t, std::size_t);
 template <bool kAhead>
-void mark_baseline(const MarkArrays& a, double ahead, const b2AABB* inserted, double scale,
+void mark_baseline(const GrainFields& a, double ahead, const b2AABB* inserted, double scale,
                    std::uint8_t* outside, std::size_t begin, std::size_t end) {
   mark_outside<kAhead>(a, ahead, inserted, scale, outside, begin, end);
 }
 template <bool kAhead>
-ROLLDEM_BUILD_AVX2 void mark_avx2(const MarkArrays& a, double ahead, const b2AABB* inserted,
+ROLLDEM_BUILD_AVX2 void mark_avx2(const GrainFields& a, double ahead, const b2AABB* inserted,
                                    double scale, std::uint8_t* outside, std::size_t begin,
                                    std::size_t end) {
   mark_outside<kAhead>(a, ahead, inserted, scale, outside, begin, end);
 }
 template <bool kAhead>
-ROLLDEM_BUILD_AVX512 void mark_avx512(const MarkArrays& a, double ahead, const b2AABB* inserted,
+ROLLDEM_BUILD_AVX512 void mark_avx512(const GrainFields& a, double ahead, const b2AABB* inserted,
                                        double scale, std::uint8_t* outside, std::size_t begin,
                                        std::size_t end) {
   mark_outside<kAhead>(a, ahead, inserted, scale, outside, begin, end);
@@ -105,7 +102,7 @@ void mark_grains_outside(SimdLevel level, const Grains& g, const std::vector<b2A
       ahead > 0.0
           ? build_for<MarkFn>(level, mark_baseline<true>, mark_avx2<true>, mark_avx512<true>)
           : build_for<MarkFn>(level, mark_baseline<false>, mark_avx2<false>, mark_avx512<false>);
-  const MarkArrays arrays{g.x.data(), g.y.data(), g.r.data(), g.vx.data(), g.vy.data()};
+  const GrainFields arrays = grain_fields(g);
   mark(arrays, ahead, inserted.data(), scale, outside, begin, end);
 }
 

@@ -31,6 +31,10 @@
 
 namespace {
 
+// The paced and the streams' loops multiply by it and add it less itself: a one and a zero the
+// compiler cannot fold away.
+volatile double kOpaqueOne = 1.0;
+
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -130,8 +134,7 @@ double paced_ns(const PacedArrays& arrays, std::size_t n, int work, int passes, 
 }
 
 void print_paced_stream(int passes) {
-  static volatile double opaque_one = 1.0;  // the compiler folds neither one nor zero away
-  const double one = opaque_one;
+  const double one = kOpaqueOne;
   constexpr std::size_t kInCache = 1000, kBeyond = 1000000;
   std::printf(
       "\npaced stream, %d arrays read, modified and written (112 B an element, read and "
@@ -201,8 +204,7 @@ void print_streams_row(int passes, double one) {
 }
 
 void print_streams(int passes) {
-  static volatile double opaque_one = 1.0;
-  const double one = opaque_one;
+  const double one = kOpaqueOne;
   std::printf(
       "\nstreams the prefetchers follow: arrays read, modified and written, no work between, ns "
       "an element (best of %d):\n",
