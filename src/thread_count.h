@@ -12,4 +12,11 @@ namespace rolldem {
 // core unused. Results do not depend on the count.
 int idle_core_threads();
 
+// The threads running other than the reader, from the text of /proc/loadavg: its fourth field
+// "R/T" counts the runnable ones, the reader included. -1 when the text does not hold it.
+int other_running_threads(const char* loadavg);
+
+// Of `cores` (1 or more), those left when `busy` threads of other processes run: at least 1.
+int idle_threads(int cores, int busy);
+
 }  // namespace rolldem
