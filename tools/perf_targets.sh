@@ -1,0 +1,91 @@
+#!/usr/bin/env bash
+# The performance targets of issue 6 measured in one run, as the table of docs/performance.md:
+# each target, what this machine gives now, and whether it is met.
+#
+#   tools/perf_targets.sh [--repeats R] [--cpu C] [--bench PATH]
+#
+#   - 1 core against LAMMPS on the dense panel (tools/lammps_compare.sh, R rounds): >= 5x;
+#   - 2 threads against 1 on the dense panel (rolldem-bench --threads 1,2, inside one run, against
+#     the mean of the two CPUs' 1-thread rates): >= 1.7x;
+#   - the state digest on 1, 2 and 3 threads: the same;
+#   - the 1e6-grain panel's peak memory: <= 400 B/grain;
+#   - the cost per particle-step from 990 to 1e6 grains: flat (reported as the growth, met at
+#     +10% or less: the issue gives no number);
+#   - the broad phase's share of the dense panel's step, from perf's samples where perf runs:
+#     < 15%.
+# Single-thread runs are pinned to CPU C (default 1) when taskset is there. About 4 minutes with
+# R = 3. The host's state matters (see build/bin/rolldem-cores): quote the table with its time.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+repeats=3 cpu=1
+source tools/bench_lib.sh
+parse_options "repeats cpu bench" "$@"
+ensure_bench
+pin=()
+command -v taskset >/dev/null && pin=(taskset -c "$cpu")
+dt_panel=5.8774956710469827e-07  # the scale runs' dt (tools/bench_scale.sh)
+# "median of ...: X ns/particle-step" and "(VmHWM) ... = B B/grain" of one rolldem-bench run.
+ns_of() { sed -nE 's/^median of .*: ([0-9.]+) ns\/particle-step.*/\1/p' <<<"$1"; }
+bytes_of() { sed -nE 's/.*\(VmHWM\) [0-9.]+ MiB = ([0-9]+) B\/grain.*/\1/p' <<<"$1"; }
+echo "load before: $(uptime)" >&2
+
+echo "1/5 rolldem against LAMMPS (dense panel, $repeats rounds)" >&2
+compare=$("${pin[@]}" tools/lammps_compare.sh --repeats "$repeats" --bench "$bench")
+lammps_line=$(grep "^median particle-steps per wall second" <<<"$compare")
+read -r rate_r rate_l ratio_l < <(sed -nE \
+  's/.*: rolldem ([0-9.e+]+), LAMMPS ([0-9.e+]+); ratio rolldem\/LAMMPS ([0-9.]+).*/\1 \2 \3/p' \
+  <<<"$lammps_line")
+
+echo "2/5 2 threads against 1 (dense panel)" >&2
+cpus=()
+[[ ${#pin[@]} -gt 0 && $(nproc) -ge 2 ]] && cpus=(--one-thread-cpus "0,1")
+threads=$("$bench" --rolling C --threads 1,2 "${cpus[@]}" --steps 500 --repeats 11)
+ratio_t=$(sed -nE 's/^  against (the mean of those CPUs|1 thread): [0-9.]+ \(ratio of the medians\), ([0-9.]+) \(median.*/\2/p' \
+            <<<"$threads" | tail -n 1)
+
+echo "3/5 the state digest on 1, 2 and 3 threads" >&2
+digests=()
+for t in 1 2 3; do
+  digests+=("$("$bench" --rolling C --steps 500 --repeats 1 --dt 2e-7 --threads "$t" |
+               sed -nE 's/^state digest after [0-9]+ steps: ([0-9a-f]+)/\1/p')")
+done
+same_bits=0
+[[ "${digests[0]}" == "${digests[1]}" && "${digests[0]}" == "${digests[2]}" ]] && same_bits=1
+
+echo "4/5 990 and 1000405 grains" >&2
+small=$("${pin[@]}" "$bench" --rolling C --columns 44 --rows 23 --steps 10000 --repeats 5 --dt "$dt_panel")
+large=$("${pin[@]}" "$bench" --rolling C --columns 1414 --rows 708 --steps 60 --repeats 5 --dt "$dt_panel")
+ns_small=$(ns_of "$small") ns_large=$(ns_of "$large") bytes_large=$(bytes_of "$large")
+
+echo "5/5 the broad phase's share of the dense panel's step" >&2
+share=""
+if command -v perf >/dev/null; then
+  data=$(mktemp)
+  if "${pin[@]}" perf record -q -e cpu-clock -F 2000 -o "$data" \
+       "$bench" --rolling C --steps 4000 --repeats 1 --dt 2e-7 >/dev/null 2>&1; then
+    # The step's samples: everything once the benchmark steps (setup is a small part at 4000
+    # steps); the broad phase: BroadPhase, its box test and Box2D's tree.
+    share=$(perf report -i "$data" --no-children --sort symbol --stdio 2>/dev/null |
+              awk '/^ +[0-9.]+%/ { p = $1; sub("%", "", p); total += p;
+                                   if ($0 ~ /BroadPhase|mark_avx|mark_baseline|mark_grains|b2DynamicTree/) bp += p }
+                   END { if (total > 0) printf "%.1f", 100 * bp / total }')
+  fi
+  rm -f "$data"
+fi
+echo "load after: $(uptime)" >&2
+
+awk -v rr="$rate_r" -v rl="$rate_l" -v q="$ratio_l" -v t="$ratio_t" -v bits="$same_bits" \
+    -v d="${digests[*]}" -v s="$ns_small" -v l="$ns_large" -v b="$bytes_large" -v bp="$share" '
+function verdict(ok) { return ok ? "met" : "not met" }
+BEGIN {
+  growth = 100 * (l / s - 1)
+  print "| target | now | |"
+  print "|---|---|---|"
+  printf "| >= 5x LAMMPS on 1 core, dense panel | %.2fx (rolldem %s, LAMMPS %s particle-steps/s) | %s |\n", q, rr, rl, verdict(q >= 5)
+  printf "| 2 threads >= 1.7x the 1-thread rate | %.3f | %s |\n", t, verdict(t >= 1.7)
+  printf "| the same bits on 1, 2, 3 threads | %s | %s |\n", d, verdict(bits == 1)
+  printf "| 1e6 grains <= 400 B/grain | %d B/grain, %.2f ns/particle-step | %s |\n", b, l, verdict(b <= 400)
+  printf "| flat cost, 990 grains to 1e6 | %.2f -> %.2f ns/particle-step: %+.0f%% | %s |\n", s, l, growth, verdict(growth <= 10)
+  if (bp == "") print "| broad phase < 15% of a dense step | (perf not available) | |"
+  else printf "| broad phase < 15%% of a dense step | %s%% of the samples | %s |\n", bp, verdict(bp < 15)
+}'
