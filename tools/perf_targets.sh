@@ -31,10 +31,10 @@ echo "load before: $(uptime)" >&2
 
 echo "1/5 rolldem against LAMMPS (dense panel, $repeats rounds)" >&2
 compare=$("${pin[@]}" tools/lammps_compare.sh --repeats "$repeats" --bench "$bench")
-lammps_line=$(grep "^median particle-steps per wall second" <<<"$compare")
+lammps_line=$(grep "^median particle-steps per wall second" <<<"$compare" || true)
 read -r rate_r rate_l ratio_l < <(sed -nE \
   's/.*: rolldem ([0-9.e+]+), LAMMPS ([0-9.e+]+); ratio rolldem\/LAMMPS ([0-9.]+).*/\1 \2 \3/p' \
-  <<<"$lammps_line")
+  <<<"$lammps_line") || true
 
 echo "2/5 2 threads against 1 (dense panel)" >&2
 cpus=()
@@ -73,6 +73,9 @@ if command -v perf >/dev/null; then
   rm -f "$data"
 fi
 echo "load after: $(uptime)" >&2
+for value in rate_r rate_l ratio_l ratio_t ns_small ns_large bytes_large; do
+  [[ -n "${!value:-}" ]] || { echo "perf_targets.sh: no $value in the runs' output (a format changed?)" >&2; exit 1; }
+done
 
 awk -v rr="$rate_r" -v rl="$rate_l" -v q="$ratio_l" -v t="$ratio_t" -v bits="$same_bits" \
     -v d="${digests[*]}" -v s="$ns_small" -v l="$ns_large" -v b="$bytes_large" -v bp="$share" '
