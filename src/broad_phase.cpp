@@ -39,10 +39,9 @@ b2AABB grain_box_of(double x, double y, double r, double scale) {
   return scaled_box(x - r, y - r, x + r, y + r, scale);
 }
 
-// The box test reads x, y, r of GrainFields (grain_records.h), and vx, vy only to look ahead.
-
-// One loop over the grains' arrays that the compiler vectorizes (mark_grains_outside). kAhead:
-// a grain is marked too when its box would have left at x + v ahead (ahead in s).
+// One loop over the grains' arrays that the compiler vectorizes (mark_grains_outside): x, y, r
+// of GrainFields (grain_records.h), and vx, vy only for kAhead, where a grain is marked too when
+// its box would have left at x + v ahead (ahead in s).
 template <bool kAhead>
 [[gnu::always_inline]] inline void mark_outside(const GrainFields& a, double ahead,
                                                 const b2AABB* __restrict inserted, double scale,

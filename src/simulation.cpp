@@ -28,7 +28,7 @@ void Simulation::step(std::vector<ContactLoads>* record) {
   const ForcePassStats pass = force_pass(
       grains, walls, store_,
       {&grain_contact, &wall_contact, dt, record, threads, &force_workspace_, simd, &balance,
-       /*clear_loads=*/true, grain_records_.empty() ? nullptr : grain_records_.data()});
+       /*clear_loads=*/true, grain_records()});
   balance.adapt();
   const Vec2 body_acceleration = body_force.at(time_);
   // The plates' friction: by each of the integrator's threads on the grains it advances, just
@@ -104,9 +104,8 @@ bool Simulation::update_pairs() {
     grain_records_.resize(kGrainRecordDoubles * grains.size());
   else
     grain_records_.clear();
-  double* const records = grain_records_.empty() ? nullptr : grain_records_.data();
   if (!broad_phase_.update(grains, walls, threads, store_.keys, simd, &balance_for_threads(),
-                           records))
+                           grain_records()))
     return false;
   if (!broad_phase_.edits().empty()) {
     store_.history.follow(broad_phase_.edits());

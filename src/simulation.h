@@ -114,6 +114,7 @@ class Simulation {
   // The grains' records (grain_records.h), written by each step's box test and read by its
   // force pass where they pay (grain_records_pay); else empty.
   AlignedVector<double> grain_records_;
+  double* grain_records() { return grain_records_.empty() ? nullptr : grain_records_.data(); }
   // How the threaded loops are cut, from the force pass's timings (thread_balance.h): one
   // balance for each thread count stepped with, so that a run whose `threads` changes back and
   // forth (rolldem-bench --threads 1,2) does not learn the cuts again at each change.

@@ -37,6 +37,9 @@ ensure_bench() {
 # The scale sizes (columns rows of rolldem-bench's hexagonal panel: 990, 9941, 99905 and
 # 1000405 grains) and the steps a run times at each: max(100, 2e7 / grains), some seconds.
 scale_sizes=("44 23" "141 71" "447 224" "1414 708")
+# Their time step, s: 0.5 x the spring limit of the 4950-grain panel (rolldem-bench's default; the
+# lattice's limit does not depend on its size, and a 1e6-grain stability estimate takes minutes).
+scale_dt=5.8774956710469827e-07
 scale_grains() { echo $(( $1 * $2 - $1 / 2 )); }  # columns rows
 scale_steps() { local s=$(( 20000000 / $1 )); (( s < 100 )) && s=100; echo "$s"; }  # grains
 

@@ -17,7 +17,6 @@ rounds=2 threads=1
 source tools/bench_lib.sh
 parse_options "rounds threads bench" "$@"
 ensure_bench
-dt=5.8774956710469827e-07  # 0.5 x the spring limit of the 4950-grain panel (rolldem-bench's default)
 results=$(mktemp)
 trap 'rm -f "$results"' EXIT
 echo "load before: $(uptime)"
@@ -30,7 +29,7 @@ for ((k = 0; k < rounds; ++k)); do
     read -r columns rows <<<"$cr"
     steps=$(scale_steps "$(scale_grains "$columns" "$rows")")
     out=$(OMP_NUM_THREADS="$threads" "$bench" --rolling C --threads "$threads" --columns "$columns" \
-            --rows "$rows" --steps "$steps" --repeats 3 --dt "$dt")
+            --rows "$rows" --steps "$steps" --repeats 3 --dt "$scale_dt")
     grains=$(sed -nE 's/^grains ([0-9]+), closed contacts ([0-9]+).*/\1 \2/p' <<<"$out")
     nsp=$(sed -nE 's/.*: ([0-9.]+) ns\/particle-step, ([0-9.]+) ns\/contact-step.*/\1 \2/p' <<<"$out")
     mem=$(sed -nE 's/.*\(VmHWM\) ([0-9.]+) MiB = ([0-9]+) B\/grain.*/\1 \2/p' <<<"$out")

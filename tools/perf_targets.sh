@@ -23,7 +23,6 @@ parse_options "repeats cpu bench" "$@"
 ensure_bench
 pin=()
 command -v taskset >/dev/null && pin=(taskset -c "$cpu")
-dt_panel=5.8774956710469827e-07  # the scale runs' dt (tools/bench_scale.sh)
 # "median of ...: X ns/particle-step" and "(VmHWM) ... = B B/grain" of one rolldem-bench run.
 ns_of() { sed -nE 's/^median of .*: ([0-9.]+) ns\/particle-step.*/\1/p' <<<"$1"; }
 bytes_of() { sed -nE 's/.*\(VmHWM\) [0-9.]+ MiB = ([0-9]+) B\/grain.*/\1/p' <<<"$1"; }
@@ -52,9 +51,14 @@ done
 same_bits=0
 [[ "${digests[0]}" == "${digests[1]}" && "${digests[0]}" == "${digests[2]}" ]] && same_bits=1
 
-echo "4/5 990 and 1000405 grains" >&2
-small=$("${pin[@]}" "$bench" --rolling C --columns 44 --rows 23 --steps 10000 --repeats 5 --dt "$dt_panel")
-large=$("${pin[@]}" "$bench" --rolling C --columns 1414 --rows 708 --steps 60 --repeats 5 --dt "$dt_panel")
+# The smallest and the largest of the scale sizes (bench_lib.sh), at their time step.
+read -r small_columns small_rows <<<"${scale_sizes[0]}"
+read -r large_columns large_rows <<<"${scale_sizes[-1]}"
+echo "4/5 $(scale_grains "$small_columns" "$small_rows") and $(scale_grains "$large_columns" "$large_rows") grains" >&2
+small=$("${pin[@]}" "$bench" --rolling C --columns "$small_columns" --rows "$small_rows" --steps 10000 \
+          --repeats 5 --dt "$scale_dt")
+large=$("${pin[@]}" "$bench" --rolling C --columns "$large_columns" --rows "$large_rows" --steps 60 \
+          --repeats 5 --dt "$scale_dt")
 ns_small=$(ns_of "$small") ns_large=$(ns_of "$large") bytes_large=$(bytes_of "$large")
 
 echo "5/5 the broad phase's share of the dense panel's step" >&2
