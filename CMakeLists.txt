@@ -43,7 +43,6 @@ add_library(rolldem_core
   src/contact_store.cpp
   src/force_pass.cpp
   src/contact_batch.cpp
-  src/grain_records.cpp
   src/simd_level.cpp
   src/integrator.cpp
   src/stability.cpp
@@ -144,10 +143,6 @@ add_subdirectory(tests)
 
 add_executable(rolldem-box2d-probe tools/box2d_probe.cpp)
 target_link_libraries(rolldem-box2d-probe PRIVATE rolldem_scenes)
-
-# Temporal blocking (several steps a sweep over the grains) measured on the dense panel.
-add_executable(rolldem-wavefront tools/wavefront_probe.cpp)
-target_link_libraries(rolldem-wavefront PRIVATE rolldem_scenes)
 
 # One core's memory bandwidth, for the limit per contact in docs/benchmarks.md.
 add_executable(rolldem-stream tools/stream_probe.cpp)

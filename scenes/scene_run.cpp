@@ -128,7 +128,7 @@ std::string snapshot_name(double displacement) {
 
 // Where the grains were when loading began: the origin of snapshot displacements and rotations.
 struct ReferencePositions {
-  AlignedVector<double> x, y, theta;  // m, m, rad (copies of the grains' arrays)
+  std::vector<double> x, y, theta;  // m, m, rad (copies of the grains' fields)
 };
 
 void write_snapshot(const std::filesystem::path& dir, double displacement, const Grains& g,
@@ -289,7 +289,7 @@ RunState fresh_state(Simulation& sim, const SceneProbe& probe, const SceneRunOpt
   if (o.before_loading && std::isfinite(sim.dt))
     if (const std::string why = o.before_loading(sim); !why.empty()) throw std::runtime_error(why);
   st.strain_ref = strain_reference(sim.grains, touching_pairs(sim, kNearContact), kNearContact);
-  st.reference = {sim.grains.x, sim.grains.y, sim.grains.theta};
+  st.reference = {sim.grains.x.values(), sim.grains.y.values(), sim.grains.theta.values()};
   write_reference(o.out, sim.grains);
   st.reach = energy_reach_of(sim);
   const EnergyLedger e0 = sim.energy();

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <cstring>
 #include <iterator>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -39,48 +40,128 @@ b2AABB grain_box_of(double x, double y, double r, double scale) {
   return scaled_box(x - r, y - r, x + r, y + r, scale);
 }
 
-// One loop over the grains' arrays that the compiler vectorizes (mark_grains_outside): x, y, r
-// of GrainFields (grain_records.h), and vx, vy only for kAhead, where a grain is marked too when
-// its box would have left at x + v ahead (ahead in s).
+// Bounds for centre_range: the smallest float at least `v`, the largest at most.
+float float_at_least(double v) {
+  float f = static_cast<float>(v);
+  if (static_cast<double>(f) < v) f = std::nextafter(f, std::numeric_limits<float>::infinity());
+  return f;
+}
+float float_at_most(double v) {
+  float f = static_cast<float>(v);
+  if (static_cast<double>(f) > v) f = std::nextafter(f, -std::numeric_limits<float>::infinity());
+  return f;
+}
+// A centre bound v (m) of a grain of radius r moved up (true) or down by 2^-40 (|v| + r) + 1e-300:
+// more than the rounding of the test's own c -+ r and (c -+ r) s, and of the bound's arithmetic.
+double inwards(double v, double r, bool up) {
+  const double slack = (std::abs(v) + r) * 0x1p-40 + 1e-300;
+  return up ? v + slack : v - slack;
+}
+
+// One grain's box test: whether its box at (x, y) with radius r has left the tree box of
+// `inserted`, or with kAhead would have at x + v ahead (ahead in s).
 template <bool kAhead>
-[[gnu::always_inline]] inline void mark_outside(const GrainFields& a, double ahead,
+[[gnu::always_inline]] inline bool outside_box(const b2AABB& inserted, double x, double y, double r,
+                                               double vx, double vy, double ahead, double scale) {
+  const b2AABB tree_box = tree_box_of(inserted);
+  bool out = !tree_box_still_valid(tree_box, grain_box_of(x, y, r, scale));
+  if constexpr (kAhead)
+    out |= !tree_box_still_valid(tree_box, grain_box_of(x + vx * ahead, y + vy * ahead, r, scale));
+  return out;
+}
+// The test of `count` grains from their fields in arrays (x, y, r; vx, vy for kAhead): one loop
+// that the compiler vectorizes.
+template <bool kAhead>
+[[gnu::always_inline]] inline void mark_fields(
+    const double* __restrict x, const double* __restrict y, const double* __restrict r,
+    const double* __restrict vx, const double* __restrict vy, double ahead,
+    const b2AABB* __restrict inserted, double scale, std::uint8_t* __restrict outside,
+    std::size_t count) {
+  for (std::size_t l = 0; l < count; ++l)
+    outside[l] = outside_box<kAhead>(inserted[l], x[l], y[l], r[l], vx[l], vy[l], ahead, scale);
+}
+// Grains [begin, end)'s test (mark_grains_outside) from their records: 64 at a time staged as
+// fields (eight records loaded whole and transposed for registers of kWidth doubles,
+// grain_records.h; the rest one by one), then tested by mark_fields.
+template <int kWidth, bool kAhead>
+[[gnu::always_inline]] inline void mark_outside(const double* __restrict records, double ahead,
                                                 const b2AABB* __restrict inserted, double scale,
-                                                std::uint8_t* __restrict outside,
-                                                std::size_t begin, std::size_t end) {
-  const double* __restrict x = a.x;
-  const double* __restrict y = a.y;
-  const double* __restrict r = a.r;
-  const double* __restrict vx = a.vx;
-  const double* __restrict vy = a.vy;
-  for (std::size_t i = begin; i < end; ++i) {
-    const b2AABB tree_box = tree_box_of(inserted[i]);
-    bool out = !tree_box_still_valid(tree_box, grain_box_of(x[i], y[i], r[i], scale));
-    if constexpr (kAhead)
-      out |= !tree_box_still_valid(
-          tree_box, grain_box_of(x[i] + vx[i] * ahead, y[i] + vy[i] * ahead, r[i], scale));
-    outside[i - begin] = out;
+                                                std::uint8_t* __restrict outside, std::size_t begin,
+                                                std::size_t end) {
+  constexpr std::size_t kChunk = 64;  // grains whose fields are staged at a time
+  alignas(64) double x[kChunk], y[kChunk], r[kChunk], vx[kChunk], vy[kChunk];
+  for (std::size_t first = begin; first < end; first += kChunk) {
+    const std::size_t count = std::min(kChunk, end - first);
+    std::size_t l = 0;
+    for (; l + 8 <= count; l += 8) {
+      EightDoubles rows[8], fields[8];
+      std::memcpy(rows, records + kGrainRecordDoubles * (first + l), sizeof rows);
+      transpose_records<kWidth>(rows, fields);
+      std::memcpy(x + l, &fields[slot_x], sizeof fields[0]);
+      std::memcpy(y + l, &fields[slot_y], sizeof fields[0]);
+      std::memcpy(r + l, &fields[slot_r], sizeof fields[0]);
+      if constexpr (kAhead) {
+        std::memcpy(vx + l, &fields[slot_vx], sizeof fields[0]);
+        std::memcpy(vy + l, &fields[slot_vy], sizeof fields[0]);
+      }
+    }
+    for (; l < count; ++l) {
+      const double* grain = records + kGrainRecordDoubles * (first + l);
+      x[l] = grain[slot_x], y[l] = grain[slot_y], r[l] = grain[slot_r];
+      vx[l] = grain[slot_vx], vy[l] = grain[slot_vy];
+    }
+    mark_fields<kAhead>(x, y, r, vx, vy, ahead, inserted + first, scale, outside + (first - begin),
+                        count);
   }
 }
 
+// How many of `count` grains from their fields in arrays have left their tree boxes (the
+// leapfrog's test, BroadPhase::any_outside).
+[[gnu::always_inline]] inline std::size_t count_outside(const double* __restrict x,
+                                                        const double* __restrict y,
+                                                        const double* __restrict r,
+                                                        const b2AABB* __restrict inserted,
+                                                        double scale, std::size_t count) {
+  std::size_t outside = 0;
+  for (std::size_t l = 0; l < count; ++l)
+    outside += outside_box<false>(inserted[l], x[l], y[l], r[l], 0.0, 0.0, 0.0, scale);
+  return outside;
+}
+using CountFn = std::size_t (*)(const double*, const double*, const double*, const b2AABB*, double,
+                                std::size_t);
+std::size_t count_baseline(const double* x, const double* y, const double* r,
+                           const b2AABB* inserted, double scale, std::size_t count) {
+  return count_outside(x, y, r, inserted, scale, count);
+}
+ROLLDEM_BUILD_AVX2 std::size_t count_avx2(const double* x, const double* y, const double* r,
+                                          const b2AABB* inserted, double scale, std::size_t count) {
+  return count_outside(x, y, r, inserted, scale, count);
+}
+ROLLDEM_BUILD_AVX512 std::size_t count_avx512(const double* x, const double* y, const double* r,
+                                              const b2AABB* inserted, double scale,
+                                              std::size_t count) {
+  return count_outside(x, y, r, inserted, scale, count);
+}
+
 // One build of it per instruction set and kAhead; the bodies are the same source.
-using MarkFn = void (*)(const GrainFields&, double, const b2AABB*, double, std::uint8_t*,
-                        std::size_t, std::size_t);
+using MarkFn = void (*)(const double*, double, const b2AABB*, double, std::uint8_t*, std::size_t,
+                        std::size_t);
 template <bool kAhead>
-void mark_baseline(const GrainFields& a, double ahead, const b2AABB* inserted, double scale,
+void mark_baseline(const double* records, double ahead, const b2AABB* inserted, double scale,
                    std::uint8_t* outside, std::size_t begin, std::size_t end) {
-  mark_outside<kAhead>(a, ahead, inserted, scale, outside, begin, end);
+  mark_outside<2, kAhead>(records, ahead, inserted, scale, outside, begin, end);
 }
 template <bool kAhead>
-ROLLDEM_BUILD_AVX2 void mark_avx2(const GrainFields& a, double ahead, const b2AABB* inserted,
-                                   double scale, std::uint8_t* outside, std::size_t begin,
-                                   std::size_t end) {
-  mark_outside<kAhead>(a, ahead, inserted, scale, outside, begin, end);
+ROLLDEM_BUILD_AVX2 void mark_avx2(const double* records, double ahead, const b2AABB* inserted,
+                                  double scale, std::uint8_t* outside, std::size_t begin,
+                                  std::size_t end) {
+  mark_outside<4, kAhead>(records, ahead, inserted, scale, outside, begin, end);
 }
 template <bool kAhead>
-ROLLDEM_BUILD_AVX512 void mark_avx512(const GrainFields& a, double ahead, const b2AABB* inserted,
-                                       double scale, std::uint8_t* outside, std::size_t begin,
-                                       std::size_t end) {
-  mark_outside<kAhead>(a, ahead, inserted, scale, outside, begin, end);
+ROLLDEM_BUILD_AVX512 void mark_avx512(const double* records, double ahead, const b2AABB* inserted,
+                                      double scale, std::uint8_t* outside, std::size_t begin,
+                                      std::size_t end) {
+  mark_outside<8, kAhead>(records, ahead, inserted, scale, outside, begin, end);
 }
 
 std::uint32_t slot_of(std::uint32_t body, std::size_t grain_count) {
@@ -101,8 +182,89 @@ void mark_grains_outside(SimdLevel level, const Grains& g, const std::vector<b2A
       ahead > 0.0
           ? build_for<MarkFn>(level, mark_baseline<true>, mark_avx2<true>, mark_avx512<true>)
           : build_for<MarkFn>(level, mark_baseline<false>, mark_avx2<false>, mark_avx512<false>);
-  const GrainFields arrays = grain_fields(g);
-  mark(arrays, ahead, inserted.data(), scale, outside, begin, end);
+  mark(g.records.data(), ahead, inserted.data(), scale, outside, begin, end);
+}
+
+namespace {
+
+// One axis of centre_range: the centres c for which the box [c - r, c + r] (m; in Box2D units
+// v = (c - r) s and w = (c + r) s, rounded outwards by round_down / round_up to lo and hi) passes
+// the test against the tree box [T1, T2] = inserted -+ M (M = b2_aabbExtension):
+//  - T1 <= lo: round_down gives float(v - |v| 2^-22 - 1e-30), at least T1 (a float) once
+//    v - |v| 2^-22 - 1e-30 >= T1, which holds once v >= T1 + |T1| 2^-21 + 2e-30 (for |v| near
+//    |T1|, 1 / (1 - 2^-22) < 1 + 2^-21 with room);
+//  - hi <= T2 likewise once w <= T2 - |T2| 2^-21 - 2e-30;
+//  - the box not too small for the tree box, (lo - M) - 4M <= T1 in float: lo <= v (round_down
+//    rounds v down by at least |v| 2^-22 before the float's half ulp, |v| 2^-24), and two float
+//    subtractions round by at most an ulp of |T1| + 5M each, so it holds once
+//    v <= T1 + 5M - 4 ulp, ulp = (|T1| + 5M) 2^-23;
+//  - and (hi + M) + 4M >= T2 once w >= T2 - 5M + 4 ulp of |T2| + 5M.
+// Each bound on c then moved inwards by far more than the double arithmetic's rounding.
+void axis_range(float inserted_lo, float inserted_hi, double r, double scale, float& c_lo,
+                float& c_hi) {
+  const float margin = b2_aabbExtension;
+  const double t1 = static_cast<float>(inserted_lo - margin);
+  const double t2 = static_cast<float>(inserted_hi + margin);
+  const double big_margin = 5.0 * margin;
+  const double ulp1 = (std::abs(t1) + big_margin) * 0x1p-23;
+  const double ulp2 = (std::abs(t2) + big_margin) * 0x1p-23;
+  const double v_min = t1 + std::abs(t1) * 0x1p-21 + 2e-30;
+  const double v_max = t1 + big_margin - 4.0 * ulp1;
+  const double w_max = t2 - std::abs(t2) * 0x1p-21 - 2e-30;
+  const double w_min = t2 - big_margin + 4.0 * ulp2;
+  const double lo =
+      std::max(inwards(v_min / scale + r, r, true), inwards(w_min / scale - r, r, true));
+  const double hi =
+      std::min(inwards(v_max / scale + r, r, false), inwards(w_max / scale - r, r, false));
+  c_lo = float_at_least(lo);
+  c_hi = float_at_most(hi);
+}
+
+}  // namespace
+
+CentreRange centre_range(const b2AABB& inserted, double r, double scale) {
+  CentreRange out;
+  axis_range(inserted.lowerBound.x, inserted.upperBound.x, r, scale, out.x_lo, out.x_hi);
+  axis_range(inserted.lowerBound.y, inserted.upperBound.y, r, scale, out.y_lo, out.y_hi);
+  return out;
+}
+
+namespace {
+
+// How many of `count` centres lie outside their ranges (the leapfrog's first test).
+[[gnu::always_inline]] inline std::size_t count_out_of_range(const double* __restrict x,
+                                                             const double* __restrict y,
+                                                             const CentreRange* __restrict range,
+                                                             std::size_t count) {
+  std::size_t out = 0;
+  for (std::size_t l = 0; l < count; ++l)
+    out += !((x[l] >= range[l].x_lo) & (x[l] <= range[l].x_hi) & (y[l] >= range[l].y_lo) &
+             (y[l] <= range[l].y_hi));
+  return out;
+}
+using RangeFn = std::size_t (*)(const double*, const double*, const CentreRange*, std::size_t);
+std::size_t range_baseline(const double* x, const double* y, const CentreRange* range,
+                           std::size_t count) {
+  return count_out_of_range(x, y, range, count);
+}
+ROLLDEM_BUILD_AVX2 std::size_t range_avx2(const double* x, const double* y,
+                                          const CentreRange* range, std::size_t count) {
+  return count_out_of_range(x, y, range, count);
+}
+ROLLDEM_BUILD_AVX512 std::size_t range_avx512(const double* x, const double* y,
+                                              const CentreRange* range, std::size_t count) {
+  return count_out_of_range(x, y, range, count);
+}
+
+}  // namespace
+
+bool BroadPhase::any_outside(SimdLevel simd, std::size_t first, std::size_t count, const double* x,
+                             const double* y, const double* r) const {
+  if (first + count > grain_range_.size()) return true;  // not all in the tree yet
+  const RangeFn range_fn = build_for<RangeFn>(simd, range_baseline, range_avx2, range_avx512);
+  if (range_fn(x, y, grain_range_.data() + first, count) == 0) return false;
+  const CountFn count_fn = build_for<CountFn>(simd, count_baseline, count_avx2, count_avx512);
+  return count_fn(x, y, r, grain_inserted_.data() + first, scale_, count) > 0;
 }
 
 b2AABB BroadPhase::grain_box(const Grains& g, std::size_t i) const {
@@ -133,6 +295,7 @@ void BroadPhase::add_proxies(const Grains& grains, const Walls& walls) {
   while (grain_proxy_.size() < grains.size()) {
     const auto i = static_cast<std::uint32_t>(grain_proxy_.size());
     grain_inserted_.push_back(grain_box(grains, i));
+    grain_range_.push_back(centre_range(grain_inserted_.back(), grains.r[i], scale_));
     grain_proxy_.push_back(create_proxy(grain_inserted_.back(), i));
   }
   while (wall_proxy_.size() < walls.size()) {
@@ -147,7 +310,7 @@ bool BroadPhase::update(const Grains& grains, const Walls& walls, int threads, S
 }
 
 bool BroadPhase::update(const Grains& grains, const Walls& walls, int threads, PairList& pairs,
-                        SimdLevel simd, const ThreadBalance* balance, double* grain_records) {
+                        SimdLevel simd, const ThreadBalance* balance, BoxTestKnown known) {
   moved_bodies_.clear();
   edits_.clear();
   const bool grown = grain_proxy_.size() < grains.size() || wall_proxy_.size() < walls.size();
@@ -193,21 +356,27 @@ bool BroadPhase::update(const Grains& grains, const Walls& walls, int threads, P
         if (t.flags[i]) found(begin + i);
     }
   };
-  // Marks and counts each thread's grains outside now, or within `ahead` seconds; writes their
-  // records too when given `records`.
-  const auto run_box_test = [&](double ahead, double* records) {
+  // Marks and counts each thread's grains outside now, or within `ahead` seconds.
+  const auto run_box_test = [&](double ahead) {
     ThreadTeam::local().run(blocks, [&](int k) {
       BoxTestScratch& mine = box_test_[k];
       const std::size_t begin = box_test_first_[k], end = box_test_first_[k + 1];
       mark_grains_outside(simd, grains, grain_inserted_, scale_, begin, end, mine.flags.data(),
                           ahead);
-      if (records) write_grain_records(simd, grain_fields(grains), begin, end, records);
+      if (ahead == 0.0 && known == BoxTestKnown::nothing)  // the radii may have changed
+        for (std::size_t i = begin; i < end; ++i)
+          grain_range_[i] = centre_range(grain_inserted_[i], grains.r[i], scale_);
       std::size_t outside = 0;
       scan(mine, begin, end, [&](std::size_t) { ++outside; });
       mine.outside = outside;
     });
   };
-  run_box_test(0.0, grain_records);
+  if (known == BoxTestKnown::none_outside && !grown) {
+    for (BoxTestScratch& t : box_test_) t.outside = 0;
+    ++box_tests_skipped_;
+  } else {
+    run_box_test(0.0);
+  }
   // When some grain has left its box, the pairs are rebuilt: with them the boxes of the
   // grains that would leave within the anticipation time (set_anticipation_time), so that the
   // next rebuilds come fewer (a flying grain leaves its box every few tens of steps, each at
@@ -215,7 +384,7 @@ bool BroadPhase::update(const Grains& grains, const Walls& walls, int threads, P
   if (!grown && anticipation_time_ > 0.0 &&
       std::any_of(box_test_.begin(), box_test_.end(),
                   [](const BoxTestScratch& t) { return t.outside > 0; }))
-    run_box_test(anticipation_time_, nullptr);
+    run_box_test(anticipation_time_);
   // The bodies whose boxes leave: the grains found outside, and the walls by the same test.
   // On a full rebuild every body is queried (moved_bodies_ names all), else only these.
   const std::size_t first_leaving = moved_bodies_.size();
@@ -274,7 +443,12 @@ bool BroadPhase::update(const Grains& grains, const Walls& walls, int threads, P
     const bool wall = (body & PairKey::wall_bit) != 0;
     const b2AABB box = wall ? wall_box(walls[body & ~PairKey::wall_bit]) : grain_box(grains, body);
     if (!tree_->MoveProxy(proxy_of(body), box, no_displacement)) continue;
-    (wall ? wall_inserted_[body & ~PairKey::wall_bit] : grain_inserted_[body]) = box;
+    if (wall) {
+      wall_inserted_[body & ~PairKey::wall_bit] = box;
+    } else {
+      grain_inserted_[body] = box;
+      grain_range_[body] = centre_range(box, grains.r[body], scale_);
+    }
     ++reinserted;
   }
   if (grown) {
@@ -356,12 +530,16 @@ void BroadPhase::restore(const BroadPhaseState& state, std::size_t grain_count,
   wall_proxy_.clear();
   grain_inserted_.clear();
   wall_inserted_.clear();
+  grain_range_.clear();
   for (std::uint32_t i = 0; i < grain_count; ++i)
     grain_proxy_.push_back(create_proxy(state.grain_boxes[i], i));
   for (std::uint32_t k = 0; k < wall_count; ++k)
     wall_proxy_.push_back(create_proxy(state.wall_boxes[k], PairKey::wall_bit | k));
   grain_inserted_ = state.grain_boxes;
   wall_inserted_ = state.wall_boxes;
+  // No radii here: ranges that hold no centre, until the next update's box test computes them.
+  const float inf = std::numeric_limits<float>::infinity();
+  grain_range_.assign(grain_count, CentreRange{inf, -inf, inf, -inf});
   pairs_ = state.pairs;
   count_pairs(pairs_, grain_count, wall_count);
   edits_.clear();

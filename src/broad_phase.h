@@ -54,6 +54,18 @@ inline b2AABB tree_box_of(const b2AABB& inserted) {
   return box;
 }
 
+// The centres (m) at which a grain of radius r (m) whose box was (re)inserted as `inserted` (Box2D
+// units, `scale` per metre) passes the box test, conservatively: at any centre in [x_lo, x_hi] x
+// [y_lo, y_hi] tree_box_still_valid(tree_box_of(inserted), its box) holds; outside, the test
+// itself decides. Derived from the test's float operations with their rounding bounded
+// (broad_phase.cpp), every bound rounded inwards to float; the range is empty (x_lo > x_hi)
+// where none is sure. The leapfrog's box test (BroadPhase::any_outside) compares centres with it
+// instead of building the boxes: 4 comparisons a grain instead of ~40 operations.
+struct CentreRange {
+  float x_lo, x_hi, y_lo, y_hi;  // m
+};
+CentreRange centre_range(const b2AABB& inserted, double r, double scale);
+
 // For the grains [begin, end): outside[i - begin] = 1 where grain i's box (BroadPhase's, in Box2D
 // units `scale` per metre) has left its tree box, tree_box_of(inserted[i]), by
 // tree_box_still_valid, or, with `ahead` > 0 (s), would have left it at x + v ahead; else 0
@@ -97,12 +109,30 @@ class BroadPhase {
   // are stored once): `pairs` holds the candidates this broad phase last gave, and is edited in
   // place into the new ones; edits() then turns any array kept in its order (the histories)
   // likewise, until the next update. Once used so, pairs() is not kept up to date: hand it
-  // over first with take_pairs(). `grain_records`, when set (kGrainRecordDoubles a grain):
-  // the box test's threads also write each grain's record there (grain_records.h) from the same
-  // fields, as they test it.
+  // over first with take_pairs(). `known`: what the caller knows of the grains since the
+  // last update (BoxTestKnown).
+  enum class BoxTestKnown : std::uint8_t {
+    nothing,       // they may have been moved or resized by hand: test them all, their centre
+                   // ranges from their radii as they are now
+    some_outside,  // any_outside said so of some at their present positions, radii unchanged:
+                   // test them all
+    none_outside,  // any_outside said none was, of every grain at its present position, radii
+                   // unchanged: the box test is not run again
+  };
   bool update(const Grains& grains, const Walls& walls, int threads, PairList& pairs,
               SimdLevel simd = SimdLevel::best, const ThreadBalance* balance = nullptr,
-              double* grain_records = nullptr);
+              BoxTestKnown known = BoxTestKnown::nothing);
+  // The box test of grains [first, first + count) at centres (x[l], y[l]) with radii r[l] (m;
+  // l = i - first), in the build `simd`: whether any of their boxes has left its tree box, as
+  // update's own test would find (true too for a grain not yet in the tree): by their centre
+  // ranges, and where a centre lies outside its range, by the test itself. The leapfrog asks
+  // this of the positions it has just written, while they are in its registers and caches, so
+  // that the next update need not read every grain again. Safe to call from several threads
+  // on different grains.
+  bool any_outside(SimdLevel simd, std::size_t first, std::size_t count, const double* x,
+                   const double* y, const double* r) const;
+  // Updates told none_outside, so far (diagnostics, not checkpointed).
+  std::int64_t box_tests_skipped() const { return box_tests_skipped_; }
   const PairEdits& edits() const { return edits_; }
   // Moves the pair list out (after restore(), to an owner that passes it to update()).
   PairList take_pairs() { return std::move(pairs_); }
@@ -164,6 +194,9 @@ class BroadPhase {
   std::unique_ptr<b2DynamicTree> tree_;
   std::vector<std::int32_t> grain_proxy_, wall_proxy_;
   std::vector<b2AABB> grain_inserted_, wall_inserted_;  // box of the last (re)insertion
+  // Per grain: centre_range of its inserted box and its radius when last computed: at each
+  // (re)insertion and at each update told BoxTestKnown::nothing (the radius may have changed).
+  std::vector<CentreRange> grain_range_;
   // Per body slot (slot_of in broad_phase.cpp): how many candidate pairs it is in. A body in
   // none, as most re-inserted grains are (thrown clear of the panel), has no pairs to look up.
   std::vector<std::uint32_t> pair_count_;
@@ -189,6 +222,7 @@ class BroadPhase {
   std::int64_t reinsertions_ = 0;
   std::int64_t pairs_before_lookups_ = 0;
   std::int64_t list_scans_ = 0;
+  std::int64_t box_tests_skipped_ = 0;
 };
 
 }  // namespace rolldem

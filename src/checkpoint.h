@@ -130,10 +130,21 @@ template <typename A, Same<Vec2> T>
 void io(A& a, T& v) {
   a(v.x, v.y);
 }
+// The record fields (grain_records.h) one array each, in the order the fields had as arrays:
+// the file does not depend on how the grains are laid out in memory.
 template <typename A, Same<Grains> T>
 void io(A& a, T& g) {
-  a(g.x, g.y, g.theta, g.vx, g.vy, g.omega, g.r, g.m, g.I, g.held, g.fx, g.fy, g.moment, g.fx_ext,
-    g.fy_ext, g.moment_ext);
+  if constexpr (std::is_const_v<T>) {
+    a(g.x.values(), g.y.values(), g.theta.values(), g.vx.values(), g.vy.values(), g.omega.values(),
+      g.r.values(), g.m.values());
+  } else {
+    std::vector<double> x, y, theta, vx, vy, omega, r, m;
+    a(x, y, theta, vx, vy, omega, r, m);
+    for (const auto* v : {&y, &theta, &vx, &vy, &omega, &r, &m})
+      if (v->size() != x.size()) a.corrupted("grain arrays of different lengths");
+    g.assign_records(x, y, vx, vy, omega, r, theta, m);
+  }
+  a(g.I, g.held, g.fx, g.fy, g.moment, g.fx_ext, g.fy_ext, g.moment_ext);
 }
 template <typename A, Same<Wall> T>
 void io(A& a, T& w) {

@@ -46,65 +46,22 @@ template <bool kCapped>
   }
 }
 
-// One side's (A's or B's) grain fields, lane by lane, staged for a batch. A's for a batch whose A
-// grains lie within kSpan consecutive grains (the store is sorted by A, so a full batch usually
-// does): one vector load a field from the first lane's A and a permute a half-batch, instead of
-// a load a lane and field (stage_a_side). Both sides' from the grains' records when the pass
-// has them (stage_side_records).
-constexpr std::size_t kSpan = 8;
+// One side's (A's or B's) grain fields, lane by lane, staged for a full batch from the grains'
+// records (stage_side): each half's eight records loaded whole and transposed into six fields of
+// eight lanes, instead of a load a lane and field.
 struct SideFields {
   alignas(64) double x[ContactBatch::kLanes], y[ContactBatch::kLanes];
   alignas(64) double vx[ContactBatch::kLanes], vy[ContactBatch::kLanes];
   alignas(64) double omega[ContactBatch::kLanes], r[ContactBatch::kLanes];
 };
-typedef double SpanValues __attribute__((vector_size(8 * kSpan)));
-typedef std::int64_t SpanIndices __attribute__((vector_size(8 * kSpan)));
 
-// out[l] = field[first + lane[l]] for the 16 lanes, lane[] in two halves of kSpan. Vector values
-// never cross a call that is not inlined (the builds pass them differently), hence always_inline.
-[[gnu::always_inline]] inline void permute_field(const double* field, std::uint32_t first,
-                                                 const SpanIndices (&lane)[2], double* out) {
-  SpanValues values;
-  std::memcpy(&values, field + first, sizeof values);
-  const SpanValues low = __builtin_shuffle(values, lane[0]);
-  const SpanValues high = __builtin_shuffle(values, lane[1]);
-  std::memcpy(out, &low, sizeof low);
-  std::memcpy(out + kSpan, &high, sizeof high);
-}
-
-// Fills `a` for the n lanes of `in` and returns true, or returns false when the batch is short
-// or its A grains do not lie within kSpan grains that exist.
-[[gnu::always_inline]] inline bool stage_a_side(const BatchInput& in, std::size_t n,
-                                                SideFields& a) {
-  static_assert(ContactBatch::kLanes == 2 * kSpan);
-  if (n != ContactBatch::kLanes) return false;
-  const std::uint32_t first = in.keys[0].a;
-  if (in.keys[n - 1].a - first >= kSpan || first + kSpan > in.n_grains) return false;
-  // Each half's lanes from its eight keys as one vector: A is the low half of a key's 8 bytes
-  // (x86 is little-endian). Lane by lane, the 16 scalar stores stalled the vector load that
-  // read them back (store forwarding fails), 4% of the kernel.
-  static_assert(offsetof(PairKey, a) == 0 && sizeof(PairKey) == sizeof(std::int64_t));
-  SpanIndices half[2];
-  for (std::size_t h = 0; h < 2; ++h) {
-    SpanIndices keys;
-    std::memcpy(&keys, in.keys + h * kSpan, sizeof keys);
-    half[h] = (keys & 0xFFFFFFFF) - static_cast<std::int64_t>(first);
-  }
-  permute_field(in.x, first, half, a.x);
-  permute_field(in.y, first, half, a.y);
-  permute_field(in.vx, first, half, a.vx);
-  permute_field(in.vy, first, half, a.vy);
-  permute_field(in.omega, first, half, a.omega);
-  permute_field(in.r, first, half, a.r);
-  return true;
-}
-
-// Fills `side` for a full batch from the grains' records (grain_records.h): kB, each lane's B
-// grain (its A for a wall, as lane() reads it), else its A. Each half's eight records loaded
-// whole and transposed into six fields of eight lanes.
+// Fills `side` for a full batch: kB, each lane's B grain (its A for a wall, as lane() reads it),
+// else its A.
 template <bool kB>
-[[gnu::always_inline]] inline void stage_side_records(const BatchInput& in, SideFields& side) {
+[[gnu::always_inline]] inline void stage_side(const BatchInput& in, SideFields& side) {
   static_assert(ContactBatch::kLanes == 16 && kGrainRecordBytes == sizeof(EightDoubles));
+  static_assert(slot_x == 0 && slot_y == 1 && slot_vx == 2 && slot_vy == 3 && slot_omega == 4 &&
+                slot_r == 5);
   for (std::size_t half = 0; half < 2; ++half) {
     EightDoubles records[8], fields[8];
     for (std::size_t l = 0; l < 8; ++l) {
@@ -113,16 +70,16 @@ template <bool kB>
       std::memcpy(&records[l], in.records + kGrainRecordDoubles * grain, sizeof records[l]);
     }
     transpose8(records, fields);
-    std::memcpy(side.x + 8 * half, &fields[0], sizeof fields[0]);
-    std::memcpy(side.y + 8 * half, &fields[1], sizeof fields[1]);
-    std::memcpy(side.vx + 8 * half, &fields[2], sizeof fields[2]);
-    std::memcpy(side.vy + 8 * half, &fields[3], sizeof fields[3]);
-    std::memcpy(side.omega + 8 * half, &fields[4], sizeof fields[4]);
-    std::memcpy(side.r + 8 * half, &fields[5], sizeof fields[5]);
+    std::memcpy(side.x + 8 * half, &fields[slot_x], sizeof fields[0]);
+    std::memcpy(side.y + 8 * half, &fields[slot_y], sizeof fields[0]);
+    std::memcpy(side.vx + 8 * half, &fields[slot_vx], sizeof fields[0]);
+    std::memcpy(side.vy + 8 * half, &fields[slot_vy], sizeof fields[0]);
+    std::memcpy(side.omega + 8 * half, &fields[slot_omega], sizeof fields[0]);
+    std::memcpy(side.r + 8 * half, &fields[slot_r], sizeof fields[0]);
   }
 }
 
-// A lane's grain's fields: staged (lane l of `side`) or from the arrays by index.
+// A lane's grain's fields: staged (lane l of `side`) or from its record by index.
 struct LaneGrain {
   double x, y, vx, vy, omega, r;
 };
@@ -130,19 +87,21 @@ template <bool kStaged>
 [[gnu::always_inline]] inline LaneGrain lane_grain(const BatchInput& __restrict in,
                                                    const SideFields& __restrict side,
                                                    std::size_t l, std::uint32_t index) {
-  if constexpr (kStaged)
+  if constexpr (kStaged) {
     return {side.x[l], side.y[l], side.vx[l], side.vy[l], side.omega[l], side.r[l]};
-  else
-    return {in.x[index], in.y[index], in.vx[index], in.vy[index], in.omega[index], in.r[index]};
+  } else {
+    const std::size_t at = kGrainRecordDoubles * static_cast<std::size_t>(index);
+    return {in.records[at + slot_x],  in.records[at + slot_y],     in.records[at + slot_vx],
+            in.records[at + slot_vy], in.records[at + slot_omega], in.records[at + slot_r]};
+  }
 }
 
 // One lane: disk_disk_frame, the first-met overlap, contact_law<M>, rolling_force_excess_work
-// and distribute_loads, each step as in the scalar functions (MODEL.md sections 2-4). kStagedA:
-// A's fields from `a_side`, else from the grains by index; kStagedB likewise B's from `b_side`
-// (staged from the records only, with A's). kSliding: the
+// and distribute_loads, each step as in the scalar functions (MODEL.md sections 2-4). kStaged:
+// A's fields from `a_side` and B's from `b_side`, else from the records by index. kSliding: the
 // branches where the sliding cap or the total cap binds too; without (for a batch where no
 // contact slid at the last steps), a lane that slides goes to the scalar law.
-template <ContactMechanisms M, bool kPaper, bool kStagedA, bool kSliding, bool kStagedB>
+template <ContactMechanisms M, bool kPaper, bool kStaged, bool kSliding>
 [[gnu::always_inline]] inline void lane(const BatchInput& __restrict in, ContactBatch& __restrict b,
                                         std::size_t l, const LaneParams& p,
                                         const SideFields& __restrict a_side,
@@ -157,8 +116,8 @@ template <ContactMechanisms M, bool kPaper, bool kStagedA, bool kSliding, bool k
   const std::uint32_t i = key_a, j = wall ? key_a : key_b;
   const double h_f_s = in.f_s[l], h_f_r = in.f_r[l], h_m_s = in.m_s[l];
   const double h_u_n_prev = in.u_n_prev[l];
-  const LaneGrain a = lane_grain<kStagedA>(in, a_side, l, i);
-  const LaneGrain b_grain = lane_grain<kStagedB>(in, b_side, l, j);
+  const LaneGrain a = lane_grain<kStaged>(in, a_side, l, i);
+  const LaneGrain b_grain = lane_grain<kStaged>(in, b_side, l, j);
   const double a_x = a.x, a_y = a.y, a_vx = a.vx, a_vy = a.vy, a_omega = a.omega, r_a = a.r;
   const double b_x = b_grain.x, b_y = b_grain.y, b_vx = b_grain.vx, b_vy = b_grain.vy;
   const double b_omega = b_grain.omega, r_b = b_grain.r;
@@ -293,7 +252,7 @@ template <ContactMechanisms M, bool kPaper, bool kStagedA, bool kSliding, bool k
   in.u_n_prev[l] = apart ? std::numeric_limits<double>::quiet_NaN() : fast ? u_n : h_u_n_prev;
 }
 
-template <ContactMechanisms M, bool kStagedA, bool kSliding, bool kStagedB = false>
+template <ContactMechanisms M, bool kStaged, bool kSliding>
 [[gnu::always_inline]] inline void lanes_of(const BatchInput& __restrict in, std::size_t n,
                                             ContactBatch& __restrict b, const LaneParams& p,
                                             const SideFields& __restrict a_side,
@@ -301,64 +260,62 @@ template <ContactMechanisms M, bool kStagedA, bool kSliding, bool kStagedB = fal
   if (p.paper) {
 #pragma omp simd
     for (std::size_t l = 0; l < n; ++l)
-      lane<M, true, kStagedA, kSliding, kStagedB>(in, b, l, p, a_side, b_side);
+      lane<M, true, kStaged, kSliding>(in, b, l, p, a_side, b_side);
   } else {
 #pragma omp simd
     for (std::size_t l = 0; l < n; ++l)
-      lane<M, false, kStagedA, kSliding, kStagedB>(in, b, l, p, a_side, b_side);
+      lane<M, false, kStaged, kSliding>(in, b, l, p, a_side, b_side);
   }
 }
 
-// kPermute (the AVX-512 build, whose permutes and transposes take 8 doubles): with kRecords, a
-// full batch's A and B fields staged from the grains' records; else A's when the batch allows
-// (stage_a_side). The same values either way, so the same bits.
-template <ContactMechanisms M, bool kPermute, bool kSliding, bool kRecords>
+// kTranspose (the AVX-512 build, whose transposes take 8 doubles a register): a full batch's A
+// and B fields staged from the records (stage_side); else each lane reads its grains' records.
+// The same values either way, so the same bits.
+template <ContactMechanisms M, bool kTranspose, bool kSliding>
 [[gnu::always_inline]] inline void lanes(const BatchInput& __restrict in, std::size_t n,
                                          ContactBatch& __restrict b, const LaneParams& p) {
   SideFields a_side, b_side;
-  if (kPermute && kRecords && n == ContactBatch::kLanes) {
-    stage_side_records<false>(in, a_side);
-    stage_side_records<true>(in, b_side);
-    lanes_of<M, true, kSliding, true>(in, n, b, p, a_side, b_side);
-  } else if (kPermute && stage_a_side(in, n, a_side))
+  if (kTranspose && n == ContactBatch::kLanes) {
+    stage_side<false>(in, a_side);
+    stage_side<true>(in, b_side);
     lanes_of<M, true, kSliding>(in, n, b, p, a_side, b_side);
-  else
+  } else {
     lanes_of<M, false, kSliding>(in, n, b, p, a_side, b_side);
+  }
 }
 
 // One build of the kernel per instruction set; the bodies are the same source.
 using Kernel = ContactKernel::Entry;
 
-template <bool kPermute, bool kSliding, bool kRecords>
+template <bool kTranspose, bool kSliding>
 [[gnu::always_inline]] inline void dispatch_mechanisms(const BatchInput& in, std::size_t n,
                                                        ContactBatch& b, const LaneParams& p,
                                                        ContactMechanisms m) {
   if (m.rolling_force && m.rolling_moment)
-    return lanes<ContactMechanisms{true, true}, kPermute, kSliding, kRecords>(in, n, b, p);
+    return lanes<ContactMechanisms{true, true}, kTranspose, kSliding>(in, n, b, p);
   if (m.rolling_force)
-    return lanes<ContactMechanisms{true, false}, kPermute, kSliding, kRecords>(in, n, b, p);
+    return lanes<ContactMechanisms{true, false}, kTranspose, kSliding>(in, n, b, p);
   if (m.rolling_moment)
-    return lanes<ContactMechanisms{false, true}, kPermute, kSliding, kRecords>(in, n, b, p);
-  lanes<ContactMechanisms{false, false}, kPermute, kSliding, kRecords>(in, n, b, p);
+    return lanes<ContactMechanisms{false, true}, kTranspose, kSliding>(in, n, b, p);
+  lanes<ContactMechanisms{false, false}, kTranspose, kSliding>(in, n, b, p);
 }
 
-// Each build with the sliding branches and without, and the AVX-512 one with the records and
-// without, as functions apart (one function holding both sliding variants ran the branched one
-// 5% slower; one holding the records' path too ran the 1e6 panel, which has none, 3% slower).
+// Each build with the sliding branches and without, as functions apart (one function holding
+// both variants ran the branched one 5% slower).
 template <bool kSliding>
 void kernel_baseline(const BatchInput& in, std::size_t n, ContactBatch& b, const LaneParams& p,
                      ContactMechanisms m) {
-  dispatch_mechanisms<false, kSliding, false>(in, n, b, p, m);
+  dispatch_mechanisms<false, kSliding>(in, n, b, p, m);
 }
 template <bool kSliding>
 ROLLDEM_BUILD_AVX2 void kernel_avx2(const BatchInput& in, std::size_t n, ContactBatch& b,
                                     const LaneParams& p, ContactMechanisms m) {
-  dispatch_mechanisms<false, kSliding, false>(in, n, b, p, m);
+  dispatch_mechanisms<false, kSliding>(in, n, b, p, m);
 }
-template <bool kSliding, bool kRecords>
+template <bool kSliding>
 ROLLDEM_BUILD_AVX512 void kernel_avx512(const BatchInput& in, std::size_t n, ContactBatch& b,
                                         const LaneParams& p, ContactMechanisms m) {
-  dispatch_mechanisms<true, kSliding, kRecords>(in, n, b, p, m);
+  dispatch_mechanisms<true, kSliding>(in, n, b, p, m);
 }
 
 }  // namespace
@@ -381,13 +338,9 @@ ContactKernel::ContactKernel(const ContactParams& p, ContactMechanisms m, double
               p.c_theta,
               p.rolling_eccentricity},
       mechanisms_(m),
-      with_sliding_(build_for<Kernel>(level, kernel_baseline<true>, kernel_avx2<true>,
-                                      kernel_avx512<true, false>)),
+      with_sliding_(
+          build_for<Kernel>(level, kernel_baseline<true>, kernel_avx2<true>, kernel_avx512<true>)),
       without_sliding_(build_for<Kernel>(level, kernel_baseline<false>, kernel_avx2<false>,
-                                         kernel_avx512<false, false>)),
-      with_sliding_records_(build_for<Kernel>(level, kernel_baseline<true>, kernel_avx2<true>,
-                                              kernel_avx512<true, true>)),
-      without_sliding_records_(build_for<Kernel>(level, kernel_baseline<false>, kernel_avx2<false>,
-                                                 kernel_avx512<false, true>)) {}
+                                         kernel_avx512<false>)) {}
 
 }  // namespace rolldem

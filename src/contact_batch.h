@@ -20,32 +20,23 @@
 namespace rolldem {
 
 // What the kernel works on, in place: a batch of consecutive contacts of the store (their keys
-// and histories, ContactHistories' arrays from the batch's first contact) and the grains
-// (structure of arrays, grains.h; SI units). The lanes gather their grains by index (the AVX-512
-// build loads a full batch's A grains as one vector a field and permutes it, when they lie within
-// 8 consecutive grains; or, given `records`, loads both sides' records whole and transposes them)
-// and load and store the histories as vectors: a fast lane's new history and an apart lane's
-// cleared one are written back; every other lane's is left as it was, for the scalar law to read.
+// and histories, ContactHistories' arrays from the batch's first contact) and the grains' records
+// (grain_records.h; SI units). The lanes read their grains' records by index (the AVX-512 build
+// loads a full batch's A and B records whole and transposes them) and load and store the
+// histories as vectors: a fast lane's new history and an apart lane's cleared one are written
+// back; every other lane's is left as it was, for the scalar law to read.
 struct BatchInput {
   const PairKey* keys = nullptr;  // the batch's first contact's
   double *f_s = nullptr, *f_r = nullptr, *m_s = nullptr;  // N, N, N m
   double* u_n_prev = nullptr;                              // m
-  const double *x = nullptr, *y = nullptr;                      // m
-  const double *vx = nullptr, *vy = nullptr, *omega = nullptr;  // m/s, rad/s (half step)
-  const double* r = nullptr;                                    // m
-  std::size_t n_grains = 0;  // the grain arrays' length
-  // The same fields as records (grain_records.h), read by the AVX-512 build's full batches; or
-  // nullptr. The arrays above are read either way (the other builds, short batches).
-  const double* records = nullptr;
+  const double* records = nullptr;  // kGrainRecordDoubles a grain, from grain 0
 };
 
 // The batch of `store` starting at contact `first`, over the grains `g`.
 inline BatchInput batch_input(ContactStore& store, std::size_t first, const Grains& g) {
   ContactHistories& h = store.history;
-  return {store.keys.data() + first, h.f_s.data() + first, h.f_r.data() + first,
-          h.m_s.data() + first,      h.u_n_prev.data() + first, g.x.data(),
-          g.y.data(),                g.vx.data(),              g.vy.data(),
-          g.omega.data(),            g.r.data(),               g.size()};
+  return {store.keys.data() + first, h.f_s.data() + first,      h.f_r.data() + first,
+          h.m_s.data() + first,      h.u_n_prev.data() + first, g.records.data()};
 }
 
 // The kernel's results for a batch, a lane per contact.
@@ -88,18 +79,15 @@ class ContactKernel {
   // branches where the sliding cap or the total cap binds too; without (for a batch expected
   // to have no sliding contact: 8% faster on the dense panel, docs/benchmarks.md), a lane that
   // slides is left to the scalar law. Either way every result is the scalar path's.
-  // With in.records, the build that reads them (the AVX-512 one; the others read the arrays).
   void operator()(const BatchInput& in, std::size_t n, ContactBatch& out,
                   bool sliding = true) const {
-    const Entry entry = in.records ? (sliding ? with_sliding_records_ : without_sliding_records_)
-                                   : (sliding ? with_sliding_ : without_sliding_);
-    entry(in, n, out, params_, mechanisms_);
+    (sliding ? with_sliding_ : without_sliding_)(in, n, out, params_, mechanisms_);
   }
 
  private:
   Params params_;
   ContactMechanisms mechanisms_;
-  Entry with_sliding_, without_sliding_, with_sliding_records_, without_sliding_records_;
+  Entry with_sliding_, without_sliding_;
 };
 
 }  // namespace rolldem

@@ -9,7 +9,6 @@
 #include <limits>
 #include <type_traits>
 
-#include "contact_prefetch.h"
 #include "pair_scan.h"
 #include "slot_groups.h"
 #include "thread_team.h"
@@ -250,6 +249,9 @@ ForcePassStats force_pass_impl(Grains& g, Walls& walls, ContactStore& store,
                                const ForcePassInput& in, ForcePassWorkspace& ws, int threads,
                                int blocks, ThreadBalance* balance) {
   using Loads = ForcePassWorkspace::Loads;
+  // The positions and radii read through a const view: a write access to them would mark the
+  // grains' positions touched (grain_records.h), from every thread.
+  const Grains& state = g;
   if (in.record) in.record->assign(store.size(), ContactLoads{});
   ThreadTeam& team = ThreadTeam::local();
   team.run(threads, [&](int k) {
@@ -262,8 +264,6 @@ ForcePassStats force_pass_impl(Grains& g, Walls& walls, ContactStore& store,
     const ContactParams pg = *in.grain_contact;
     const ContactParams pw = *in.wall_contact;
     const PairKey* const keys = store.keys.data();
-    const double* const grain_records = in.grain_records;
-    const bool prefetch = store.size() >= kPrefetchFrom && grain_records == nullptr;
     const std::size_t* const block_first = ws.block_first.data();
     ContactHistories& history = store.history;
     const std::uint32_t* const deferred = ws.deferred.data();
@@ -377,8 +377,8 @@ ForcePassStats force_pass_impl(Grains& g, Walls& walls, ContactStore& store,
         bool apart;
         if (!wall) {
           const std::size_t j = key.b;
-          const Vec2 branch = a.centre - Vec2{g.x[j], g.y[j]};
-          const double reach = a.r + g.r[j];
+          const Vec2 branch = a.centre - Vec2{state.x[j], state.y[j]};
+          const double reach = a.r + state.r[j];
           apart = dot(branch, branch) >= reach * reach && !(h.u_n_prev > 0.0);
           if (!apart) {
             b = motion_of(g, j, dt);
@@ -432,19 +432,10 @@ ForcePassStats force_pass_impl(Grains& g, Walls& walls, ContactStore& store,
         std::size_t run_active = 0, run_sliding = 0;
         for (std::size_t batch = run_begin; batch < run_end; batch += kBatch) {
           const std::size_t n_batch = std::min(kBatch, run_end - batch);
-          // Only within the block: another block's histories are written by another core.
-          if (prefetch) {
-            if (batch + kPrefetchAhead + kBatch <= c1)
-              prefetch_contacts(keys, history, batch + kPrefetchAhead);
-            if (batch + kPrefetchGrainsAhead < c1)
-              prefetch_grains(g, fx, fy, moment, keys[batch + kPrefetchGrainsAhead]);
-          }
           // Stage 1, the fast path over the batch.
           std::uint8_t& expect_sliding = sliding_guess[batch / kBatch];
           if (fast_path) {
-            BatchInput batch_in = batch_input(store, batch, g);
-            batch_in.records = grain_records;
-            kernel(batch_in, n_batch, lanes, expect_sliding > 0);
+            kernel(batch_input(store, batch, g), n_batch, lanes, expect_sliding > 0);
           }
           std::size_t batch_active = 0, batch_sliding = 0;
           // Each slot's energy terms, for energy_batch_sum: the fast lanes' where the kernel left
@@ -580,7 +571,7 @@ ForcePassStats force_pass_impl(Grains& g, Walls& walls, ContactStore& store,
     const PairKey key = store.keys[ws.wall_contacts[w_c]];
     Wall& w = walls[key.wall_index()];
     const Loads& on_a = ws.wall_loads[w_c].on_a;
-    const Vec2 centre{g.x[key.a], g.y[key.a]};
+    const Vec2 centre{state.x[key.a], state.y[key.a]};
     const Vec2 force_a{on_a.fx, on_a.fy};
     const double moment_about_pivot = cross(centre - w.pivot, force_a) + on_a.moment;
     w.force = w.force - force_a;

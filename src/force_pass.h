@@ -182,11 +182,6 @@ struct ForcePassInput {
   // Zero grains.fx/fy/moment first, each grain on the thread that writes it (so that its
   // cache lines stay on that core), rather than add to what they hold.
   bool clear_loads = false;
-  // The grains' records (grain_records.h), current, for the AVX-512 fast path; or nullptr. With
-  // them the pass asks for no lines ahead on a large store (kPrefetchFrom): the records' fewer
-  // streams are what the hardware's prefetchers follow, and the requests made the 1e6 panel 6%
-  // slower with records (docs/benchmarks.md, session 22).
-  const double* grain_records = nullptr;
 };
 
 // Adds contact loads to grains.fx/fy/moment (cleared first with `clear_loads`, else by the

@@ -1,52 +1,195 @@
-// The six fields a grain-grain contact reads of each grain (x, y, vx, vy, omega, r) as one
-// 64-byte record a grain, two slots unused: the AVX-512 kernel (contact_batch.cpp) loads a full
+// The grains' records: the eight fields of a grain that the step streams, as one 64-byte record a
+// grain (x, y, vx, vy, omega, r, theta, m), the state of record for them (Grains holds them; each
+// field reads and writes like an array through a RecordField). The force pass loads a full
 // batch's 16 A and 16 B records whole and transposes them in registers, where it otherwise
-// gathers six fields from six arrays a grain. The arrays stay the state of record; the records
-// are a copy the broad phase's box test writes at the start of every step (BroadPhase::update),
-// so nothing that moves a grain between steps can leave them stale. Measured (docs/benchmarks.md,
-// session 22), the same bits: 990 grains 6-7% faster, the dense panel (4950) 4-7% (6% on 2
-// threads), 9941 grains 4%; at 1e5 nothing, and at 1e6 4-5% only with no software prefetch.
+// gathered six fields from six arrays a grain; the leapfrog and the box test read eight grains'
+// records and transpose them likewise. One stream a grain instead of eight: this host's
+// prefetchers follow ~14 streams at once (rolldem-stream), and the force pass read ~23 with the
+// fields as arrays. Measured (docs/benchmarks.md, sessions 21, 22 and 24).
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
+#include <initializer_list>
+#include <iterator>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
 
-#include "grains.h"
-#include "simd_level.h"
+#include "aligned_vector.h"
 
 namespace rolldem {
 
-constexpr std::size_t kGrainRecordDoubles = 8;  // x, y, vx, vy, omega, r, 0, 0
+// A record's slots.
+enum GrainSlot : std::size_t {
+  slot_x = 0,      // m
+  slot_y = 1,      // m
+  slot_vx = 2,     // m/s (half step)
+  slot_vy = 3,     // m/s (half step)
+  slot_omega = 4,  // rad/s (half step)
+  slot_r = 5,      // m
+  slot_theta = 6,  // rad
+  slot_m = 7,      // kg
+};
+constexpr std::size_t kGrainRecordDoubles = 8;
 constexpr std::size_t kGrainRecordBytes = kGrainRecordDoubles * sizeof(double);
 
-// The fields a record copies, in its order.
-struct GrainFields {
-  const double *x, *y, *vx, *vy, *omega, *r;  // m, m, m/s, m/s, rad/s, m
+// Slot kSlot of n consecutive records, read and written like an array of n doubles
+// (GrainRecordFields points its fields at its records whenever they move).
+template <std::size_t kSlot>
+class RecordField {
+ public:
+  template <class T>
+  class Iterator {
+   public:
+    using iterator_category = std::random_access_iterator_tag;
+    using value_type = double;
+    using difference_type = std::ptrdiff_t;
+    using pointer = T*;
+    using reference = T&;
+    Iterator() = default;
+    explicit Iterator(T* at) : at_(at) {}
+    T& operator*() const { return *at_; }
+    T& operator[](difference_type k) const { return at_[k * kStride]; }
+    Iterator& operator++() { return *this += 1; }
+    Iterator operator++(int) {
+      Iterator was = *this;
+      *this += 1;
+      return was;
+    }
+    Iterator& operator--() { return *this -= 1; }
+    Iterator operator--(int) {
+      Iterator was = *this;
+      *this -= 1;
+      return was;
+    }
+    Iterator& operator+=(difference_type k) {
+      at_ += k * kStride;
+      return *this;
+    }
+    Iterator& operator-=(difference_type k) {
+      at_ -= k * kStride;
+      return *this;
+    }
+    friend Iterator operator+(Iterator i, difference_type k) { return i += k; }
+    friend Iterator operator+(difference_type k, Iterator i) { return i += k; }
+    friend Iterator operator-(Iterator i, difference_type k) { return i -= k; }
+    friend difference_type operator-(Iterator a, Iterator b) { return (a.at_ - b.at_) / kStride; }
+    friend bool operator==(Iterator a, Iterator b) { return a.at_ == b.at_; }
+    friend auto operator<=>(Iterator a, Iterator b) { return a.at_ <=> b.at_; }
+
+   private:
+    static constexpr difference_type kStride = kGrainRecordDoubles;
+    T* at_ = nullptr;
+  };
+
+  RecordField() = default;
+  // Not copied: a copy would read another object's records (GrainRecordFields copies those).
+  RecordField(const RecordField&) = delete;
+  RecordField& operator=(const RecordField&) = delete;
+  // Sets every value, as many as there are records; throws std::invalid_argument otherwise.
+  RecordField& operator=(std::initializer_list<double> values) {
+    if (values.size() != size_)
+      throw std::invalid_argument("RecordField: " + std::to_string(values.size()) + " values for " +
+                                  std::to_string(size_) + " grains");
+    std::size_t i = 0;
+    for (double v : values) (*this)[i++] = v;
+    return *this;
+  }
+
+  double& operator[](std::size_t i) {
+    touch();
+    return records_[kGrainRecordDoubles * i + kSlot];
+  }
+  const double& operator[](std::size_t i) const {
+    return records_[kGrainRecordDoubles * i + kSlot];
+  }
+  std::size_t size() const { return size_; }
+  bool empty() const { return size_ == 0; }
+  double& back() { return (*this)[size_ - 1]; }
+  const double& back() const { return (*this)[size_ - 1]; }
+  Iterator<double> begin() {
+    touch();
+    return Iterator<double>(records_ + kSlot);
+  }
+  Iterator<double> end() { return begin() + static_cast<std::ptrdiff_t>(size_); }
+  Iterator<const double> begin() const { return Iterator<const double>(records_ + kSlot); }
+  Iterator<const double> end() const { return begin() + static_cast<std::ptrdiff_t>(size_); }
+  // The values, as an array of their own.
+  std::vector<double> values() const { return {begin(), end()}; }
+
+ private:
+  friend struct GrainRecordFields;
+  void point_at(double* records, std::size_t size, bool* touched) {
+    records_ = records;
+    size_ = size;
+    touched_ = touched;
+  }
+  // Whatever may write a grain's box fields (x, y, r) marks the records' positions touched
+  // (GrainRecordFields::positions_touched): a write access, not only a write.
+  // Written only when clear, so that accesses on several threads leave its line shared.
+  void touch() {
+    if constexpr (kSlot == slot_x || kSlot == slot_y || kSlot == slot_r)
+      if (!*touched_) *touched_ = true;
+  }
+  double* records_ = nullptr;
+  std::size_t size_ = 0;
+  bool* touched_ = nullptr;
 };
-inline GrainFields grain_fields(const Grains& g) {
-  return {g.x.data(), g.y.data(), g.vx.data(), g.vy.data(), g.omega.data(), g.r.data()};
-}
 
-// Grains up to which a simulation writes records: beyond, they gain nothing (above), and their
-// 64 B a grain would take the 1e6 panel over its memory budget (420 B/grain against 355).
-constexpr std::size_t kGrainRecordsUpTo = 32768;
+// The records (kGrainRecordDoubles a grain, on a cache line: aligned_vector.h) and the fields
+// that read them, copied and moved as one, so that the fields always point at their own
+// records. Whatever changes `records` calls point_fields() after.
+struct GrainRecordFields {
+  AlignedVector<double> records;
+  // Set by every write access to x, y or r through the fields (a non-const operator[], begin(),
+  // back(), assignment) and by point_fields(); cleared only by Simulation, after the leapfrog
+  // has tested every grain's box (broad_phase.h, BroadPhase::BoxTestKnown), so that
+  // a grain moved by hand between two steps is always tested again.
+  bool positions_touched = true;
+  RecordField<slot_x> x;          // m
+  RecordField<slot_y> y;          // m
+  RecordField<slot_vx> vx;        // m/s (half step)
+  RecordField<slot_vy> vy;        // m/s (half step)
+  RecordField<slot_omega> omega;  // rad/s (half step)
+  RecordField<slot_r> r;          // m
+  RecordField<slot_theta> theta;  // rad
+  RecordField<slot_m> m;          // kg
 
-// Whether records pay for `grains` grains with the fast path's build for `level`: only the
-// AVX-512 one reads them.
-inline bool grain_records_pay(SimdLevel level, std::size_t grains) {
-  return resolve_simd_level(level) == SimdLevel::avx512 && grains <= kGrainRecordsUpTo;
-}
-
-// Writes the records of grains [begin, end) into `records` (kGrainRecordDoubles a grain, from
-// grain 0), in the build `level` (the AVX-512 one transposes eight grains' fields in registers
-// and stores eight whole records; the others copy field by field). Every build writes the same.
-void write_grain_records(SimdLevel level, const GrainFields& fields, std::size_t begin,
-                         std::size_t end, double* records);
+  GrainRecordFields() { point_fields(); }
+  GrainRecordFields(const GrainRecordFields& other) : records(other.records) { point_fields(); }
+  GrainRecordFields(GrainRecordFields&& other) noexcept : records(std::move(other.records)) {
+    point_fields();
+    other.point_fields();
+  }
+  GrainRecordFields& operator=(const GrainRecordFields& other) {
+    records = other.records;
+    point_fields();
+    return *this;
+  }
+  GrainRecordFields& operator=(GrainRecordFields&& other) noexcept {
+    records = std::move(other.records);
+    point_fields();
+    other.point_fields();
+    return *this;
+  }
+  void point_fields() {
+    const std::size_t n = records.size() / kGrainRecordDoubles;
+    double* const at = records.data();
+    bool* const touched = &positions_touched;
+    x.point_at(at, n, touched), y.point_at(at, n, touched), vx.point_at(at, n, touched);
+    vy.point_at(at, n, touched), omega.point_at(at, n, touched), r.point_at(at, n, touched);
+    theta.point_at(at, n, touched), m.point_at(at, n, touched);
+    positions_touched = true;
+  }
+};
 
 // The 8 x 8 transpose of doubles, in[k][l] -> out[l][k], in three rounds of two-vector shuffles
 // (pairs, then pairs of pairs, then halves). Its own inverse: it turns eight records into eight
-// fields (the kernel) and eight fields into eight records (write_grain_records). Vector values
-// never cross a call that is not inlined (the builds pass them differently), hence always_inline.
+// fields and eight fields into eight records. Vector values never cross a call that is not
+// inlined (the builds pass them differently), hence always_inline.
 typedef double EightDoubles __attribute__((vector_size(64)));
 typedef std::int64_t EightIndices __attribute__((vector_size(64)));
 [[gnu::always_inline]] inline void transpose8(const EightDoubles (&in)[8], EightDoubles (&out)[8]) {
@@ -67,6 +210,58 @@ typedef std::int64_t EightIndices __attribute__((vector_size(64)));
     out[k] = __builtin_shuffle(quads[k], quads[4 + k], lo4);
     out[k + 4] = __builtin_shuffle(quads[k], quads[4 + k], hi4);
   }
+}
+
+// The same transpose from 2 x 2 blocks of four-double vectors (shuffles within and across their
+// 128-bit halves), for the AVX2 build, and from 4 x 4 blocks of two-double vectors, for the SSE2
+// build: GCC splits transpose8's eight-wide shuffles there into moves through memory, which made
+// the AVX2 build's leapfrog 15 times slower. transpose_records<kWidth> picks the one for
+// registers of kWidth doubles (8: transpose8).
+typedef double FourDoubles __attribute__((vector_size(32)));
+typedef std::int64_t FourIndices __attribute__((vector_size(32)));
+typedef double TwoDoubles __attribute__((vector_size(16)));
+typedef std::int64_t TwoIndices __attribute__((vector_size(16)));
+[[gnu::always_inline]] inline void transpose8_by_fours(const EightDoubles (&in)[8],
+                                                       EightDoubles (&out)[8]) {
+  const FourIndices lo = {0, 4, 2, 6}, hi = {1, 5, 3, 7};
+  const FourIndices first = {0, 1, 4, 5}, second = {2, 3, 6, 7};
+  FourDoubles rows[8][2], columns[8][2];  // [k][h]: elements 4h .. 4h + 3 of row (column) k
+  std::memcpy(rows, in, sizeof rows);
+  for (int hr = 0; hr < 2; ++hr)
+    for (int hc = 0; hc < 2; ++hc) {
+      const FourDoubles ab_lo = __builtin_shuffle(rows[4 * hr][hc], rows[4 * hr + 1][hc], lo);
+      const FourDoubles ab_hi = __builtin_shuffle(rows[4 * hr][hc], rows[4 * hr + 1][hc], hi);
+      const FourDoubles cd_lo = __builtin_shuffle(rows[4 * hr + 2][hc], rows[4 * hr + 3][hc], lo);
+      const FourDoubles cd_hi = __builtin_shuffle(rows[4 * hr + 2][hc], rows[4 * hr + 3][hc], hi);
+      columns[4 * hc + 0][hr] = __builtin_shuffle(ab_lo, cd_lo, first);
+      columns[4 * hc + 1][hr] = __builtin_shuffle(ab_hi, cd_hi, first);
+      columns[4 * hc + 2][hr] = __builtin_shuffle(ab_lo, cd_lo, second);
+      columns[4 * hc + 3][hr] = __builtin_shuffle(ab_hi, cd_hi, second);
+    }
+  std::memcpy(out, columns, sizeof columns);
+}
+[[gnu::always_inline]] inline void transpose8_by_twos(const EightDoubles (&in)[8],
+                                                      EightDoubles (&out)[8]) {
+  const TwoIndices lo = {0, 2}, hi = {1, 3};
+  TwoDoubles rows[8][4], columns[8][4];  // [k][q]: elements 2q, 2q + 1 of row (column) k
+  std::memcpy(rows, in, sizeof rows);
+  for (int p = 0; p < 4; ++p)
+    for (int q = 0; q < 4; ++q) {
+      columns[2 * q][p] = __builtin_shuffle(rows[2 * p][q], rows[2 * p + 1][q], lo);
+      columns[2 * q + 1][p] = __builtin_shuffle(rows[2 * p][q], rows[2 * p + 1][q], hi);
+    }
+  std::memcpy(out, columns, sizeof columns);
+}
+template <int kWidth>
+[[gnu::always_inline]] inline void transpose_records(const EightDoubles (&in)[8],
+                                                     EightDoubles (&out)[8]) {
+  static_assert(kWidth == 2 || kWidth == 4 || kWidth == 8);
+  if constexpr (kWidth == 8)
+    transpose8(in, out);
+  else if constexpr (kWidth == 4)
+    transpose8_by_fours(in, out);
+  else
+    transpose8_by_twos(in, out);
 }
 
 }  // namespace rolldem

@@ -18,14 +18,12 @@ MassProperties mass_properties(MassModel model, double rho, double r, double thi
 }
 
 std::size_t Grains::add(Vec2 position, double radius, MassProperties mass) {
-  x.push_back(position.x);
-  y.push_back(position.y);
-  theta.push_back(0.0);
-  vx.push_back(0.0);
-  vy.push_back(0.0);
-  omega.push_back(0.0);
-  r.push_back(radius);
-  m.push_back(mass.m);
+  const double record[kGrainRecordDoubles] = {position.x, position.y, 0.0, 0.0,
+                                              0.0,        radius,     0.0, mass.m};
+  static_assert(slot_x == 0 && slot_y == 1 && slot_vx == 2 && slot_vy == 3 && slot_omega == 4 &&
+                slot_r == 5 && slot_theta == 6 && slot_m == 7);
+  records.insert(records.end(), record, record + kGrainRecordDoubles);
+  point_fields();
   I.push_back(mass.I);
   held.push_back(hold_none);
   fx.push_back(0.0);
@@ -33,7 +31,23 @@ std::size_t Grains::add(Vec2 position, double radius, MassProperties mass) {
   moment.push_back(0.0);
   if (has_external_loads())
     for (auto* v : {&fx_ext, &fy_ext, &moment_ext}) v->push_back(0.0);
-  return x.size() - 1;
+  return size() - 1;
+}
+
+void Grains::assign_records(const std::vector<double>& x_, const std::vector<double>& y_,
+                            const std::vector<double>& vx_, const std::vector<double>& vy_,
+                            const std::vector<double>& omega_, const std::vector<double>& r_,
+                            const std::vector<double>& theta_, const std::vector<double>& m_) {
+  const std::size_t n = x_.size();
+  for (const auto* v : {&y_, &vx_, &vy_, &omega_, &r_, &theta_, &m_})
+    if (v->size() != n)
+      throw std::invalid_argument("Grains::assign_records: fields of different lengths");
+  records.assign(kGrainRecordDoubles * n, 0.0);
+  point_fields();
+  for (std::size_t i = 0; i < n; ++i) {
+    x[i] = x_[i], y[i] = y_[i], vx[i] = vx_[i], vy[i] = vy_[i];
+    omega[i] = omega_[i], r[i] = r_[i], theta[i] = theta_[i], m[i] = m_[i];
+  }
 }
 
 void Grains::set_external_load(std::size_t i, Vec2 force, double applied_moment) {
@@ -56,7 +70,9 @@ void Grains::check_external_loads() const {
 }
 
 void Grains::reserve(std::size_t n) {
-  for (auto* v : {&x, &y, &theta, &vx, &vy, &omega, &r, &m, &I, &fx, &fy, &moment}) v->reserve(n);
+  records.reserve(kGrainRecordDoubles * n);
+  point_fields();
+  for (auto* v : {&I, &fx, &fy, &moment}) v->reserve(n);
   if (has_external_loads())
     for (auto* v : {&fx_ext, &fy_ext, &moment_ext}) v->reserve(n);
   held.reserve(n);

@@ -1,4 +1,4 @@
-// Grain state of record: structure of arrays, double precision (MODEL.md section 1).
+// Grain state of record, double precision (MODEL.md section 1).
 #pragma once
 
 #include <cstddef>
@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "aligned_vector.h"
+#include "grain_records.h"
 #include "vec2.h"
 
 namespace rolldem {
@@ -31,13 +32,15 @@ enum HeldDof : std::uint8_t {
   hold_all = hold_x | hold_y | hold_theta,
 };
 
-struct Grains {
-  // State at the current step n (positions) and half step n - 1/2 (velocities, leapfrog).
-  // Each array on a cache line (aligned_vector.h).
-  AlignedVector<double> x, y, theta;    // m, m, rad
-  AlignedVector<double> vx, vy, omega;  // m/s, m/s, rad/s
-  AlignedVector<double> r, m, I;        // m, kg, kg m^2
-  AlignedVector<std::uint8_t> held;     // HeldDof bits
+// The fields x, y, vx, vy, omega, r, theta and m live in the grains' records (grain_records.h:
+// one 64-byte record a grain, read and written through GrainRecordFields' fields like arrays);
+// the others are arrays, each on a cache line (aligned_vector.h).
+struct Grains : GrainRecordFields {
+  // State at the current step n (positions, theta) and half step n - 1/2 (velocities,
+  // leapfrog): x, y, theta in m, m, rad; vx, vy, omega in m/s, m/s, rad/s; r in m, m in kg (the
+  // records).
+  AlignedVector<double> I;           // kg m^2
+  AlignedVector<std::uint8_t> held;  // HeldDof bits
   // Loads of the step: contact forces accumulate here, then external ones are added.
   AlignedVector<double> fx, fy, moment;  // N, N, N m
   // Constant external loads per grain (an applied force or moment): all three empty while no
@@ -57,6 +60,12 @@ struct Grains {
   // Adds a grain at rest; returns its index.
   std::size_t add(Vec2 position, double radius, MassProperties mass);
   void reserve(std::size_t n);
+  // Sets the record fields from arrays of one value a grain each (a checkpoint's), giving the
+  // grains that many records; throws std::invalid_argument unless all eight have one length.
+  void assign_records(const std::vector<double>& x, const std::vector<double>& y,
+                      const std::vector<double>& vx, const std::vector<double>& vy,
+                      const std::vector<double>& omega, const std::vector<double>& r,
+                      const std::vector<double>& theta, const std::vector<double>& m);
   void clear_loads();
 };
 

@@ -75,10 +75,11 @@ template <Integrator M, class T, class Mask>
   return v_new;
 }
 
-// The arrays one step reads and writes (grains.h; the kick's loads).
+// What one step reads and writes (grains.h; the kick's loads): the grains' records (x, y, vx,
+// vy, omega, r, theta, m; grain_records.h) and the arrays beside them.
 struct StepArrays {
-  double *x, *y, *theta, *vx, *vy, *omega;
-  const double *m, *I, *fx_ext, *fy_ext, *moment_ext;  // the external loads null when none
+  double* records;
+  const double *I, *fx_ext, *fy_ext, *moment_ext;          // the external loads null when none
   const double *contact_fx, *contact_fy, *contact_moment;  // null when not kicked
   const std::uint8_t* held;
 };
@@ -101,6 +102,35 @@ template <class T>
 template <class T>
 [[gnu::always_inline]] inline void store(double* p, T v) {
   std::memcpy(p, &v, sizeof v);
+}
+
+// The records of grain i (T double) or of grains i .. i + kLanes - 1 (T Lanes: eight records
+// loaded whole and transposed, grain_records.h; kWidth: in registers of that many doubles) as their
+// eight fields, slot by slot; and back.
+static_assert(kLanes == kGrainRecordDoubles);
+template <int kWidth, class T>
+[[gnu::always_inline]] inline void load_records(const double* records, std::size_t i,
+                                                T (&fields)[kGrainRecordDoubles]) {
+  if constexpr (std::is_same_v<T, Lanes>) {
+    Lanes rows[kLanes];
+    std::memcpy(rows, records + kGrainRecordDoubles * i, sizeof rows);
+    transpose_records<kWidth>(rows, fields);
+  } else {
+    for (std::size_t k = 0; k < kGrainRecordDoubles; ++k)
+      fields[k] = records[kGrainRecordDoubles * i + k];
+  }
+}
+template <int kWidth, class T>
+[[gnu::always_inline]] inline void store_records(double* records, std::size_t i,
+                                                 const T (&fields)[kGrainRecordDoubles]) {
+  if constexpr (std::is_same_v<T, Lanes>) {
+    Lanes rows[kLanes];
+    transpose_records<kWidth>(fields, rows);
+    std::memcpy(records + kGrainRecordDoubles * i, rows, sizeof rows);
+  } else {
+    for (std::size_t k = 0; k < kGrainRecordDoubles; ++k)
+      records[kGrainRecordDoubles * i + k] = fields[k];
+  }
 }
 
 // Whether a grain's (Mask bool) or each lane's (Mask LaneMask) degree of freedom `dof` is held.
@@ -129,10 +159,13 @@ template <class T>
 // `work`. Unkicked (kKicked false), no load acts; kicked without external loads (kExternal
 // false), the applied load is the body force alone, from a zero in their place (0 + m g, the
 // same bits as a stored zero).
-template <Integrator M, bool kKicked, bool kExternal, class T>
-[[gnu::always_inline]] inline void advance_grains(const StepArrays& a, std::size_t i,
-                                                  std::size_t l, Vec2 body, double dt,
-                                                  LaneWork& work) {
+// Their new x, y and their r are also written to `staged` (x, y, r: AfterAdvance's arrays) from
+// element `at`.
+using Staged = double[3][kAfterAdvanceBlock];
+template <Integrator M, int kWidth, bool kKicked, bool kExternal, class T>
+[[gnu::always_inline]] inline void advance_grains(const StepArrays& a, std::size_t i, std::size_t l,
+                                                  Vec2 body, double dt, LaneWork& work,
+                                                  Staged& staged, std::size_t at) {
   constexpr bool lanes = std::is_same_v<T, Lanes>;
   using Mask = std::conditional_t<lanes, LaneMask, bool>;
   using Held = std::conditional_t<lanes, LaneMask, std::uint8_t>;
@@ -144,7 +177,9 @@ template <Integrator M, bool kKicked, bool kExternal, class T>
   } else {
     held = a.held[i];
   }
-  const T m = load<T>(a.m + i);
+  T grain[kGrainRecordDoubles];
+  load_records<kWidth>(a.records, i, grain);
+  const T m = grain[slot_m];
   const T fx = kKicked ? load<T>(a.contact_fx + i) : T{};
   const T fy = kKicked ? load<T>(a.contact_fy + i) : T{};
   const T moment = kKicked ? load<T>(a.contact_moment + i) : T{};
@@ -152,94 +187,90 @@ template <Integrator M, bool kKicked, bool kExternal, class T>
   const T ay = kKicked ? (kExternal ? load<T>(a.fy_ext + i) : T{}) + m * body.y : T{};
   const T am = kKicked && kExternal ? load<T>(a.moment_ext + i) : T{};
   DofWork<T> on_x, on_y, on_theta;
-  const T vx =
-      advance_dof<M>(load<T>(a.vx + i), m, fx, ax, held_dof<Mask>(held, hold_x), dt, on_x);
-  const T vy =
-      advance_dof<M>(load<T>(a.vy + i), m, fy, ay, held_dof<Mask>(held, hold_y), dt, on_y);
-  const T omega = advance_dof<M>(load<T>(a.omega + i), load<T>(a.I + i), moment, am,
+  const T vx = advance_dof<M>(grain[slot_vx], m, fx, ax, held_dof<Mask>(held, hold_x), dt, on_x);
+  const T vy = advance_dof<M>(grain[slot_vy], m, fy, ay, held_dof<Mask>(held, hold_y), dt, on_y);
+  const T omega = advance_dof<M>(grain[slot_omega], load<T>(a.I + i), moment, am,
                                  held_dof<Mask>(held, hold_theta), dt, on_theta);
-  store(a.vx + i, vx);
-  store(a.vy + i, vy);
-  store(a.omega + i, omega);
-  store(a.x + i, load<T>(a.x + i) + dt * vx);
-  store(a.y + i, load<T>(a.y + i) + dt * vy);
-  store(a.theta + i, load<T>(a.theta + i) + dt * omega);
+  grain[slot_vx] = vx;
+  grain[slot_vy] = vy;
+  grain[slot_omega] = omega;
+  grain[slot_x] = grain[slot_x] + dt * vx;
+  grain[slot_y] = grain[slot_y] + dt * vy;
+  grain[slot_theta] = grain[slot_theta] + dt * omega;
+  store_records<kWidth>(a.records, i, grain);
+  store(staged[0] + at, grain[slot_x]);
+  store(staged[1] + at, grain[slot_y]);
+  store(staged[2] + at, grain[slot_r]);
   add_terms(work.kinetic_mean, l, on_x.kinetic_mean, on_y.kinetic_mean, on_theta.kinetic_mean);
   add_terms(work.external, l, on_x.external, on_y.external, on_theta.external);
   add_terms(work.boundary, l, on_x.boundary, on_y.boundary, on_theta.boundary);
 }
 
-// A step reads up to 15 arrays at once, more streams than the hardware's prefetchers follow:
-// a chunk of many grains (a panel of 1e6 has ~15600 a chunk) asks for their lines
-// kPrefetchAhead grains ahead (1 KiB in each array of doubles); in a chunk that fits the caches
-// the requests would only cost. Measured (docs/benchmarks.md, session 9).
-constexpr std::size_t kPrefetchAhead = 128;        // grains
-constexpr std::size_t kPrefetchFromChunk = 4096;   // grains
-
-[[gnu::always_inline]] inline void prefetch_step_arrays(const StepArrays& a, bool kicked,
-                                                        std::size_t i) {
-  for (double* const written : {a.x, a.y, a.theta, a.vx, a.vy, a.omega})
-    __builtin_prefetch(written + i, 1);
-  for (const double* const read : {a.m, a.I}) __builtin_prefetch(read + i);
-  if (kicked && a.fx_ext)
-    for (const double* const read : {a.fx_ext, a.fy_ext, a.moment_ext})
-      __builtin_prefetch(read + i);
-  if (kicked)
-    for (const double* const read : {a.contact_fx, a.contact_fy, a.contact_moment})
-      __builtin_prefetch(read + i);
-  if (i % 64 == 0) __builtin_prefetch(a.held + i);  // a byte a grain: a line per 64
-}
-
 // Grains [begin, end): whole groups of kLanes as vectors, then the rest one by one into the same
-// lanes. (Not a lambda: a lambda's body is not built with its caller's instruction set.)
-template <Integrator M, bool kKicked, bool kExternal>
+// lanes, in blocks of kAfterAdvanceBlock handed to `after` (on thread `thread`) as they are done.
+// (Not a lambda: a lambda's body is not built with its caller's instruction set.) It reads up to
+// 9 streams at once (the records, I, held, the three contact loads and the three external
+// ones), within what this host's prefetchers follow (~14, rolldem-stream), and asks for no lines
+// ahead (with the fields as arrays, 15 streams, a large chunk did: docs/benchmarks.md, sessions
+// 9 and 24).
+template <Integrator M, int kWidth, bool kKicked, bool kExternal>
 [[gnu::always_inline]] inline void advance_range(const StepArrays& a, std::size_t begin,
                                                  std::size_t end, Vec2 body, double dt,
-                                                 LaneWork& work) {
+                                                 LaneWork& work, AfterAdvance after, int thread) {
+  static_assert(kAfterAdvanceBlock % kLanes == 0);
+  alignas(64) Staged staged;
   std::size_t i = begin;
-  const bool prefetch = end - begin >= kPrefetchFromChunk;
-  for (; i + kLanes <= end; i += kLanes) {
-    if (prefetch && i + kPrefetchAhead < end) prefetch_step_arrays(a, kKicked, i + kPrefetchAhead);
-    advance_grains<M, kKicked, kExternal, Lanes>(a, i, 0, body, dt, work);
+  while (i < end) {
+    const std::size_t first = i, block_end = std::min(end, first + kAfterAdvanceBlock);
+    for (; i + kLanes <= block_end; i += kLanes)
+      advance_grains<M, kWidth, kKicked, kExternal, Lanes>(a, i, 0, body, dt, work, staged,
+                                                           i - first);
+    // Only the range's last block ends in grains one by one, from a lane 0.
+    for (std::size_t l = 0; i < block_end; ++i, ++l)
+      advance_grains<M, kWidth, kKicked, kExternal, double>(a, i, l, body, dt, work, staged,
+                                                            i - first);
+    if (after.run)
+      after.run(after.context, thread, first, block_end - first, staged[0], staged[1], staged[2]);
   }
-  for (std::size_t l = 0; i < end; ++i, ++l)
-    advance_grains<M, kKicked, kExternal, double>(a, i, l, body, dt, work);
 }
 
 // The range built for each kind of load: none; the contacts' and the body force; those and the
 // external loads.
-template <Integrator M>
+template <Integrator M, int kWidth>
 [[gnu::always_inline]] inline StepWork advance_chunk(const StepArrays& a, bool kicked,
                                                      std::size_t begin, std::size_t end, Vec2 body,
-                                                     double dt) {
+                                                     double dt, AfterAdvance after, int thread) {
   LaneWork work;
   if (!kicked)
-    advance_range<M, false, false>(a, begin, end, body, dt, work);
+    advance_range<M, kWidth, false, false>(a, begin, end, body, dt, work, after, thread);
   else if (a.fx_ext)
-    advance_range<M, true, true>(a, begin, end, body, dt, work);
+    advance_range<M, kWidth, true, true>(a, begin, end, body, dt, work, after, thread);
   else
-    advance_range<M, true, false>(a, begin, end, body, dt, work);
+    advance_range<M, kWidth, true, false>(a, begin, end, body, dt, work, after, thread);
   return {tree_sum8(work.kinetic_mean), tree_sum8(work.external), tree_sum8(work.boundary)};
 }
 
 // One build of advance_chunk per instruction set; the bodies are the same source.
-using ChunkFn = StepWork (*)(const StepArrays&, bool, std::size_t, std::size_t, Vec2, double);
+using ChunkFn = StepWork (*)(const StepArrays&, bool, std::size_t, std::size_t, Vec2, double,
+                             AfterAdvance, int);
 
 template <Integrator M>
 StepWork chunk_baseline(const StepArrays& a, bool kicked, std::size_t begin, std::size_t end,
-                        Vec2 body, double dt) {
-  return advance_chunk<M>(a, kicked, begin, end, body, dt);
+                        Vec2 body, double dt, AfterAdvance after, int thread) {
+  return advance_chunk<M, 2>(a, kicked, begin, end, body, dt, after, thread);
 }
 
 template <Integrator M>
 ROLLDEM_BUILD_AVX2 StepWork chunk_avx2(const StepArrays& a, bool kicked, std::size_t begin,
-                                       std::size_t end, Vec2 body, double dt) {
-  return advance_chunk<M>(a, kicked, begin, end, body, dt);
+                                       std::size_t end, Vec2 body, double dt, AfterAdvance after,
+                                       int thread) {
+  return advance_chunk<M, 4>(a, kicked, begin, end, body, dt, after, thread);
 }
 template <Integrator M>
 ROLLDEM_BUILD_AVX512 StepWork chunk_avx512(const StepArrays& a, bool kicked, std::size_t begin,
-                                           std::size_t end, Vec2 body, double dt) {
-  return advance_chunk<M>(a, kicked, begin, end, body, dt);
+                                           std::size_t end, Vec2 body, double dt,
+                                           AfterAdvance after, int thread) {
+  return advance_chunk<M, 8>(a, kicked, begin, end, body, dt, after, thread);
 }
 
 // First grain of work chunk k of n grains (k = kWorkChunks: n): a multiple of kLanes, so that
@@ -263,18 +294,17 @@ const double* external(const AlignedVector<double>& loads) {
 
 template <Integrator M>
 StepWork integrate(Grains& g, const KickLoads& kick, double dt, int threads, SimdLevel simd,
-                   const ThreadBalance* balance, BeforeAdvance before) {
+                   const ThreadBalance* balance, BeforeAdvance before, AfterAdvance after) {
   // The build for `simd` (scalar: the baseline build; the leapfrog has no separate scalar path).
   const ChunkFn advance =
       build_for<ChunkFn>(simd, chunk_baseline<M>, chunk_avx2<M>, chunk_avx512<M>);
   const std::size_t n = g.size();
   const bool kicked = kick.contact_fx != nullptr;
   const Vec2 body = kicked ? kick.body_acceleration : Vec2{};
-  const StepArrays arrays{g.x.data(),        g.y.data(),        g.theta.data(),
-                          g.vx.data(),       g.vy.data(),       g.omega.data(),
-                          g.m.data(),        g.I.data(),        external(g.fx_ext),
-                          external(g.fy_ext), external(g.moment_ext), kick.contact_fx,
-                          kick.contact_fy,   kick.contact_moment, g.held.data()};
+  const StepArrays arrays{
+      g.records.data(),       g.I.data(),      external(g.fx_ext), external(g.fy_ext),
+      external(g.moment_ext), kick.contact_fx, kick.contact_fy,    kick.contact_moment,
+      g.held.data()};
   StepWork chunk_work[kWorkChunks];
   const int blocks = std::clamp(threads, 1, ThreadBalance::kMaxThreads);
   // Thread t's chunks: [first_chunk(t), first_chunk(t + 1)).
@@ -289,7 +319,7 @@ StepWork integrate(Grains& g, const KickLoads& kick, double dt, int threads, Sim
     if (before.run) before.run(before.context, work_chunk_begin(first, n), work_chunk_begin(end, n));
     for (int k = first; k < end; ++k)
       mine[k] = advance(arrays, kicked, work_chunk_begin(k, n), work_chunk_begin(k + 1, n), body,
-                        dt);
+                        dt, after, t);
     std::copy(mine + first, mine + end, chunk_work + first);
   });
   StepWork total;
@@ -305,17 +335,17 @@ StepWork integrate(Grains& g, const KickLoads& kick, double dt, int threads, Sim
 
 StepWork integrate_step(Integrator method, Grains& grains, const KickLoads& kick, double dt,
                         int threads, SimdLevel simd, const ThreadBalance* balance,
-                        BeforeAdvance before) {
+                        BeforeAdvance before, AfterAdvance after) {
   grains.check_external_loads();
   switch (method) {
     case Integrator::velocity_verlet:
       return integrate<Integrator::velocity_verlet>(grains, kick, dt, threads, simd, balance,
-                                                    before);
+                                                    before, after);
     case Integrator::euler:
-      return integrate<Integrator::euler>(grains, kick, dt, threads, simd, balance, before);
+      return integrate<Integrator::euler>(grains, kick, dt, threads, simd, balance, before, after);
     case Integrator::leapfrog: break;
   }
-  return integrate<Integrator::leapfrog>(grains, kick, dt, threads, simd, balance, before);
+  return integrate<Integrator::leapfrog>(grains, kick, dt, threads, simd, balance, before, after);
 }
 
 std::size_t first_grain_advanced(const ThreadBalance* balance, int threads, int t,

@@ -74,6 +74,18 @@ struct BeforeAdvance {
   void* context = nullptr;
 };
 
+// Called on each of integrate_step's threads once it has advanced a block of consecutive grains
+// (at most kAfterAdvanceBlock, all of them that thread's): run(context, thread, first, count, x,
+// y, r) with their new centres and their radii as arrays (element i - first for grain i), to
+// read during the call only. Simulation runs the next step's box test so
+// (BroadPhase::any_outside), on the positions while they are in the core's registers and cache.
+inline constexpr std::size_t kAfterAdvanceBlock = 64;  // grains
+struct AfterAdvance {
+  void (*run)(void* context, int thread, std::size_t first, std::size_t count, const double* x,
+              const double* y, const double* r) = nullptr;
+  void* context = nullptr;
+};
+
 // Advances every grain by one step of `method`, kicked by `kick`, on `threads` threads (1 to 64,
 // thread_team.h), eight grains at a time in the build `simd` (simd_level.h). The grains are cut
 // into kWorkChunks ranges that depend on the grain count alone (each but the last a whole
@@ -85,7 +97,8 @@ struct BeforeAdvance {
 // empty nor one a grain (Grains::check_external_loads).
 StepWork integrate_step(Integrator method, Grains& grains, const KickLoads& kick, double dt,
                         int threads = 1, SimdLevel simd = SimdLevel::best,
-                        const ThreadBalance* balance = nullptr, BeforeAdvance before = {});
+                        const ThreadBalance* balance = nullptr, BeforeAdvance before = {},
+                        AfterAdvance after = {});
 // The first grain that thread t (0 .. threads; t = threads: n) of `threads` advances in
 // integrate_step with `balance`: whole work chunks, so a multiple of eight. The box test of the
 // next step cuts the grains the same way (broad_phase.h), so each thread reads the positions

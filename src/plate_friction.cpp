@@ -1,6 +1,7 @@
 #include "plate_friction.h"
 
 #include <algorithm>
+#include <utility>
 
 namespace rolldem {
 
@@ -19,12 +20,13 @@ PlateContactOutcome apply_contact(Grains& g, const PlateFriction& plates, PlateC
   out.normal = normal;
   // Slip of the grain's contact point (at side r e_y) on the plate, which moves vertically;
   // force and increments along +x.
-  const double slip = (g.vx[i] - c.side * g.r[i] * g.omega[i]) * dt;
+  const double r = std::as_const(g).r[i];  // read only: no write access (grain_records.h)
+  const double slip = (g.vx[i] - c.side * r * g.omega[i]) * dt;
   const CappedResult f = capped_spring_dashpot(plates.law, c.spring, slip, plates.mu * normal, dt);
   detail::TangentialForces t{f.value, 0.0, f.spring, 0.0, f.dissipated, f.capped};
   if (plates.mu_r > 0.0) {
     // du_r = r dtheta along the contact's tangent, which is +x below the grain, -x above it.
-    const double roll = -c.side * g.r[i] * g.omega[i] * dt;
+    const double roll = -c.side * r * g.omega[i] * dt;
     const CappedResult fr = capped_spring_dashpot(plates.rolling_force, c.rolling_spring, roll,
                                                   plates.mu_r * normal, dt);
     t.f_r = fr.value;
@@ -40,7 +42,7 @@ PlateContactOutcome apply_contact(Grains& g, const PlateFriction& plates, PlateC
   c.rolling_spring = t.spring_r;
   out.dissipated_sliding = t.dissipated;
   g.fx[i] += t.f_s + (plates.rolling_mode == RollingForceMode::paper ? t.f_r : 0.0);
-  g.moment[i] -= c.side * g.r[i] * (t.f_s + t.f_r);  // (side r e_y) x (F e_x)
+  g.moment[i] -= c.side * r * (t.f_s + t.f_r);  // (side r e_y) x (F e_x)
   if (plates.rolling_eccentricity > 0.0) {
     const CappedResult m = capped_spring_dashpot(plates.rolling, c.moment_spring, g.omega[i] * dt,
                                                  plates.rolling_eccentricity * normal, dt);

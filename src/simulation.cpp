@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <stdexcept>
 
-#include "grain_records.h"
-
 namespace rolldem {
 
 Simulation::Simulation(double skin) : broad_phase_(skin) {}
@@ -28,7 +26,7 @@ void Simulation::step(std::vector<ContactLoads>* record) {
   const ForcePassStats pass = force_pass(
       grains, walls, store_,
       {&grain_contact, &wall_contact, dt, record, threads, &force_workspace_, simd, &balance,
-       /*clear_loads=*/true, grain_records()});
+       /*clear_loads=*/true});
   balance.adapt();
   const Vec2 body_acceleration = body_force.at(time_);
   // The plates' friction: by each of the integrator's threads on the grains it advances, just
@@ -59,8 +57,30 @@ void Simulation::step(std::vector<ContactLoads>* record) {
     kick = steps_ == 0 ? KickLoads{}
                        : KickLoads{previous_fx_.data(), previous_fy_.data(), previous_moment_.data(),
                                    body_force.at(time_ - dt)};
-  const StepWork work =
-      integrate_step(integrator, grains, kick, dt, threads, simd, &balance, before_advance);
+  // The next step's box test, on each thread as it advances its grains.
+  struct BoxTestTask {
+    const BroadPhase* broad_phase;
+    SimdLevel simd;
+    OutsideFound* found;
+  } box_task{&broad_phase_, simd, nullptr};
+  outside_found_.assign(
+      static_cast<std::size_t>(std::clamp(threads, 1, ThreadBalance::kMaxThreads)), OutsideFound{});
+  box_task.found = outside_found_.data();
+  const AfterAdvance after_advance{
+      [](void* context, int thread, std::size_t first, std::size_t count, const double* x,
+         const double* y, const double* r) {
+        const auto& task = *static_cast<const BoxTestTask*>(context);
+        if (task.broad_phase->any_outside(task.simd, first, count, x, y, r))
+          task.found[thread].any = true;
+      },
+      &box_task};
+  const StepWork work = integrate_step(integrator, grains, kick, dt, threads, simd, &balance,
+                                       before_advance, after_advance);
+  leapfrog_found_ = std::any_of(outside_found_.begin(), outside_found_.end(),
+                                [](const OutsideFound& f) { return f.any; })
+                        ? BroadPhase::BoxTestKnown::some_outside
+                        : BroadPhase::BoxTestKnown::none_outside;
+  grains.positions_touched = false;
   if (plates_on_threads) plate_stats = sum_plate_outcomes(plates, plate_outcomes_.data());
   for (const Footing& f : footings) advance_footing_rotation(f, walls[f.wall], dt);
   for (Wall& w : walls) advance_wall(w, dt);
@@ -96,16 +116,14 @@ bool Simulation::update_pairs() {
   // The candidate pairs are kept once, as the store's keys: the broad phase edits them in
   // place, and the histories follow its edits. A re-insertion that changes no pair changes
   // nothing here either. A moving grain's box is swept along its velocity over kSweepSteps
-  // steps, and re-inserted with a rebuild when it would leave within kAnticipationSteps. The
-  // box test writes the grains' records as it reads their fields, for this step's force pass.
+  // steps, and re-inserted with a rebuild when it would leave within kAnticipationSteps.
   broad_phase_.set_sweep_time(kSweepSteps * dt);
   broad_phase_.set_anticipation_time(kAnticipationSteps * dt);
-  if (grain_records_pay(simd, grains.size()))
-    grain_records_.resize(kGrainRecordDoubles * grains.size());
-  else
-    grain_records_.clear();
+  const BroadPhase::BoxTestKnown known =
+      grains.positions_touched ? BroadPhase::BoxTestKnown::nothing : leapfrog_found_;
+  leapfrog_found_ = BroadPhase::BoxTestKnown::nothing;
   if (!broad_phase_.update(grains, walls, threads, store_.keys, simd, &balance_for_threads(),
-                           grain_records()))
+                           known))
     return false;
   if (!broad_phase_.edits().empty()) {
     store_.history.follow(broad_phase_.edits());
@@ -138,6 +156,7 @@ void Simulation::restore(const SimulationInternals& state) {
   if (state.history.size() != state.broad_phase.pairs.size())
     throw std::invalid_argument("contact histories do not match the candidate pairs");
   broad_phase_.restore(state.broad_phase, grains.size(), walls.size());
+  leapfrog_found_ = BroadPhase::BoxTestKnown::nothing;  // the boxes are the restored ones
   store_.keys = broad_phase_.take_pairs();
   store_.history.assign(state.history);
   force_workspace_.invalidate();

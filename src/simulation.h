@@ -111,10 +111,17 @@ class Simulation {
   BroadPhase broad_phase_;
   ContactStore store_;
   ForcePassWorkspace force_workspace_;  // invalidated whenever store_ adopts new pairs
-  // The grains' records (grain_records.h), written by each step's box test and read by its
-  // force pass where they pay (grain_records_pay); else empty.
-  AlignedVector<double> grain_records_;
-  double* grain_records() { return grain_records_.empty() ? nullptr : grain_records_.data(); }
+  // The next step's box test, run by the leapfrog's threads on the positions they write
+  // (BroadPhase::any_outside through integrator.h's AfterAdvance): whether a thread found a grain
+  // outside its box (each flag in a line of its own, written by its thread only), and what the
+  // last step's leapfrog found, which update_pairs() trusts while grains' positions_touched
+  // stays clear. Measured (docs/benchmarks.md, session 24): the box test at
+  // each step's start cost 5% of the dense panel's step and 6% of the 1e6 panel's.
+  struct alignas(64) OutsideFound {
+    bool any = false;
+  };
+  std::vector<OutsideFound> outside_found_;
+  BroadPhase::BoxTestKnown leapfrog_found_ = BroadPhase::BoxTestKnown::nothing;
   // How the threaded loops are cut, from the force pass's timings (thread_balance.h): one
   // balance for each thread count stepped with, so that a run whose `threads` changes back and
   // forth (rolldem-bench --threads 1,2) does not learn the cuts again at each change.

@@ -18,11 +18,6 @@ target_compile_definitions(rolldem_tests PRIVATE ROLLDEM_TEST_DATA="${CMAKE_CURR
 add_test(NAME study_stability_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/study_stability_cli_test.sh $<TARGET_FILE:rolldem-study>)
 set_tests_properties(study_stability_cli PROPERTIES TIMEOUT 120)
 add_test(NAME study_two_body_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/study_two_body_cli_test.sh $<TARGET_FILE:rolldem-study>)
-# The wavefront probe's schedules (tools/wavefront_probe.cpp) keep its rules piece by piece and give
-# the bits of its separate passes: it exits 1 if any does not. Segments of 256 contacts, a few
-# columns each, so that the steps of a sweep trail each other.
-add_test(NAME wavefront_probe COMMAND $<TARGET_FILE:rolldem-wavefront> --columns 60 --rows 30
-         --segment 256 --steps 8 --repeats 1)
 # rolldem-stream's one argument: a count of passes it checks before it measures anything.
 add_test(NAME stream_cli COMMAND $<TARGET_FILE:rolldem-stream> 20x)
 set_tests_properties(stream_cli PROPERTIES PASS_REGULAR_EXPRESSION

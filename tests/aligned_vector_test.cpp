@@ -28,13 +28,14 @@ TEST(AlignedVector, StartsOnACacheLineAtEverySizeAndAfterGrowing) {
   }
 }
 
-// The arrays the leapfrog, the box test and the kernel load as vectors.
+// The records and arrays the leapfrog, the box test and the kernel load as vectors.
 TEST(AlignedVector, TheStreamedArraysOfGrainsAndStoreStartOnALine) {
   Grains g;
   for (int i = 0; i < 37; ++i) g.add({0.01 * i, 0.0}, 0.005, {1.0, 1e-5});
   g.set_external_load(3, {1.0, 0.0}, 0.0);
-  for (const auto* field : {&g.x, &g.y, &g.theta, &g.vx, &g.vy, &g.omega, &g.r, &g.m, &g.I,
-                            &g.fx, &g.fy, &g.moment, &g.fx_ext, &g.fy_ext, &g.moment_ext})
+  // The records (each a line of its own then) and the arrays.
+  EXPECT_TRUE(on_a_line(g.records.data()));
+  for (const auto* field : {&g.I, &g.fx, &g.fy, &g.moment, &g.fx_ext, &g.fy_ext, &g.moment_ext})
     EXPECT_TRUE(on_a_line(field->data()));
   EXPECT_TRUE(on_a_line(g.held.data()));
   ContactStore store;

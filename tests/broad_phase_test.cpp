@@ -632,3 +632,114 @@ TEST(BroadPhase, BoxTestSameOnEveryBuild) {
     EXPECT_EQ(got, want_ahead) << simd_level_name(level);
   }
 }
+
+// centre_range (the leapfrog's box test, BroadPhase::any_outside): every centre inside a grain's
+// range passes the box test itself, and the range reaches within 0.1% of a skin of where the
+// test stops passing, for boxes inserted plain and swept, near the origin and 50 m from it.
+TEST(BroadPhase, CentreRangeHoldsOnlyCentresTheBoxTestPasses) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  for (const double skin : {1e-3, 2e-5})
+    for (const double origin : {0.0, 50.0})
+      for (const bool swept : {false, true}) {
+        SCOPED_TRACE("skin " + std::to_string(skin) + ", origin " + std::to_string(origin) +
+                     (swept ? ", swept" : ", plain"));
+        Grains g;
+        for (int i = 0; i < 40; ++i) {
+          const double r = 0.005 * (1.0 + 0.9 * unit(rng));
+          g.add({origin + 0.1 * unit(rng), -origin + 0.1 * unit(rng)}, r, unit_mass());
+          g.vx[i] = 100.0 * unit(rng), g.vy[i] = 100.0 * unit(rng);
+        }
+        BroadPhase bp(skin);
+        if (swept) bp.set_sweep_time(2.0 * skin / 100.0);  // up to 2 skins ahead
+        bp.update(g, {});
+        const std::vector<b2AABB> inserted = bp.state().grain_boxes;
+        Grains probe;  // centres about each grain's range, its radius
+        std::vector<b2AABB> probe_boxes;
+        std::vector<bool> in_range;
+        for (std::size_t i = 0; i < g.size(); ++i) {
+          const CentreRange range = centre_range(inserted[i], g.r[i], bp.scale());
+          ASSERT_LE(range.x_lo, g.x[i]);
+          ASSERT_GE(range.x_hi, g.x[i]);
+          ASSERT_LE(range.y_lo, g.y[i]);
+          ASSERT_GE(range.y_hi, g.y[i]);
+          if (!swept) {
+            // The box may move a skin either way, less what float rounding takes from it at
+            // these coordinates (round_down / round_up move it out by 2^-22 of itself; the
+            // range keeps twice that): the range is nearly all of it.
+            const double short_of =
+                1e-3 * skin + 4.0 * 0x1p-22 * (std::abs(g.x[i]) + std::abs(g.y[i]) + g.r[i]);
+            EXPECT_GE(range.x_hi - g.x[i], skin - short_of);
+            EXPECT_GE(g.x[i] - range.x_lo, skin - short_of);
+            EXPECT_GE(range.y_hi - g.y[i], skin - short_of);
+            EXPECT_GE(g.y[i] - range.y_lo, skin - short_of);
+          }
+          const auto add = [&](double x, double y) {
+            probe.add({x, y}, g.r[i], unit_mass());
+            probe_boxes.push_back(inserted[i]);
+            in_range.push_back(x >= range.x_lo && x <= range.x_hi && y >= range.y_lo &&
+                               y <= range.y_hi);
+          };
+          // The range's corners exactly, just beyond them, and centres about it.
+          for (const double x : {double(range.x_lo), double(range.x_hi)})
+            for (const double y : {double(range.y_lo), double(range.y_hi)}) {
+              add(x, y);
+              add(std::nextafter(x, x + (x - g.x[i])), y);
+            }
+          for (int k = 0; k < 100; ++k) {
+            const double fx = 0.5 + 0.55 * unit(rng), fy = 0.5 + 0.55 * unit(rng);
+            add(range.x_lo + fx * (range.x_hi - range.x_lo),
+                range.y_lo + fy * (range.y_hi - range.y_lo));
+          }
+        }
+        std::vector<std::uint8_t> outside(probe.size(), 7);
+        mark_grains_outside(SimdLevel::baseline, probe, probe_boxes, bp.scale(), 0, probe.size(),
+                            outside.data());
+        std::size_t inside_checked = 0, beyond = 0, beyond_outside = 0;
+        for (std::size_t k = 0; k < probe.size(); ++k) {
+          if (in_range[k]) {
+            ++inside_checked;
+            ASSERT_EQ(outside[k], 0) << "probe " << k << " in its range fails the box test";
+          } else {
+            ++beyond;
+            beyond_outside += outside[k];
+          }
+        }
+        EXPECT_GT(inside_checked, 40u * 80);
+        EXPECT_GT(beyond, 40u * 5);
+        // Where float rounding leaves the test a tenth of the skin or more (a 2e-5 m skin 50 m
+        // from the origin), the range is far narrower than what passes; elsewhere, beyond a
+        // plain box's range the test fails.
+        if (!swept && 4.0 * 0x1p-22 * (2.0 * origin + 0.3) < 0.1 * skin) {
+          EXPECT_GT(beyond_outside, beyond / 2) << "beyond a plain box's range the test fails";
+        }
+      }
+}
+
+// any_outside (the leapfrog's box test) answers as the box test does: for a grain moved within
+// its box and out of it, and, once an update has tested all the grains again, with the radius
+// they have then (a grain grown by hand between steps, its box still inside its tree box).
+TEST(BroadPhase, AnyOutsideAnswersAsTheBoxTestWithTheRadiusOfTheLastTest) {
+  const double skin = 1e-3;
+  Grains g;
+  g.add({0.02, 0.03}, 0.005, unit_mass());
+  g.add({0.05, 0.03}, 0.005, unit_mass());
+  BroadPhase bp(skin);
+  bp.update(g, {});
+  const auto outside = [&](double dx, std::size_t count = 2) {
+    const double x[2] = {g.x[0] + dx, g.x[1]}, y[2] = {g.y[0], g.y[1]}, r[2] = {g.r[0], g.r[1]};
+    return bp.any_outside(SimdLevel::best, 0, count, x, y, r);
+  };
+  EXPECT_FALSE(outside(0.0));
+  EXPECT_FALSE(outside(0.9 * skin));
+  EXPECT_FALSE(outside(-0.9 * skin));
+  EXPECT_TRUE(outside(1.1 * skin));
+  EXPECT_TRUE(outside(-1.1 * skin));
+  const double x3[3] = {0.02, 0.05, 0.08}, y3[3] = {0.03, 0.03, 0.03},
+               r3[3] = {0.005, 0.005, 0.005};
+  EXPECT_TRUE(bp.any_outside(SimdLevel::best, 0, 3, x3, y3, r3)) << "a grain not in the tree";
+  g.r[0] += 0.9 * skin;  // its box still inside its tree box: no re-insertion
+  EXPECT_FALSE(bp.update(g, {}));
+  EXPECT_FALSE(outside(0.05 * skin));
+  EXPECT_TRUE(outside(0.5 * skin)) << "the grown grain's box leaves after half a skin";
+}

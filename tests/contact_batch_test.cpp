@@ -1,7 +1,7 @@
 // The force pass's SIMD fast path (src/contact_batch.h) against the scalar functions it
 // replaces, lane by lane and bit for bit, on random two-disk contacts: every build this CPU
 // runs, every mechanism set, both rolling-force modes and both normal laws, with the sliding
-// branches and without, with the grains' records and without.
+// branches and without.
 #include "contact_batch.h"
 
 #include <gtest/gtest.h>
@@ -24,28 +24,25 @@ using rolldem::testing_support::bits;
 
 namespace {
 
-// A batch's contacts and grains: contact l joins grains keys[l].a and keys[l].b (or a wall).
-struct Lanes {
-  std::vector<double> x, y, vx, vy, omega, r;
+// A batch's contacts and grains (their records, grain_records.h): contact l joins grains
+// keys[l].a and keys[l].b (or a wall).
+struct Lanes : GrainRecordFields {
   PairList keys;
   ContactHistories history;  // the kernel writes it in place
   BatchInput input() {
-    return {keys.data(),     history.f_s.data(),      history.f_r.data(),
-            history.m_s.data(), history.u_n_prev.data(), x.data(),
-            y.data(),         vx.data(),               vy.data(),
-            omega.data(),     r.data(),                x.size()};
+    return {keys.data(),        history.f_s.data(),      history.f_r.data(),
+            history.m_s.data(), history.u_n_prev.data(), records.data()};
   }
 };
 
 // A grain at rest position (x, y) of radius r, with the velocities and spin of a shaken panel.
 std::uint32_t add_grain(std::mt19937_64& rng, Lanes& lanes, double x, double y, double r) {
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
-  lanes.x.push_back(x);
-  lanes.y.push_back(y);
-  lanes.r.push_back(r);
-  lanes.vx.push_back(unit(rng));
-  lanes.vy.push_back(unit(rng));
-  lanes.omega.push_back(300.0 * unit(rng));
+  const double vx = unit(rng), vy = unit(rng), omega = 300.0 * unit(rng);
+  // theta and m, which the kernel does not read, as values it would notice.
+  const double record[kGrainRecordDoubles] = {x, y, vx, vy, omega, r, 1e300, -1e300};
+  lanes.records.insert(lanes.records.end(), record, record + kGrainRecordDoubles);
+  lanes.point_fields();
   return static_cast<std::uint32_t>(lanes.x.size() - 1);
 }
 
@@ -174,10 +171,8 @@ void check_lane(const Lanes& in, const ContactHistory& h, const ContactBatch& ou
   EXPECT_EQ(bits(out.moment_b[l]), bits(loads.moment_b));
 }
 
-// With `records`, the kernel is given the grains' records too (grain_records.h: the AVX-512
-// build's full batches read them instead of the arrays).
 template <ContactMechanisms M>
-void check_level(SimdLevel level, const ContactParams& p, bool sliding_branches, bool records) {
+void check_level(SimdLevel level, const ContactParams& p, bool sliding_branches) {
   const double dt = 2e-7;
   std::mt19937_64 rng(17);
   Tally tally;
@@ -190,20 +185,13 @@ void check_level(SimdLevel level, const ContactParams& p, bool sliding_branches,
       for (std::size_t l = 0; l < n; ++l) add_random_contact(rng, in, p.k_n);
     } else {
       // Three contacts a grain, the A grains first and consecutive, as in the store (sorted by
-      // A): the AVX-512 build stages A's fields by permutes.
+      // A).
       for (std::size_t l = 0; l < n; l += 3) add_random_grain(rng, in);
       for (std::size_t l = 0; l < n; ++l)
         add_random_contact(rng, in, p.k_n, static_cast<std::uint32_t>(l / 3));
     }
     const std::vector<ContactHistory> before = in.history.records();
-    std::vector<double> grain_records(kGrainRecordDoubles * in.x.size());
-    write_grain_records(
-        SimdLevel::baseline,
-        {in.x.data(), in.y.data(), in.vx.data(), in.vy.data(), in.omega.data(), in.r.data()}, 0,
-        in.x.size(), grain_records.data());
-    BatchInput kernel_in = in.input();
-    if (records) kernel_in.records = grain_records.data();
-    ContactKernel(p, M, dt, level)(kernel_in, n, out, sliding_branches);
+    ContactKernel(p, M, dt, level)(in.input(), n, out, sliding_branches);
     for (std::size_t l = 0; l < n; ++l)
       check_lane<M>(in, before[l], out, l, p, dt, sliding_branches, tally);
     if (::testing::Test::HasFailure()) return;
@@ -242,15 +230,13 @@ TEST(ContactBatch, LanesEqualTheScalarPathBitForBit) {
          {ContactParams{}, torque_linear, paper_linear, torque_exponential}) {
       SCOPED_TRACE(std::string(p.normal_law == NormalLaw::linear ? "linear, " : "exponential, ") +
                    (p.rolling_force == RollingForceMode::paper ? "paper" : "torque"));
-      for (const bool sliding_branches : {true, false})
-        for (const bool records : {false, true}) {
-          SCOPED_TRACE(sliding_branches ? "with the sliding branches" : "without them");
-          SCOPED_TRACE(records ? "with the grains' records" : "without records");
-          check_level<ContactMechanisms{true, true}>(level, p, sliding_branches, records);
-          check_level<ContactMechanisms{true, false}>(level, p, sliding_branches, records);
-          check_level<ContactMechanisms{false, true}>(level, p, sliding_branches, records);
-          check_level<ContactMechanisms{false, false}>(level, p, sliding_branches, records);
-        }
+      for (const bool sliding_branches : {true, false}) {
+        SCOPED_TRACE(sliding_branches ? "with the sliding branches" : "without them");
+        check_level<ContactMechanisms{true, true}>(level, p, sliding_branches);
+        check_level<ContactMechanisms{true, false}>(level, p, sliding_branches);
+        check_level<ContactMechanisms{false, true}>(level, p, sliding_branches);
+        check_level<ContactMechanisms{false, false}>(level, p, sliding_branches);
+      }
     }
   }
   EXPECT_GE(levels_run, 1);

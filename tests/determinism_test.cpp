@@ -15,7 +15,6 @@
 #include <vector>
 
 #include "force_pass.h"
-#include "grain_records.h"
 #include "hex_lattice.h"
 #include "simulation.h"
 #include "state_digest.h"
@@ -246,11 +245,6 @@ ForcePassStats expect_pass_equals_serial_scatter(const Grains& grains, const Wal
           ? serial_scatter<ContactMechanisms{false, false}>(g_ref, w_ref, s_ref, p, dt)
           : serial_scatter<ContactMechanisms{true, true}>(g_ref, w_ref, s_ref, p, dt);
   EXPECT_GT(s_ref.size(), 4 * ForcePassWorkspace::kEnergyRun) << "several energy runs";
-  // The records the box test would write (grain_records.h), read by the AVX-512 build's full
-  // batches, ignored by the others.
-  AlignedVector<double> grain_records(kGrainRecordDoubles * grains.size());
-  write_grain_records(SimdLevel::baseline, grain_fields(grains), 0, grains.size(),
-                      grain_records.data());
   for (SimdLevel level :
        {SimdLevel::scalar, SimdLevel::baseline, SimdLevel::avx2, SimdLevel::avx512}) {
     if (!simd_level_supported(level)) continue;
@@ -258,11 +252,9 @@ ForcePassStats expect_pass_equals_serial_scatter(const Grains& grains, const Wal
     // Each thread count cut evenly, and (uneven) by a ThreadBalance's shares of 1, 2, 3, ...
     for (auto [threads, uneven] : {std::pair{0, false}, {1, false}, {2, false}, {2, true},
                                    {3, false}, {3, true}, {4, false}, {64, false}, {64, true}}) {
-      for (auto [guess_sliding, records] :
-           {std::pair{true, false}, {false, false}, {true, true}, {false, true}}) {
+      for (const bool guess_sliding : {true, false}) {
         SCOPED_TRACE(uneven ? "uneven cuts" : "even cuts");
         SCOPED_TRACE(guess_sliding ? "batches may slide" : "guessed not to slide");
-        SCOPED_TRACE(records ? "with the grains' records" : "without records");
         Grains g = grains;
         Walls w = walls;
         ContactStore s = initial;
@@ -290,7 +282,6 @@ ForcePassStats expect_pass_equals_serial_scatter(const Grains& grains, const Wal
         in.simd = level;
         in.balance = &balance;
         in.clear_loads = pass_clears;
-        if (records) in.grain_records = grain_records.data();
         const ForcePassStats got = force_pass(g, w, s, in);
         if (uneven && threads < 64) {  // 64 blocks: most of them empty, either way
           EXPECT_LT(workspace.block_first[1] - workspace.block_first[0],
@@ -495,12 +486,12 @@ TEST(Determinism, LooseBoxWithWallsSameBitsOnOneTwoAndThreeThreads) {
   }
 }
 
-// The whole step on each build this CPU runs against the scalar path: the AVX-512 one reads the
-// grains' records, which the box test writes each step (grain_records.h), so a record left
-// stale (grains moved between steps by the caller, as a scene's setup does, or re-inserted by a
-// rebuild) would change the bits. The loose box rebuilds its pairs many times; halfway, every
-// grain is moved by hand between two steps.
-TEST(Determinism, EveryBuildGivesTheScalarPathsBitsThroughTheRecords) {
+// The whole step on each build this CPU runs against the scalar path, on 1 and 2 threads: the
+// leapfrog, the box test and the kernel read and write the grains' records (grain_records.h)
+// each in its own way (eight transposed at a time, one by one, by index). The loose box rebuilds
+// its pairs many times; halfway, every grain is moved by hand between two steps, through the
+// record fields, as a scene's setup does.
+TEST(Determinism, EveryBuildGivesTheScalarPathsBits) {
   Digests reference;
   for (SimdLevel level :
        {SimdLevel::scalar, SimdLevel::baseline, SimdLevel::avx2, SimdLevel::avx512}) {

@@ -13,9 +13,9 @@ TEST(KineticEnergy, TranslationAndRotationOfEveryGrain) {
   Grains g;
   g.add({0.0, 0.0}, 0.005, {2e-3, 3e-8});
   g.add({0.1, 0.0}, 0.01, {5e-3, 4e-7});
-  g.vx = {0.3, -1.0};
-  g.vy = {0.4, 0.0};
-  g.omega = {10.0, -2.0};
+  g.vx[0] = 0.3, g.vx[1] = -1.0;
+  g.vy[0] = 0.4, g.vy[1] = 0.0;
+  g.omega[0] = 10.0, g.omega[1] = -2.0;
   // 1/2 m |v|^2 + 1/2 I omega^2 a grain.
   const double expected =
       0.5 * 2e-3 * 0.25 + 0.5 * 3e-8 * 100.0 + 0.5 * 5e-3 * 1.0 + 0.5 * 4e-7 * 4.0;

@@ -1,5 +1,7 @@
 // Simulation-level properties: no heap allocation per step in the hot path; each thread count
 // keeps its own cuts.
+#include "simulation.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -7,10 +9,12 @@
 #include <cstdlib>
 #include <cstring>
 #include <new>
+#include <random>
+#include <utility>
 #include <vector>
 
 #include "hex_lattice.h"
-#include "simulation.h"
+#include "pair_key.h"
 
 namespace {
 std::atomic<long> g_allocations{0};
@@ -162,4 +166,97 @@ TEST(Simulation, PlateContactsOutOfGrainOrderGiveTheSameMotion) {
       EXPECT_EQ(std::memcmp(got.data(), want.data(), want.size() * sizeof(double)), 0)
           << (reversed ? "reversed, " : "in order, ") << threads << " threads";
     }
+}
+
+namespace {
+
+// Grains about 5 mm in radius 0.1 mm apart in a closed box, one in ten flying at up to 20 m/s
+// (a skin in ~10 steps), the others at up to 2: the pairs are rebuilt on some steps and not on
+// most.
+Simulation flying_grains() {
+  Simulation sim(1e-4);
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  const double side = 0.15;
+  for (int row = 0; row < 12; ++row)
+    for (int col = 0; col < 12; ++col) {
+      const double r = 0.005 * (1.0 + 0.01 * unit(rng));
+      const std::size_t i = sim.grains.add({0.0075 + 0.0101 * col, 0.0075 + 0.0101 * row}, r,
+                                           mass_properties(MassModel::sphere, 2000.0, r, 1.0));
+      const double speed = (i % 10 == 0) ? 20.0 : 2.0;
+      sim.grains.vx[i] = speed * unit(rng);
+      sim.grains.vy[i] = speed * unit(rng);
+    }
+  for (const auto& [p0, p1] : {std::pair<Vec2, Vec2>{{0, 0}, {side, 0}},
+                               {{side, 0}, {side, side}},
+                               {{side, side}, {0, side}},
+                               {{0, side}, {0, 0}}}) {
+    Wall w;
+    w.p0 = p0;
+    w.p1 = p1;
+    w.pivot = p0;
+    sim.walls.push_back(w);
+  }
+  sim.dt = 5e-7;
+  return sim;
+}
+
+// The pairs of grains that touch now.
+PairList touching_grains(const Grains& g) {
+  PairList out;
+  for (std::uint32_t i = 0; i < g.size(); ++i)
+    for (std::uint32_t j = i + 1; j < g.size(); ++j) {
+      const double dx = g.x[i] - g.x[j], dy = g.y[i] - g.y[j], reach = g.r[i] + g.r[j];
+      if (dx * dx + dy * dy <= reach * reach) out.push_back({i, j});
+    }
+  return out;
+}
+
+}  // namespace
+
+// The next step's box test runs in the leapfrog (BroadPhase::any_outside); the step's pairs,
+// built from the positions the step starts at, still hold every pair that touches there, on
+// steps that take the leapfrog's answer and on steps that test again.
+TEST(Simulation, TheLeapfrogsBoxTestNeverMissesATouchingPair) {
+  for (const int threads : {1, 2}) {
+    Simulation sim = flying_grains();
+    sim.threads = threads;
+    int rebuilt = 0, touching = 0;
+    for (int s = 0; s < 1500; ++s) {
+      const Grains& g = sim.grains;
+      const PairList want = touching_grains(g);
+      sim.step();
+      rebuilt += sim.last_step().pairs_rebuilt;
+      touching += static_cast<int>(want.size());
+      const PairList& keys = sim.contacts().keys;
+      for (const PairKey& p : want)
+        ASSERT_TRUE(std::binary_search(keys.begin(), keys.end(), p))
+            << "step " << s << ": touching pair " << p.a << "," << p.b << " not a candidate";
+    }
+    const std::int64_t taken = sim.broad_phase().box_tests_skipped();
+    EXPECT_GT(rebuilt, 50) << "grains left their boxes on many steps";
+    EXPECT_GT(taken, 1000) << "and many steps took the leapfrog's box test";
+    EXPECT_GT(touching, 4000);
+  }
+}
+
+// A grain moved by hand between two steps (a write to x, y or r marks the positions touched,
+// grain_records.h) is tested again at the next step: here it lands on a grain it had no pair
+// with, and the two push each other apart at once.
+TEST(Simulation, AGrainMovedByHandBetweenStepsIsTestedAgain) {
+  Simulation sim(1e-4);
+  for (const double x : {0.0, 0.05})
+    sim.grains.add({x, 0.0}, 0.005, mass_properties(MassModel::sphere, 2000.0, 0.005, 1.0));
+  sim.dt = 1e-6;
+  sim.run(10);
+  ASSERT_TRUE(sim.contacts().keys.empty());
+  ASSERT_GE(sim.broad_phase().box_tests_skipped(), 8) << "the steps took the leapfrog's test";
+  EXPECT_FALSE(sim.grains.positions_touched);
+  sim.grains.x[1] = 0.0099;  // 0.1 mm into grain 0
+  EXPECT_TRUE(sim.grains.positions_touched);
+  sim.step();
+  ASSERT_EQ(sim.contacts().keys.size(), 1u);
+  EXPECT_EQ(sim.last_step().active_contacts, 1u);
+  EXPECT_LT(sim.grains.vx[0], 0.0);
+  EXPECT_GT(sim.grains.vx[1], 0.0);
 }

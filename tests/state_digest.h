@@ -28,9 +28,10 @@ using Digests = std::vector<std::pair<std::string, std::uint64_t>>;
 inline Digests digests(const Simulation& sim) {
   const Grains& g = sim.grains;
   Digests out;
-  const auto field = [&](const char* name, const AlignedVector<double>& v) {
+  const auto field = [&](const char* name, const auto& v) {  // an array or a record field
     Digest d;
-    d.add_all(v);
+    d.add(v.size());
+    for (double value : v) d.add(value);
     out.emplace_back(name, d.value());
   };
   field("x", g.x);

@@ -34,8 +34,11 @@ namespace {
 std::uint64_t state_digest(const Simulation& sim) {
   BitDigest digest;
   const Grains& g = sim.grains;
-  for (const AlignedVector<double>* field : {&g.x, &g.y, &g.theta, &g.vx, &g.vy, &g.omega})
-    for (double v : *field) digest.add(v);
+  const auto add_field = [&](const auto& field) {
+    for (double v : field) digest.add(v);
+  };
+  add_field(g.x), add_field(g.y), add_field(g.theta);
+  add_field(g.vx), add_field(g.vy), add_field(g.omega);
   const ContactHistories& history = sim.contacts().history;
   for (std::size_t c = 0; c < history.size(); ++c) {
     const ContactHistory h = history.get(c);
@@ -67,8 +70,8 @@ std::size_t proc_status_bytes(const char* field) {
 // benchmark (the perimeter) are type 2, the others type 1; the density gives rolldem's mass for a
 // sphere (LAMMPS's 4/3 pi r^3 rho; the input sets the mass again explicitly). The title line
 // carries what the input needs: dt, the mass and the skin.
-bool write_lammps_data(const std::string& path, const Grains& g, const AlignedVector<double>& x0,
-                       const AlignedVector<double>& y0, double dt, double skin) {
+bool write_lammps_data(const std::string& path, const Grains& g, const std::vector<double>& x0,
+                       const std::vector<double>& y0, double dt, double skin) {
   std::FILE* f = std::fopen(path.c_str(), "w");
   if (!f) return false;
   double x_lo = x0[0], x_hi = x0[0], y_lo = y0[0], y_hi = y0[0], r_max = 0.0;
@@ -171,8 +174,8 @@ int main(int argc, char** argv) {
                                            : RollingCase::C;
   sim.threads = thread_counts.front();
   const std::size_t n = add_bench_panel(sim, columns, rows, rc, compression);
-  AlignedVector<double> x0, y0;  // the packing as built, for --write-lammps-data only
-  if (!lammps_data.empty()) x0 = sim.grains.x, y0 = sim.grains.y;
+  std::vector<double> x0, y0;  // the packing as built, for --write-lammps-data only
+  if (!lammps_data.empty()) x0 = sim.grains.x.values(), y0 = sim.grains.y.values();
   sim.dt = 1e-7;
   sim.step();
   const std::size_t rss_built = proc_status_bytes("VmRSS");
@@ -303,6 +306,10 @@ int main(int argc, char** argv) {
       if (pinned > 1) ratios("against the mean of those CPUs", mean_of, k);
     }
   }
+  // How many steps took their box test from the step before's leapfrog (broad_phase.h).
+  std::printf("box tests taken from the leapfrog: %lld of %lld steps\n",
+              static_cast<long long>(sim.broad_phase().box_tests_skipped()),
+              static_cast<long long>(sim.step_count()));
   // Peak resident memory of the whole process (the stability estimate's temporaries included,
   // unless --dt skipped it) and the resident memory once the first step had built everything.
   const std::size_t hwm = proc_status_bytes("VmHWM"), rss = proc_status_bytes("VmRSS");
