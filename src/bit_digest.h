@@ -1,6 +1,5 @@
 // FNV-1a over the bytes of values: equal digests mean equal bits (+0 and -0 apart, NaNs' payloads
-// too). The state digests of the tests (tests/state_digest.h), rolldem-bench and
-// rolldem-wavefront.
+// too). The state digests of the tests (tests/state_digest.h) and rolldem-bench.
 #pragma once
 
 #include <cstdint>

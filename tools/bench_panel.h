@@ -1,4 +1,4 @@
-// The dense hexagonal panel the benchmark tools time (rolldem-bench, rolldem-wavefront): the
+// The dense hexagonal panel the benchmark tools time (rolldem-bench): the
 // S.G. packing of any size, pre-compressed so that every contact is closed, its perimeter held so
 // that they stay closed, under Table I's law with one of the paper's rolling cases.
 #pragma once
