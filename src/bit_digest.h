@@ -16,11 +16,11 @@ class BitDigest {
     std::memcpy(bytes, &value, sizeof(T));
     for (unsigned char b : bytes) hash_ = (hash_ ^ b) * 0x100000001b3ull;
   }
-  // The count, then each value.
-  template <typename T, typename Allocator>
-  void add_all(const std::vector<T, Allocator>& values) {
+  // The count, then each value (of an array, or of a record field, grain_records.h).
+  template <typename Values>
+  void add_all(const Values& values) {
     add(values.size());
-    for (const T& v : values) add(v);
+    for (const auto& v : values) add(v);
   }
   std::uint64_t value() const { return hash_; }
 

@@ -116,7 +116,7 @@ template <int kWidth, bool kAhead>
 }
 
 // How many of `count` grains from their fields in arrays have left their tree boxes (the
-// leapfrog's test, BroadPhase::any_outside).
+// leapfrog's test, GrainBoxCheck).
 [[gnu::always_inline]] inline std::size_t count_outside(const double* __restrict x,
                                                         const double* __restrict y,
                                                         const double* __restrict r,
@@ -258,13 +258,22 @@ ROLLDEM_BUILD_AVX512 std::size_t range_avx512(const double* x, const double* y,
 
 }  // namespace
 
-bool BroadPhase::any_outside(SimdLevel simd, std::size_t first, std::size_t count, const double* x,
-                             const double* y, const double* r) const {
-  if (first + count > grain_range_.size()) return true;  // not all in the tree yet
-  const RangeFn range_fn = build_for<RangeFn>(simd, range_baseline, range_avx2, range_avx512);
-  if (range_fn(x, y, grain_range_.data() + first, count) == 0) return false;
-  const CountFn count_fn = build_for<CountFn>(simd, count_baseline, count_avx2, count_avx512);
-  return count_fn(x, y, r, grain_inserted_.data() + first, scale_, count) > 0;
+bool GrainBoxCheck::any_outside(std::size_t first, std::size_t count, const double* x,
+                                const double* y, const double* r) const {
+  if (first + count > grains_) return true;  // not all in the tree yet
+  if (out_of_range_(x, y, ranges_ + first, count) == 0) return false;
+  return outside_(x, y, r, inserted_ + first, scale_, count) > 0;
+}
+
+GrainBoxCheck BroadPhase::box_check(SimdLevel simd) const {
+  GrainBoxCheck check;
+  check.out_of_range_ = build_for<RangeFn>(simd, range_baseline, range_avx2, range_avx512);
+  check.outside_ = build_for<CountFn>(simd, count_baseline, count_avx2, count_avx512);
+  check.ranges_ = grain_range_.data();
+  check.inserted_ = grain_inserted_.data();
+  check.grains_ = grain_range_.size();
+  check.scale_ = scale_;
+  return check;
 }
 
 b2AABB BroadPhase::grain_box(const Grains& g, std::size_t i) const {
@@ -530,7 +539,6 @@ void BroadPhase::restore(const BroadPhaseState& state, std::size_t grain_count,
   wall_proxy_.clear();
   grain_inserted_.clear();
   wall_inserted_.clear();
-  grain_range_.clear();
   for (std::uint32_t i = 0; i < grain_count; ++i)
     grain_proxy_.push_back(create_proxy(state.grain_boxes[i], i));
   for (std::uint32_t k = 0; k < wall_count; ++k)

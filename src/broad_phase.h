@@ -59,7 +59,7 @@ inline b2AABB tree_box_of(const b2AABB& inserted) {
 // [y_lo, y_hi] tree_box_still_valid(tree_box_of(inserted), its box) holds; outside, the test
 // itself decides. Derived from the test's float operations with their rounding bounded
 // (broad_phase.cpp), every bound rounded inwards to float; the range is empty (x_lo > x_hi)
-// where none is sure. The leapfrog's box test (BroadPhase::any_outside) compares centres with it
+// where none is sure. The leapfrog's box test (GrainBoxCheck::any_outside) compares centres with it
 // instead of building the boxes: 4 comparisons a grain instead of ~40 operations.
 struct CentreRange {
   float x_lo, x_hi, y_lo, y_hi;  // m
@@ -83,6 +83,33 @@ struct BroadPhaseState {
   std::vector<b2AABB> grain_boxes, wall_boxes;  // as last inserted, Box2D units
   PairList pairs;                               // the candidate pairs, sorted
   std::int64_t reinsertions = 0;
+};
+
+// The box test of the grains at positions they are about to take, for the leapfrog: its build and
+// the broad phase's arrays taken once a step (BroadPhase::box_check), so that each thread calls
+// it on its grains without resolving the build or reading the broad phase again.
+class GrainBoxCheck {
+ public:
+  // Grains [first, first + count) at centres (x[l], y[l]) with radii r[l] (m; l = i - first):
+  // whether any of their boxes has left its tree box, as update's own test would find (true too
+  // for a grain not yet in the tree): by their centre ranges, and where a centre lies outside
+  // its range, by the test itself. The leapfrog asks this of the positions it has just written,
+  // while they are in its registers and caches, so that the next update need not read every
+  // grain again. Safe to call from several threads on different grains.
+  bool any_outside(std::size_t first, std::size_t count, const double* x, const double* y,
+                   const double* r) const;
+
+ private:
+  friend class BroadPhase;
+  // How many of `count` centres lie outside their ranges; how many boxes outside their tree
+  // boxes (broad_phase.cpp's builds).
+  std::size_t (*out_of_range_)(const double*, const double*, const CentreRange*, std::size_t);
+  std::size_t (*outside_)(const double*, const double*, const double*, const b2AABB*, double,
+                          std::size_t);
+  const CentreRange* ranges_;
+  const b2AABB* inserted_;
+  std::size_t grains_;  // in the tree
+  double scale_;        // Box2D units per metre
 };
 
 class BroadPhase {
@@ -122,15 +149,14 @@ class BroadPhase {
   bool update(const Grains& grains, const Walls& walls, int threads, PairList& pairs,
               SimdLevel simd = SimdLevel::best, const ThreadBalance* balance = nullptr,
               BoxTestKnown known = BoxTestKnown::nothing);
-  // The box test of grains [first, first + count) at centres (x[l], y[l]) with radii r[l] (m;
-  // l = i - first), in the build `simd`: whether any of their boxes has left its tree box, as
-  // update's own test would find (true too for a grain not yet in the tree): by their centre
-  // ranges, and where a centre lies outside its range, by the test itself. The leapfrog asks
-  // this of the positions it has just written, while they are in its registers and caches, so
-  // that the next update need not read every grain again. Safe to call from several threads
-  // on different grains.
+  // The leapfrog's box test (GrainBoxCheck) in the build `simd`, valid until the next update or
+  // restore.
+  GrainBoxCheck box_check(SimdLevel simd) const;
+  // box_check(simd).any_outside(...): the build resolved at each call.
   bool any_outside(SimdLevel simd, std::size_t first, std::size_t count, const double* x,
-                   const double* y, const double* r) const;
+                   const double* y, const double* r) const {
+    return box_check(simd).any_outside(first, count, x, y, r);
+  }
   // Updates told none_outside, so far (diagnostics, not checkpointed).
   std::int64_t box_tests_skipped() const { return box_tests_skipped_; }
   const PairEdits& edits() const { return edits_; }

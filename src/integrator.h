@@ -78,7 +78,7 @@ struct BeforeAdvance {
 // (at most kAfterAdvanceBlock, all of them that thread's): run(context, thread, first, count, x,
 // y, r) with their new centres and their radii as arrays (element i - first for grain i), to
 // read during the call only. Simulation runs the next step's box test so
-// (BroadPhase::any_outside), on the positions while they are in the core's registers and cache.
+// (GrainBoxCheck::any_outside), on the positions while they are in the core's registers and cache.
 inline constexpr std::size_t kAfterAdvanceBlock = 64;  // grains
 struct AfterAdvance {
   void (*run)(void* context, int thread, std::size_t first, std::size_t count, const double* x,

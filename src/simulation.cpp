@@ -58,20 +58,17 @@ void Simulation::step(std::vector<ContactLoads>* record) {
                        : KickLoads{previous_fx_.data(), previous_fy_.data(), previous_moment_.data(),
                                    body_force.at(time_ - dt)};
   // The next step's box test, on each thread as it advances its grains.
-  struct BoxTestTask {
-    const BroadPhase* broad_phase;
-    SimdLevel simd;
-    OutsideFound* found;
-  } box_task{&broad_phase_, simd, nullptr};
   outside_found_.assign(
       static_cast<std::size_t>(std::clamp(threads, 1, ThreadBalance::kMaxThreads)), OutsideFound{});
-  box_task.found = outside_found_.data();
+  struct BoxTestTask {
+    GrainBoxCheck check;
+    OutsideFound* found;
+  } box_task{broad_phase_.box_check(simd), outside_found_.data()};
   const AfterAdvance after_advance{
       [](void* context, int thread, std::size_t first, std::size_t count, const double* x,
          const double* y, const double* r) {
         const auto& task = *static_cast<const BoxTestTask*>(context);
-        if (task.broad_phase->any_outside(task.simd, first, count, x, y, r))
-          task.found[thread].any = true;
+        if (task.check.any_outside(first, count, x, y, r)) task.found[thread].any = true;
       },
       &box_task};
   const StepWork work = integrate_step(integrator, grains, kick, dt, threads, simd, &balance,

@@ -112,9 +112,9 @@ class Simulation {
   ContactStore store_;
   ForcePassWorkspace force_workspace_;  // invalidated whenever store_ adopts new pairs
   // The next step's box test, run by the leapfrog's threads on the positions they write
-  // (BroadPhase::any_outside through integrator.h's AfterAdvance): whether a thread found a grain
-  // outside its box (each flag in a line of its own, written by its thread only), and what the
-  // last step's leapfrog found, which update_pairs() trusts while grains' positions_touched
+  // (GrainBoxCheck::any_outside through integrator.h's AfterAdvance): whether a thread found a
+  // grain outside its box (each flag in a line of its own, written by its thread only), and what
+  // the last step's leapfrog found, which update_pairs() trusts while grains' positions_touched
   // stays clear. Measured (docs/benchmarks.md, session 24): the box test at
   // each step's start cost 5% of the dense panel's step and 6% of the 1e6 panel's.
   struct alignas(64) OutsideFound {

@@ -633,7 +633,7 @@ TEST(BroadPhase, BoxTestSameOnEveryBuild) {
   }
 }
 
-// centre_range (the leapfrog's box test, BroadPhase::any_outside): every centre inside a grain's
+// centre_range (the leapfrog's box test, GrainBoxCheck::any_outside): every centre inside a grain's
 // range passes the box test itself, and the range reaches within 0.1% of a skin of where the
 // test stops passing, for boxes inserted plain and swept, near the origin and 50 m from it.
 TEST(BroadPhase, CentreRangeHoldsOnlyCentresTheBoxTestPasses) {

@@ -214,7 +214,7 @@ PairList touching_grains(const Grains& g) {
 
 }  // namespace
 
-// The next step's box test runs in the leapfrog (BroadPhase::any_outside); the step's pairs,
+// The next step's box test runs in the leapfrog (GrainBoxCheck::any_outside); the step's pairs,
 // built from the positions the step starts at, still hold every pair that touches there, on
 // steps that take the leapfrog's answer and on steps that test again.
 TEST(Simulation, TheLeapfrogsBoxTestNeverMissesATouchingPair) {

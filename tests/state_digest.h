@@ -30,8 +30,7 @@ inline Digests digests(const Simulation& sim) {
   Digests out;
   const auto field = [&](const char* name, const auto& v) {  // an array or a record field
     Digest d;
-    d.add(v.size());
-    for (double value : v) d.add(value);
+    d.add_all(v);
     out.emplace_back(name, d.value());
   };
   field("x", g.x);
