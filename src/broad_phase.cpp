@@ -81,8 +81,8 @@ template <bool kAhead>
     outside[l] = outside_box<kAhead>(inserted[l], x[l], y[l], r[l], vx[l], vy[l], ahead, scale);
 }
 // Grains [begin, end)'s test (mark_grains_outside) from their records: 64 at a time staged as
-// fields (eight records loaded whole and transposed for registers of kWidth doubles,
-// grain_records.h; the rest one by one), then tested by mark_fields.
+// fields (kWidth records at a time loaded whole and transposed, kWidth the build's register
+// width in doubles, grain_records.h; the rest one by one), then tested by mark_fields.
 template <int kWidth, bool kAhead>
 [[gnu::always_inline]] inline void mark_outside(const double* __restrict records, double ahead,
                                                 const b2AABB* __restrict inserted, double scale,
@@ -93,16 +93,15 @@ template <int kWidth, bool kAhead>
   for (std::size_t first = begin; first < end; first += kChunk) {
     const std::size_t count = std::min(kChunk, end - first);
     std::size_t l = 0;
-    for (; l + 8 <= count; l += 8) {
-      EightDoubles rows[8], fields[8];
-      std::memcpy(rows, records + kGrainRecordDoubles * (first + l), sizeof rows);
-      transpose_records<kWidth>(rows, fields);
-      std::memcpy(x + l, &fields[slot_x], sizeof fields[0]);
-      std::memcpy(y + l, &fields[slot_y], sizeof fields[0]);
-      std::memcpy(r + l, &fields[slot_r], sizeof fields[0]);
+    for (; l + kWidth <= count; l += kWidth) {
+      FieldVector<kWidth> fields[kGrainRecordDoubles];
+      load_fields<kWidth>(records + kGrainRecordDoubles * (first + l), fields);
+      store_vector(x + l, fields[slot_x]);
+      store_vector(y + l, fields[slot_y]);
+      store_vector(r + l, fields[slot_r]);
       if constexpr (kAhead) {
-        std::memcpy(vx + l, &fields[slot_vx], sizeof fields[0]);
-        std::memcpy(vy + l, &fields[slot_vy], sizeof fields[0]);
+        store_vector(vx + l, fields[slot_vx]);
+        store_vector(vy + l, fields[slot_vy]);
       }
     }
     for (; l < count; ++l) {

@@ -2,10 +2,11 @@
 // grain (x, y, vx, vy, omega, r, theta, m), the state of record for them (Grains holds them; each
 // field reads and writes like an array through a RecordField). The force pass loads a full
 // batch's 16 A and 16 B records whole and transposes them in registers, where it otherwise
-// gathered six fields from six arrays a grain; the leapfrog and the box test read eight grains'
-// records and transpose them likewise. One stream a grain instead of eight: this host's
-// prefetchers follow ~14 streams at once (rolldem-stream), and the force pass read ~23 with the
-// fields as arrays. Measured (docs/benchmarks.md, sessions 21, 22 and 24).
+// gathered six fields from six arrays a grain; the leapfrog and the box test read as many
+// grains' records as a register holds doubles and transpose them likewise (load_fields). One stream
+// a grain instead of eight: this host's prefetchers follow ~14 streams at once (rolldem-stream),
+// and the force pass read ~23 with the fields as arrays. Measured (docs/benchmarks.md, sessions 21,
+// 22 and 24).
 #pragma once
 
 #include <cstddef>
@@ -212,56 +213,101 @@ typedef std::int64_t EightIndices __attribute__((vector_size(64)));
   }
 }
 
-// The same transpose from 2 x 2 blocks of four-double vectors (shuffles within and across their
-// 128-bit halves), for the AVX2 build, and from 4 x 4 blocks of two-double vectors, for the SSE2
-// build: GCC splits transpose8's eight-wide shuffles there into moves through memory, which made
-// the AVX2 build's leapfrog 15 times slower. transpose_records<kWidth> picks the one for
-// registers of kWidth doubles (8: transpose8).
-typedef double FourDoubles __attribute__((vector_size(32)));
-typedef std::int64_t FourIndices __attribute__((vector_size(32)));
-typedef double TwoDoubles __attribute__((vector_size(16)));
-typedef std::int64_t TwoIndices __attribute__((vector_size(16)));
-[[gnu::always_inline]] inline void transpose8_by_fours(const EightDoubles (&in)[8],
-                                                       EightDoubles (&out)[8]) {
+// The fields of kWidth consecutive records, one vector of kWidth doubles a slot (fields[k][l]:
+// slot k of record l), and back, for vectors of a build's register width (8 in the AVX-512
+// build, 4 in the AVX2 one, 2 in the SSE2 one): eight records by transpose8; four by two 4 x 4
+// transposes, of the records' first and second halves; two by the 2 x 2 transposes of their
+// quarters. The leapfrog and the box test once took eight records at a time in every build,
+// in vectors of eight: in 16 registers of four or two doubles their values spilled, the AVX2
+// and SSE2 leapfrogs 15-16 ns a grain against 2.7 in the AVX-512 one (docs/benchmarks.md,
+// session 25).
+template <int kWidth>
+struct FieldVectorOf {
+  static_assert(kWidth == 2 || kWidth == 4 || kWidth == 8);
+  typedef double type __attribute__((vector_size(8 * kWidth)));
+};
+template <int kWidth>
+using FieldVector = typename FieldVectorOf<kWidth>::type;
+
+// The vector (T a FieldVector) at p, unaligned, into v; and v to p. By reference: a vector wider
+// than the registers of the build that compiles the call changes the calling convention (GCC's
+// -Wpsabi note), though these are always inlined.
+template <class T>
+[[gnu::always_inline]] inline void load_vector(const double* p, T& v) {
+  std::memcpy(&v, p, sizeof v);
+}
+template <class T>
+[[gnu::always_inline]] inline void store_vector(double* p, const T& v) {
+  std::memcpy(p, &v, sizeof v);
+}
+
+// The 4 x 4 transpose of rows[0..3], into rows (its own inverse).
+[[gnu::always_inline]] inline void transpose4(FieldVector<4> (&rows)[4]) {
+  typedef std::int64_t FourIndices __attribute__((vector_size(32)));
   const FourIndices lo = {0, 4, 2, 6}, hi = {1, 5, 3, 7};
   const FourIndices first = {0, 1, 4, 5}, second = {2, 3, 6, 7};
-  FourDoubles rows[8][2], columns[8][2];  // [k][h]: elements 4h .. 4h + 3 of row (column) k
-  std::memcpy(rows, in, sizeof rows);
-  for (int hr = 0; hr < 2; ++hr)
-    for (int hc = 0; hc < 2; ++hc) {
-      const FourDoubles ab_lo = __builtin_shuffle(rows[4 * hr][hc], rows[4 * hr + 1][hc], lo);
-      const FourDoubles ab_hi = __builtin_shuffle(rows[4 * hr][hc], rows[4 * hr + 1][hc], hi);
-      const FourDoubles cd_lo = __builtin_shuffle(rows[4 * hr + 2][hc], rows[4 * hr + 3][hc], lo);
-      const FourDoubles cd_hi = __builtin_shuffle(rows[4 * hr + 2][hc], rows[4 * hr + 3][hc], hi);
-      columns[4 * hc + 0][hr] = __builtin_shuffle(ab_lo, cd_lo, first);
-      columns[4 * hc + 1][hr] = __builtin_shuffle(ab_hi, cd_hi, first);
-      columns[4 * hc + 2][hr] = __builtin_shuffle(ab_lo, cd_lo, second);
-      columns[4 * hc + 3][hr] = __builtin_shuffle(ab_hi, cd_hi, second);
-    }
-  std::memcpy(out, columns, sizeof columns);
+  const FieldVector<4> ab_lo = __builtin_shuffle(rows[0], rows[1], lo);
+  const FieldVector<4> ab_hi = __builtin_shuffle(rows[0], rows[1], hi);
+  const FieldVector<4> cd_lo = __builtin_shuffle(rows[2], rows[3], lo);
+  const FieldVector<4> cd_hi = __builtin_shuffle(rows[2], rows[3], hi);
+  rows[0] = __builtin_shuffle(ab_lo, cd_lo, first);
+  rows[1] = __builtin_shuffle(ab_hi, cd_hi, first);
+  rows[2] = __builtin_shuffle(ab_lo, cd_lo, second);
+  rows[3] = __builtin_shuffle(ab_hi, cd_hi, second);
 }
-[[gnu::always_inline]] inline void transpose8_by_twos(const EightDoubles (&in)[8],
-                                                      EightDoubles (&out)[8]) {
+
+// The 2 x 2 transpose of a and b.
+[[gnu::always_inline]] inline void transpose2(FieldVector<2>& a, FieldVector<2>& b) {
+  typedef std::int64_t TwoIndices __attribute__((vector_size(16)));
   const TwoIndices lo = {0, 2}, hi = {1, 3};
-  TwoDoubles rows[8][4], columns[8][4];  // [k][q]: elements 2q, 2q + 1 of row (column) k
-  std::memcpy(rows, in, sizeof rows);
-  for (int p = 0; p < 4; ++p)
-    for (int q = 0; q < 4; ++q) {
-      columns[2 * q][p] = __builtin_shuffle(rows[2 * p][q], rows[2 * p + 1][q], lo);
-      columns[2 * q + 1][p] = __builtin_shuffle(rows[2 * p][q], rows[2 * p + 1][q], hi);
-    }
-  std::memcpy(out, columns, sizeof columns);
+  const FieldVector<2> first = __builtin_shuffle(a, b, lo);
+  b = __builtin_shuffle(a, b, hi);
+  a = first;
 }
+
+// The kWidth x kWidth transpose of `block`, in place.
 template <int kWidth>
-[[gnu::always_inline]] inline void transpose_records(const EightDoubles (&in)[8],
-                                                     EightDoubles (&out)[8]) {
-  static_assert(kWidth == 2 || kWidth == 4 || kWidth == 8);
-  if constexpr (kWidth == 8)
-    transpose8(in, out);
-  else if constexpr (kWidth == 4)
-    transpose8_by_fours(in, out);
-  else
-    transpose8_by_twos(in, out);
+[[gnu::always_inline]] inline void transpose_block(FieldVector<kWidth> (&block)[kWidth]) {
+  if constexpr (kWidth == 8) {
+    FieldVector<8> out[8];
+    transpose8(block, out);
+#pragma GCC unroll 8
+    for (int k = 0; k < 8; ++k) block[k] = out[k];
+  } else if constexpr (kWidth == 4) {
+    transpose4(block);
+  } else {
+    transpose2(block[0], block[1]);
+  }
+}
+
+// The fields of the kWidth records at `records`: for each block c of kWidth slots, the records'
+// slots c kWidth .. (c + 1) kWidth - 1 transposed into those fields.
+template <int kWidth>
+[[gnu::always_inline]] inline void load_fields(const double* records,
+                                               FieldVector<kWidth> (&fields)[8]) {
+#pragma GCC unroll 8
+  for (int c = 0; c < 8 / kWidth; ++c) {
+    FieldVector<kWidth> block[kWidth];
+#pragma GCC unroll 8
+    for (int k = 0; k < kWidth; ++k) load_vector(records + 8 * k + kWidth * c, block[k]);
+    transpose_block<kWidth>(block);
+#pragma GCC unroll 8
+    for (int k = 0; k < kWidth; ++k) fields[kWidth * c + k] = block[k];
+  }
+}
+// `fields` written as the kWidth records at `records` (load_fields' inverse).
+template <int kWidth>
+[[gnu::always_inline]] inline void store_fields(double* records,
+                                                const FieldVector<kWidth> (&fields)[8]) {
+#pragma GCC unroll 8
+  for (int c = 0; c < 8 / kWidth; ++c) {
+    FieldVector<kWidth> block[kWidth];
+#pragma GCC unroll 8
+    for (int k = 0; k < kWidth; ++k) block[k] = fields[kWidth * c + k];
+    transpose_block<kWidth>(block);
+#pragma GCC unroll 8
+    for (int k = 0; k < kWidth; ++k) store_vector(records + 8 * k + kWidth * c, block[k]);
+  }
 }
 
 }  // namespace rolldem

@@ -26,17 +26,46 @@ Vec2 BodyForce::at(double t) const {
 
 namespace {
 
-// Eight grains at a time in GCC's vector extension: one AVX-512 register in the x86-64-v4 build,
-// two AVX2 ones in the x86-64-v3 build, four SSE2 ones in the baseline build (simd_level.h).
-// Each lane does the scalar code's operations in the same order (IEEE, and -ffp-contract=off
-// fuses none), so every build gives the same bits. A value of these types must not cross a call
-// that is not inlined: the builds pass 64-byte vectors differently (in a zmm register, or in
-// memory), so every function below that takes or returns one is always_inline, at every
-// optimization level (this is GCC's -Wpsabi note, silenced for this file in CMakeLists.txt).
+// Grains in groups of kLanes (8), each group in vectors of kWidth doubles of GCC's vector
+// extension, the build's register width: one AVX-512 vector of eight in the x86-64-v4 build, two
+// AVX2 ones of four in the x86-64-v3 build, four SSE2 ones of two in the baseline build
+// (simd_level.h). (Vectors of eight in every build left the AVX2 and SSE2 ones 16 registers
+// for eight fields, six loads and their work: they spilled most of it, 15-16 ns a grain against
+// 2.7 in the AVX-512 build; docs/benchmarks.md, session 25.) Each lane does the scalar code's
+// operations in the same order (IEEE, and -ffp-contract=off fuses none), so every build gives
+// the same bits. A value of these types must not cross a call that is not inlined: the builds
+// pass vectors differently (in a register, or in memory), so every function below that takes
+// or returns one is always_inline, at every optimization level (this is GCC's -Wpsabi note,
+// silenced for this file in CMakeLists.txt).
 constexpr std::size_t kLanes = 8;
-typedef double Lanes __attribute__((vector_size(8 * kLanes)));
-typedef std::int64_t LaneMask __attribute__((vector_size(8 * kLanes)));
-typedef std::uint8_t LaneBytes __attribute__((vector_size(kLanes)));
+template <int kWidth>
+struct MaskOf {
+  typedef std::int64_t type __attribute__((vector_size(8 * kWidth)));
+};
+// A lane's values (T FieldVector<kWidth>) and its mask, or (T double) one grain's.
+template <class T>
+struct VectorTraits {
+  static constexpr int kWidth = sizeof(T) / sizeof(double);
+  using Mask = typename MaskOf<kWidth>::type;
+};
+template <>
+struct VectorTraits<double> {
+  static constexpr int kWidth = 1;
+  using Mask = bool;
+};
+
+// held ? a : b, grain by grain or lane by lane, for held_dof's masks (each lane all ones or all
+// zeros): as bit operations in vectors of fewer than eight lanes, where GCC otherwise compares
+// each 64-bit mask with zero (SSE2 has no such compare: one lane at a time, through the scalar
+// registers, with branches).
+template <class T, class Mask>
+[[gnu::always_inline]] inline T select(Mask held, T a, T b) {
+  if constexpr (std::is_same_v<T, double> || VectorTraits<T>::kWidth == 8) {
+    return held ? a : b;
+  } else {
+    return (T)((held & (Mask)a) | (~held & (Mask)b));
+  }
+}
 
 // One degree of freedom's work this step (J).
 template <class T>
@@ -58,14 +87,14 @@ template <Integrator M, class T, class Mask>
   } else {
     v_free = v_whole_free = v_old + dt * load / inertia;
   }
-  const T v_new = held ? v_old : v_free;
-  const T v_whole_step = held ? v_old : v_whole_free;
+  const T v_new = select(held, v_old, v_free);
+  const T v_whole_step = select(held, v_old, v_whole_free);
   const T mean_displacement = 0.5 * (v_old + v_new) * dt;
   work.external = applied_load * mean_displacement;
   // The support supplies whatever keeps the prescribed velocity: m dv/dt - (all loads), where
   // dv = 0 exactly.
   const T support = (0.0 - contact_load) - applied_load;
-  work.boundary = held ? support * mean_displacement : T{};
+  work.boundary = select(held, support * mean_displacement, T{});
   if constexpr (M == Integrator::leapfrog)
     work.kinetic_mean = 0.25 * inertia * (v_old * v_old + v_new * v_new);
   else if constexpr (M == Integrator::velocity_verlet)
@@ -85,100 +114,146 @@ struct StepArrays {
 };
 
 // A chunk's work sums, a lane each: grain begin + kLanes q + l adds to lane l, grain after grain;
-// the lanes are then added by tree_sum8.
+// the lanes are then added by tree_sum8. Lane l is element l % kWidth of part l / kWidth.
+template <int kWidth>
 struct LaneWork {
-  Lanes kinetic_mean{}, external{}, boundary{};
+  static constexpr int kParts = kLanes / kWidth;
+  FieldVector<kWidth> kinetic_mean[kParts]{}, external[kParts]{}, boundary[kParts]{};
 };
 
 static_assert(kLanes == 8, "the lanes are added by tree_sum8");
 
-// Reads (T double) one value at `p`, or (Lanes) kLanes consecutive ones.
+// The eight lanes of `parts` added in tree_sum8's order.
+template <int kWidth>
+[[gnu::always_inline]] inline double sum_lanes(
+    const FieldVector<kWidth> (&parts)[kLanes / kWidth]) {
+  double lanes[kLanes];
+  std::memcpy(lanes, parts, sizeof lanes);
+  return tree_sum8(lanes);
+}
+
+// Reads (T double) one value at `p`, or (T a vector) that many consecutive ones.
 template <class T>
 [[gnu::always_inline]] inline T load(const double* p) {
   T v;
-  std::memcpy(&v, p, sizeof v);
+  load_vector(p, v);
   return v;
 }
-template <class T>
-[[gnu::always_inline]] inline void store(double* p, T v) {
-  std::memcpy(p, &v, sizeof v);
-}
 
-// The records of grain i (T double) or of grains i .. i + kLanes - 1 (T Lanes: eight records
-// loaded whole and transposed, grain_records.h; kWidth: in registers of that many doubles) as their
-// eight fields, slot by slot; and back.
+// The records of grain i (T double) or of grains i .. i + kWidth - 1 (T FieldVector<kWidth>:
+// grain_records.h's transposes) as their eight fields, slot by slot; and back.
 static_assert(kLanes == kGrainRecordDoubles);
-template <int kWidth, class T>
+template <class T>
 [[gnu::always_inline]] inline void load_records(const double* records, std::size_t i,
                                                 T (&fields)[kGrainRecordDoubles]) {
-  if constexpr (std::is_same_v<T, Lanes>) {
-    Lanes rows[kLanes];
-    std::memcpy(rows, records + kGrainRecordDoubles * i, sizeof rows);
-    transpose_records<kWidth>(rows, fields);
-  } else {
+  if constexpr (std::is_same_v<T, double>) {
     for (std::size_t k = 0; k < kGrainRecordDoubles; ++k)
       fields[k] = records[kGrainRecordDoubles * i + k];
+  } else {
+    load_fields<VectorTraits<T>::kWidth>(records + kGrainRecordDoubles * i, fields);
   }
 }
-template <int kWidth, class T>
+template <class T>
 [[gnu::always_inline]] inline void store_records(double* records, std::size_t i,
                                                  const T (&fields)[kGrainRecordDoubles]) {
-  if constexpr (std::is_same_v<T, Lanes>) {
-    Lanes rows[kLanes];
-    transpose_records<kWidth>(fields, rows);
-    std::memcpy(records + kGrainRecordDoubles * i, rows, sizeof rows);
-  } else {
+  if constexpr (std::is_same_v<T, double>) {
     for (std::size_t k = 0; k < kGrainRecordDoubles; ++k)
       records[kGrainRecordDoubles * i + k] = fields[k];
-  }
-}
-
-// Whether a grain's (Mask bool) or each lane's (Mask LaneMask) degree of freedom `dof` is held.
-template <class Mask, class Held>
-[[gnu::always_inline]] inline Mask held_dof(Held held, HeldDof dof) {
-  return Mask((held & static_cast<std::int64_t>(dof)) != 0);
-}
-
-// Adds one grain's three terms to `sum`: as vectors (T Lanes) or into lane l (T double), x, then
-// y, then theta.
-template <class T>
-[[gnu::always_inline]] inline void add_terms(Lanes& sum, std::size_t l, const T& x, const T& y,
-                                             const T& theta) {
-  if constexpr (std::is_same_v<T, Lanes>) {
-    sum += x;
-    sum += y;
-    sum += theta;
   } else {
-    sum[l] += x;
-    sum[l] += y;
-    sum[l] += theta;
+    store_fields<VectorTraits<T>::kWidth>(records + kGrainRecordDoubles * i, fields);
   }
 }
 
-// Grain i (T double, lane l) or grains i .. i + kLanes - 1 (T Lanes): advanced, their work into
-// `work`. Unkicked (kKicked false), no load acts; kicked without external loads (kExternal
-// false), the applied load is the body force alone, from a zero in their place (0 + m g, the
-// same bits as a stored zero).
+// The held bits of grain i (T double: its byte) or of grains i .. i + kWidth - 1 (T a vector:
+// their kWidth bytes as one word, grain l's in bits 8 l to 8 l + 7, in every 64-bit lane; up to
+// four grains, in every 32-bit half of one).
+static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "grain l's byte in bits 8 l to 8 l + 7");
+template <int kWidth>
+struct HeldWordOf {  // (SSE2 compares no 64-bit integers; 32-bit halves it does)
+  typedef std::int32_t type __attribute__((vector_size(8 * kWidth)));
+};
+template <>
+struct HeldWordOf<8> {
+  using type = MaskOf<8>::type;
+};
+template <class T>
+[[gnu::always_inline]] inline auto load_held(const std::uint8_t* held, std::size_t i) {
+  if constexpr (std::is_same_v<T, double>) {
+    return held[i];
+  } else {
+    constexpr int kWidth = VectorTraits<T>::kWidth;
+    using Word = typename HeldWordOf<kWidth>::type;
+    using Element = std::remove_reference_t<decltype(Word{}[0])>;
+    std::conditional_t<kWidth == 8, std::uint64_t, std::uint32_t> bytes = 0;
+    std::memcpy(&bytes, held + i, kWidth);
+    Word word = Word{} + static_cast<Element>(bytes);
+    // Kept as the one broadcast it is: without this (empty) barrier GCC folded it into its
+    // uses and built the AVX-512 word lane by lane, eight masked loads a group (the leapfrog
+    // 1 us a step slower on the dense panel).
+    __asm__("" : "+v"(word));
+    return word;
+  }
+}
+
+// Whether a grain's (T double) or each lane's degree of freedom `dof` is held, from load_held:
+// each lane (or both halves of it) tests its grain's bit in the word, so that a lane's mask is
+// all ones or all zeros. A broadcast, an and and a compare for the lanes; their bytes widened
+// lane by lane were ~20 scalar instructions a group of eight, and the SSE2 build's 64-bit
+// compares ~10 more a pair.
+template <class T, class Held>
+[[gnu::always_inline]] inline typename VectorTraits<T>::Mask held_dof(Held held, HeldDof dof) {
+  if constexpr (std::is_same_v<T, double>) {
+    return (held & dof) != 0;
+  } else {
+    constexpr int kWidth = VectorTraits<T>::kWidth;
+    constexpr int kPerLane = kWidth == 8 ? 1 : 2;  // the word's elements a lane
+    using Element = std::remove_reference_t<decltype(held[0])>;
+    // The shift of each element's bit: 8 l for lane l.
+    alignas(64) static constexpr std::int64_t kLaneShift[8] = {0, 8, 16, 24, 32, 40, 48, 56};
+    alignas(32) static constexpr std::int32_t kHalfShift[8] = {0, 0, 8, 8, 16, 16, 24, 24};
+    Held shift;
+    if constexpr (kPerLane == 1)
+      std::memcpy(&shift, kLaneShift, sizeof shift);
+    else
+      std::memcpy(&shift, kHalfShift, sizeof shift);
+    const Held dof_bit = (Held{} + static_cast<Element>(dof)) << shift;
+    return reinterpret_cast<typename VectorTraits<T>::Mask>((held & dof_bit) != 0);
+  }
+}
+
+// Adds one grain's three terms (T double, into lane l) or kWidth grains' (T a vector, into the
+// part of lanes l .. l + kWidth - 1) to `sum`: x, then y, then theta.
+template <int kWidth, class T>
+[[gnu::always_inline]] inline void add_terms(FieldVector<kWidth> (&sum)[kLanes / kWidth],
+                                             std::size_t l, const T& x, const T& y,
+                                             const T& theta) {
+  if constexpr (std::is_same_v<T, double>) {
+    FieldVector<kWidth>& part = sum[l / kWidth];
+    part[l % kWidth] += x;
+    part[l % kWidth] += y;
+    part[l % kWidth] += theta;
+  } else {
+    FieldVector<kWidth>& part = sum[l / kWidth];
+    part += x;
+    part += y;
+    part += theta;
+  }
+}
+
+// Grain i (T double, lane l) or grains i .. i + kWidth - 1 (T FieldVector<kWidth>, lanes l ..):
+// advanced, their work into `work`. Unkicked (kKicked false), no load acts; kicked without
+// external loads (kExternal false), the applied load is the body force alone, from a zero in
+// their place (0 + m g, the same bits as a stored zero).
 // Their new x, y and their r are also written to `staged` (x, y, r: AfterAdvance's arrays) from
 // element `at`.
 using Staged = double[3][kAfterAdvanceBlock];
 template <Integrator M, int kWidth, bool kKicked, bool kExternal, class T>
 [[gnu::always_inline]] inline void advance_grains(const StepArrays& a, std::size_t i, std::size_t l,
-                                                  Vec2 body, double dt, LaneWork& work,
+                                                  Vec2 body, double dt, LaneWork<kWidth>& work,
                                                   Staged& staged, std::size_t at) {
-  constexpr bool lanes = std::is_same_v<T, Lanes>;
-  using Mask = std::conditional_t<lanes, LaneMask, bool>;
-  using Held = std::conditional_t<lanes, LaneMask, std::uint8_t>;
-  Held held;
-  if constexpr (lanes) {
-    LaneBytes bytes;
-    std::memcpy(&bytes, a.held + i, sizeof bytes);
-    held = __builtin_convertvector(bytes, LaneMask);
-  } else {
-    held = a.held[i];
-  }
+  const auto held = load_held<T>(a.held, i);
   T grain[kGrainRecordDoubles];
-  load_records<kWidth>(a.records, i, grain);
+  load_records(a.records, i, grain);
   const T m = grain[slot_m];
   const T fx = kKicked ? load<T>(a.contact_fx + i) : T{};
   const T fy = kKicked ? load<T>(a.contact_fy + i) : T{};
@@ -187,44 +262,54 @@ template <Integrator M, int kWidth, bool kKicked, bool kExternal, class T>
   const T ay = kKicked ? (kExternal ? load<T>(a.fy_ext + i) : T{}) + m * body.y : T{};
   const T am = kKicked && kExternal ? load<T>(a.moment_ext + i) : T{};
   DofWork<T> on_x, on_y, on_theta;
-  const T vx = advance_dof<M>(grain[slot_vx], m, fx, ax, held_dof<Mask>(held, hold_x), dt, on_x);
-  const T vy = advance_dof<M>(grain[slot_vy], m, fy, ay, held_dof<Mask>(held, hold_y), dt, on_y);
+  const T vx = advance_dof<M>(grain[slot_vx], m, fx, ax, held_dof<T>(held, hold_x), dt, on_x);
+  const T vy = advance_dof<M>(grain[slot_vy], m, fy, ay, held_dof<T>(held, hold_y), dt, on_y);
   const T omega = advance_dof<M>(grain[slot_omega], load<T>(a.I + i), moment, am,
-                                 held_dof<Mask>(held, hold_theta), dt, on_theta);
+                                 held_dof<T>(held, hold_theta), dt, on_theta);
   grain[slot_vx] = vx;
   grain[slot_vy] = vy;
   grain[slot_omega] = omega;
   grain[slot_x] = grain[slot_x] + dt * vx;
   grain[slot_y] = grain[slot_y] + dt * vy;
   grain[slot_theta] = grain[slot_theta] + dt * omega;
-  store_records<kWidth>(a.records, i, grain);
-  store(staged[0] + at, grain[slot_x]);
-  store(staged[1] + at, grain[slot_y]);
-  store(staged[2] + at, grain[slot_r]);
-  add_terms(work.kinetic_mean, l, on_x.kinetic_mean, on_y.kinetic_mean, on_theta.kinetic_mean);
-  add_terms(work.external, l, on_x.external, on_y.external, on_theta.external);
-  add_terms(work.boundary, l, on_x.boundary, on_y.boundary, on_theta.boundary);
+  store_records(a.records, i, grain);
+  if constexpr (std::is_same_v<T, double>) {
+    staged[0][at] = grain[slot_x];
+    staged[1][at] = grain[slot_y];
+    staged[2][at] = grain[slot_r];
+  } else {
+    store_vector(staged[0] + at, grain[slot_x]);
+    store_vector(staged[1] + at, grain[slot_y]);
+    store_vector(staged[2] + at, grain[slot_r]);
+  }
+  add_terms<kWidth>(work.kinetic_mean, l, on_x.kinetic_mean, on_y.kinetic_mean,
+                    on_theta.kinetic_mean);
+  add_terms<kWidth>(work.external, l, on_x.external, on_y.external, on_theta.external);
+  add_terms<kWidth>(work.boundary, l, on_x.boundary, on_y.boundary, on_theta.boundary);
 }
 
-// Grains [begin, end): whole groups of kLanes as vectors, then the rest one by one into the same
-// lanes, in blocks of kAfterAdvanceBlock handed to `after` (on thread `thread`) as they are done.
-// (Not a lambda: a lambda's body is not built with its caller's instruction set.) It reads up to
-// 9 streams at once (the records, I, held, the three contact loads and the three external
-// ones), within what this host's prefetchers follow (~14, rolldem-stream), and asks for no lines
-// ahead (with the fields as arrays, 15 streams, a large chunk did: docs/benchmarks.md, sessions
-// 9 and 24).
+// Grains [begin, end): whole groups of kLanes as vectors of kWidth, then the rest one by one
+// into the same lanes, in blocks of kAfterAdvanceBlock handed to `after` (on thread `thread`) as
+// they are done. (Not a lambda: a lambda's body is not built with its caller's instruction
+// set.) It reads up to 9 streams at once (the records, I, held, the three contact loads and the
+// three external ones), within what this host's prefetchers follow (~14, rolldem-stream), and
+// asks for no lines ahead (with the fields as arrays, 15 streams, a large chunk did:
+// docs/benchmarks.md, sessions 9 and 24).
 template <Integrator M, int kWidth, bool kKicked, bool kExternal>
 [[gnu::always_inline]] inline void advance_range(const StepArrays& a, std::size_t begin,
                                                  std::size_t end, Vec2 body, double dt,
-                                                 LaneWork& work, AfterAdvance after, int thread) {
+                                                 LaneWork<kWidth>& work, AfterAdvance after,
+                                                 int thread) {
   static_assert(kAfterAdvanceBlock % kLanes == 0);
   alignas(64) Staged staged;
   std::size_t i = begin;
   while (i < end) {
     const std::size_t first = i, block_end = std::min(end, first + kAfterAdvanceBlock);
     for (; i + kLanes <= block_end; i += kLanes)
-      advance_grains<M, kWidth, kKicked, kExternal, Lanes>(a, i, 0, body, dt, work, staged,
-                                                           i - first);
+#pragma GCC unroll 4
+      for (std::size_t l = 0; l < kLanes; l += kWidth)
+        advance_grains<M, kWidth, kKicked, kExternal, FieldVector<kWidth>>(
+            a, i + l, l, body, dt, work, staged, i + l - first);
     // Only the range's last block ends in grains one by one, from a lane 0.
     for (std::size_t l = 0; i < block_end; ++i, ++l)
       advance_grains<M, kWidth, kKicked, kExternal, double>(a, i, l, body, dt, work, staged,
@@ -240,14 +325,15 @@ template <Integrator M, int kWidth>
 [[gnu::always_inline]] inline StepWork advance_chunk(const StepArrays& a, bool kicked,
                                                      std::size_t begin, std::size_t end, Vec2 body,
                                                      double dt, AfterAdvance after, int thread) {
-  LaneWork work;
+  LaneWork<kWidth> work;
   if (!kicked)
     advance_range<M, kWidth, false, false>(a, begin, end, body, dt, work, after, thread);
   else if (a.fx_ext)
     advance_range<M, kWidth, true, true>(a, begin, end, body, dt, work, after, thread);
   else
     advance_range<M, kWidth, true, false>(a, begin, end, body, dt, work, after, thread);
-  return {tree_sum8(work.kinetic_mean), tree_sum8(work.external), tree_sum8(work.boundary)};
+  return {sum_lanes<kWidth>(work.kinetic_mean), sum_lanes<kWidth>(work.external),
+          sum_lanes<kWidth>(work.boundary)};
 }
 
 // One build of advance_chunk per instruction set; the bodies are the same source.

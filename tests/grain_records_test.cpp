@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <iterator>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -129,25 +130,27 @@ TEST(GrainRecords, AssignRecordsTakesEightArraysOfOneLength) {
                std::invalid_argument);
 }
 
-// Each width's transpose (the builds' registers of 8, 4 and 2 doubles).
+// Each width's fields (the builds' registers of 8, 4 and 2 doubles): fields[k][l] is slot k
+// of record l, and store_fields writes back exactly the records load_fields read.
 template <int kWidth>
-void expect_transpose_turns_records_into_fields_and_back() {
+void expect_fields_of_records_and_back() {
   SCOPED_TRACE("width " + std::to_string(kWidth));
-  EightDoubles in[8], out[8], back[8];
+  alignas(64) double records[8 * kWidth], back[8 * kWidth];
+  for (int l = 0; l < kWidth; ++l)
+    for (int k = 0; k < 8; ++k) records[8 * l + k] = 10.0 * k + l;
+  FieldVector<kWidth> fields[8];
+  load_fields<kWidth>(records, fields);
   for (int k = 0; k < 8; ++k)
-    for (int l = 0; l < 8; ++l) in[k][l] = 10.0 * k + l;
-  transpose_records<kWidth>(in, out);
-  for (int k = 0; k < 8; ++k)
-    for (int l = 0; l < 8; ++l) EXPECT_EQ(out[l][k], 10.0 * k + l) << k << ", " << l;
-  transpose_records<kWidth>(out, back);
-  for (int k = 0; k < 8; ++k)
-    for (int l = 0; l < 8; ++l) EXPECT_EQ(back[k][l], in[k][l]);
+    for (int l = 0; l < kWidth; ++l) EXPECT_EQ(fields[k][l], 10.0 * k + l) << k << ", " << l;
+  std::fill(std::begin(back), std::end(back), -1.0);
+  store_fields<kWidth>(back, fields);
+  for (int e = 0; e < 8 * kWidth; ++e) EXPECT_EQ(back[e], records[e]) << e;
 }
 
-TEST(GrainRecords, TransposeTurnsRecordsIntoFieldsAndBack) {
-  expect_transpose_turns_records_into_fields_and_back<8>();
-  expect_transpose_turns_records_into_fields_and_back<4>();
-  expect_transpose_turns_records_into_fields_and_back<2>();
+TEST(GrainRecords, FieldsOfRecordsAndBackForEachRegisterWidth) {
+  expect_fields_of_records_and_back<8>();
+  expect_fields_of_records_and_back<4>();
+  expect_fields_of_records_and_back<2>();
 }
 
 TEST(GrainRecords, WriteAccessToABoxFieldMarksThePositionsTouched) {
