@@ -55,9 +55,9 @@ struct VectorTraits<double> {
 };
 
 // held ? a : b, grain by grain or lane by lane, for held_dof's masks (each lane all ones or all
-// zeros): as bit operations in vectors of fewer than eight lanes, where GCC otherwise compares
-// each 64-bit mask with zero (SSE2 has no such compare: one lane at a time, through the scalar
-// registers, with branches).
+// zeros): as bit operations (a cast between vectors of one size keeps the bits) in vectors of
+// fewer than eight lanes, where GCC otherwise compares each 64-bit mask with zero (SSE2 has no
+// such compare: one lane at a time, through the scalar registers, with branches).
 template <class T, class Mask>
 [[gnu::always_inline]] inline T select(Mask held, T a, T b) {
   if constexpr (std::is_same_v<T, double> || VectorTraits<T>::kWidth == 8) {
