@@ -6,14 +6,15 @@
 #
 #   - 1 core against LAMMPS on the dense panel (tools/lammps_compare.sh, R rounds): >= 5x;
 #   - 2 threads against 1 on the dense panel (rolldem-bench --threads 1,2, inside one run, against
-#     the mean of the two CPUs' 1-thread rates): >= 1.7x;
+#     the mean of the two CPUs' 1-thread rates): >= 1.7x; beside it, the ratio with the 1-thread
+#     turns not pinned (not judged);
 #   - the state digest on 1, 2 and 3 threads: the same;
 #   - the 1e6-grain panel's peak memory: <= 400 B/grain;
 #   - the cost per particle-step from 990 to 1e6 grains: flat (reported as the growth, met at
 #     +10% or less: the issue gives no number);
 #   - the broad phase's share of the dense panel's step, from perf's samples where perf runs:
 #     < 15%.
-# Single-thread runs are pinned to CPU C (default 1) when taskset is there. About 4 minutes with
+# Single-thread runs are pinned to CPU C (default 1) when taskset is there. About a minute with
 # R = 3. The host's state matters (see build/bin/rolldem-cores): quote the table with its time.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -39,8 +40,18 @@ echo "2/5 2 threads against 1 (dense panel)" >&2
 cpus=()
 [[ ${#pin[@]} -gt 0 && $(nproc) -ge 2 ]] && cpus=(--one-thread-cpus "0,1")
 threads=$("$bench" --rolling C --threads 1,2 "${cpus[@]}" --steps 500 --repeats 11)
-ratio_t=$(sed -nE 's/^  against (the mean of those CPUs|1 thread): [0-9.]+ \(ratio of the medians\), ([0-9.]+) \(median.*/\2/p' \
-            <<<"$threads" | tail -n 1)
+two_thread_ratio() {  # the last "against ..." median of rounds in rolldem-bench's output $1
+  sed -nE 's/^  against (the mean of those CPUs|1 thread): [0-9.]+ \(ratio of the medians\), ([0-9.]+) \(median.*/\2/p' \
+    <<<"$1" | tail -n 1
+}
+ratio_t=$(two_thread_ratio "$threads")
+# The same with the 1-thread turns not pinned, for the record only (the target is judged on the
+# pinned turns): here the 2-thread turns run ~5% slower after pinned ones (docs/benchmarks.md,
+# session 25).
+ratio_unpinned=""
+if [[ ${#cpus[@]} -gt 0 ]]; then
+  ratio_unpinned=$(two_thread_ratio "$("$bench" --rolling C --threads 1,2 --steps 500 --repeats 11)")
+fi
 
 echo "3/5 the state digest on 1, 2 and 3 threads" >&2
 digests=()
@@ -81,7 +92,7 @@ for value in rate_r rate_l ratio_l ratio_t ns_small ns_large bytes_large; do
   [[ -n "${!value:-}" ]] || { echo "perf_targets.sh: no $value in the runs' output (a format changed?)" >&2; exit 1; }
 done
 
-awk -v rr="$rate_r" -v rl="$rate_l" -v q="$ratio_l" -v t="$ratio_t" -v bits="$same_bits" \
+awk -v rr="$rate_r" -v rl="$rate_l" -v q="$ratio_l" -v t="$ratio_t" -v tu="$ratio_unpinned" -v bits="$same_bits" \
     -v d="${digests[*]}" -v s="$ns_small" -v l="$ns_large" -v b="$bytes_large" -v bp="$share" '
 function verdict(ok) { return ok ? "met" : "not met" }
 BEGIN {
@@ -89,7 +100,8 @@ BEGIN {
   print "| target | now | |"
   print "|---|---|---|"
   printf "| >= 5x LAMMPS on 1 core, dense panel | %.2fx (rolldem %s, LAMMPS %s particle-steps/s) | %s |\n", q, rr, rl, verdict(q >= 5)
-  printf "| 2 threads >= 1.7x the 1-thread rate | %.3f | %s |\n", t, verdict(t >= 1.7)
+  if (tu == "") printf "| 2 threads >= 1.7x the 1-thread rate | %.3f | %s |\n", t, verdict(t >= 1.7)
+  else printf "| 2 threads >= 1.7x the 1-thread rate | %.3f (1-thread turns pinned to each CPU; %.3f not pinned) | %s |\n", t, tu, verdict(t >= 1.7)
   printf "| the same bits on 1, 2, 3 threads | %s | %s |\n", d, verdict(bits == 1)
   printf "| 1e6 grains <= 400 B/grain | %d B/grain, %.2f ns/particle-step | %s |\n", b, l, verdict(b <= 400)
   printf "| flat cost, 990 grains to 1e6 | %.2f -> %.2f ns/particle-step: %+.0f%% | %s |\n", s, l, growth, verdict(growth <= 10)
