@@ -208,15 +208,9 @@ template <class T, class Held>
     constexpr int kWidth = VectorTraits<T>::kWidth;
     constexpr int kPerLane = kWidth == 8 ? 1 : 2;  // the word's elements a lane
     using Element = std::remove_reference_t<decltype(held[0])>;
-    // The shift of each element's bit: 8 l for lane l.
-    alignas(64) static constexpr std::int64_t kLaneShift[8] = {0, 8, 16, 24, 32, 40, 48, 56};
-    alignas(32) static constexpr std::int32_t kHalfShift[8] = {0, 0, 8, 8, 16, 16, 24, 24};
-    Held shift;
-    if constexpr (kPerLane == 1)
-      std::memcpy(&shift, kLaneShift, sizeof shift);
-    else
-      std::memcpy(&shift, kHalfShift, sizeof shift);
-    const Held dof_bit = (Held{} + static_cast<Element>(dof)) << shift;
+    Held dof_bit;  // lane l's bit: dof << 8 l
+    for (int e = 0; e < kWidth * kPerLane; ++e)
+      dof_bit[e] = static_cast<Element>(static_cast<Element>(dof) << (8 * (e / kPerLane)));
     return reinterpret_cast<typename VectorTraits<T>::Mask>((held & dof_bit) != 0);
   }
 }
