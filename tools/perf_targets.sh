@@ -15,7 +15,8 @@
 #   - the broad phase's share of the dense panel's step, from perf's samples where perf runs:
 #     < 15%.
 # Single-thread runs are pinned to CPU C (default 1) when taskset is there. About a minute with
-# R = 3. The host's state matters (see build/bin/rolldem-cores): quote the table with its time.
+# R = 3. The host's state matters: the 2-thread row gives a cache line's round trip between the
+# CPUs (build/bin/rolldem-cores) before and after its runs; quote the table with its time.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 repeats=3 cpu=1
@@ -37,6 +38,15 @@ read -r rate_r rate_l ratio_l < <(sed -nE \
   <<<"$lammps_line") || true
 
 echo "2/5 2 threads against 1 (dense panel)" >&2
+# The host's state, before and after: a cache line's round trip between the two CPUs, ns
+# (rolldem-cores beside the bench). The 2-thread ratio follows it: 1.94-1.99 at ~120 ns,
+# 1.6-1.75 at 330-450 (docs/benchmarks.md, session 26).
+cores="$(dirname "$bench")/rolldem-cores"
+round_trip() {
+  [[ -x "$cores" && $(nproc) -ge 2 ]] || return 0
+  "$cores" | sed -nE 's/.*round trip ([0-9]+) ns.*/\1/p'
+}
+trip_before=$(round_trip)
 cpus=()
 [[ ${#pin[@]} -gt 0 && $(nproc) -ge 2 ]] && cpus=(--one-thread-cpus "0,1")
 threads=$("$bench" --rolling C --threads 1,2 "${cpus[@]}" --steps 500 --repeats 11)
@@ -52,6 +62,11 @@ ratio_unpinned=""
 if [[ ${#cpus[@]} -gt 0 ]]; then
   ratio_unpinned=$(two_thread_ratio "$("$bench" --rolling C --threads 1,2 --steps 500 --repeats 11)")
 fi
+
+trip_after=$(round_trip)
+host=""  # for the 2-thread row
+[[ -n "$trip_before" && -n "$trip_after" ]] &&
+  host="a cache line's round trip between the CPUs $trip_before ns before, $trip_after ns after"
 
 echo "3/5 the state digest on 1, 2 and 3 threads" >&2
 digests=()
@@ -93,15 +108,16 @@ for value in rate_r rate_l ratio_l ratio_t ns_small ns_large bytes_large; do
 done
 
 awk -v rr="$rate_r" -v rl="$rate_l" -v q="$ratio_l" -v t="$ratio_t" -v tu="$ratio_unpinned" -v bits="$same_bits" \
-    -v d="${digests[*]}" -v s="$ns_small" -v l="$ns_large" -v b="$bytes_large" -v bp="$share" '
+    -v host="$host" -v d="${digests[*]}" -v s="$ns_small" -v l="$ns_large" -v b="$bytes_large" -v bp="$share" '
 function verdict(ok) { return ok ? "met" : "not met" }
 BEGIN {
   growth = 100 * (l / s - 1)
   print "| target | now | |"
   print "|---|---|---|"
   printf "| >= 5x LAMMPS on 1 core, dense panel | %.2fx (rolldem %s, LAMMPS %s particle-steps/s) | %s |\n", q, rr, rl, verdict(q >= 5)
-  if (tu == "") printf "| 2 threads >= 1.7x the 1-thread rate | %.3f | %s |\n", t, verdict(t >= 1.7)
-  else printf "| 2 threads >= 1.7x the 1-thread rate | %.3f (1-thread turns pinned to each CPU; %.3f not pinned) | %s |\n", t, tu, verdict(t >= 1.7)
+  notes = tu == "" ? "" : sprintf("1-thread turns pinned to each CPU; %.3f not pinned", tu)
+  if (host != "") notes = notes == "" ? host : notes "; " host
+  printf "| 2 threads >= 1.7x the 1-thread rate | %.3f%s | %s |\n", t, notes == "" ? "" : " (" notes ")", verdict(t >= 1.7)
   printf "| the same bits on 1, 2, 3 threads | %s | %s |\n", d, verdict(bits == 1)
   printf "| 1e6 grains <= 400 B/grain | %d B/grain, %.2f ns/particle-step | %s |\n", b, l, verdict(b <= 400)
   printf "| flat cost, 990 grains to 1e6 | %.2f -> %.2f ns/particle-step: %+.0f%% | %s |\n", s, l, growth, verdict(growth <= 10)
