@@ -47,35 +47,44 @@ template <bool kCapped>
 }
 
 // One side's (A's or B's) grain fields, lane by lane, staged for a full batch from the grains'
-// records (stage_side): each half's eight records loaded whole and transposed into six fields of
-// eight lanes, instead of a load a lane and field.
+// records (stage_side): fields[k][l] is slot k of lane l's grain's record (slot_x .. slot_r).
 struct SideFields {
-  alignas(64) double x[ContactBatch::kLanes], y[ContactBatch::kLanes];
-  alignas(64) double vx[ContactBatch::kLanes], vy[ContactBatch::kLanes];
-  alignas(64) double omega[ContactBatch::kLanes], r[ContactBatch::kLanes];
+  static constexpr std::size_t kFields = 6;  // x, y, vx, vy, omega, r
+  alignas(64) double fields[kFields][ContactBatch::kLanes];
 };
 
 // Fills `side` for a full batch: kB, each lane's B grain (its A for a wall, as lane() reads it),
-// else its A.
-template <bool kB>
+// else its A. kWidth lanes at a time, their records loaded whole in vectors of the build's
+// register width and transposed into the fields (grain_records.h: eight records by transpose8,
+// four by 4 x 4 transposes of their halves, two by 2 x 2 transposes of their quarters), instead
+// of a load a lane and field; the slots past r (theta, m) are not staged.
+template <bool kB, int kWidth>
 [[gnu::always_inline]] inline void stage_side(const BatchInput& in, SideFields& side) {
-  static_assert(ContactBatch::kLanes == 16 && kGrainRecordBytes == sizeof(EightDoubles));
+  static_assert(ContactBatch::kLanes % kWidth == 0);
   static_assert(slot_x == 0 && slot_y == 1 && slot_vx == 2 && slot_vy == 3 && slot_omega == 4 &&
                 slot_r == 5);
-  for (std::size_t half = 0; half < 2; ++half) {
-    EightDoubles records[8], fields[8];
-    for (std::size_t l = 0; l < 8; ++l) {
-      const PairKey key = in.keys[8 * half + l];
+  constexpr int kBlocks = (SideFields::kFields + kWidth - 1) / kWidth;  // of kWidth slots
+  static_assert(kBlocks * kWidth <= int(kGrainRecordDoubles));          // within the record
+#pragma GCC unroll 8
+  for (std::size_t group = 0; group < ContactBatch::kLanes / kWidth; ++group) {
+    const double* records[kWidth];
+#pragma GCC unroll 8
+    for (int l = 0; l < kWidth; ++l) {
+      const PairKey key = in.keys[kWidth * group + l];
       const std::uint32_t grain = kB && !key.is_wall() ? key.b : key.a;
-      std::memcpy(&records[l], in.records + kGrainRecordDoubles * grain, sizeof records[l]);
+      records[l] = in.records + kGrainRecordDoubles * grain;
     }
-    transpose8(records, fields);
-    std::memcpy(side.x + 8 * half, &fields[slot_x], sizeof fields[0]);
-    std::memcpy(side.y + 8 * half, &fields[slot_y], sizeof fields[0]);
-    std::memcpy(side.vx + 8 * half, &fields[slot_vx], sizeof fields[0]);
-    std::memcpy(side.vy + 8 * half, &fields[slot_vy], sizeof fields[0]);
-    std::memcpy(side.omega + 8 * half, &fields[slot_omega], sizeof fields[0]);
-    std::memcpy(side.r + 8 * half, &fields[slot_r], sizeof fields[0]);
+#pragma GCC unroll 8
+    for (int c = 0; c < kBlocks; ++c) {
+      FieldVector<kWidth> block[kWidth];
+#pragma GCC unroll 8
+      for (int l = 0; l < kWidth; ++l) load_vector(records[l] + kWidth * c, block[l]);
+      transpose_block<kWidth>(block);
+#pragma GCC unroll 8
+      for (int k = 0; k < kWidth; ++k)
+        if (kWidth * c + k < int(SideFields::kFields))
+          store_vector(&side.fields[kWidth * c + k][kWidth * group], block[k]);
+    }
   }
 }
 
@@ -88,7 +97,9 @@ template <bool kStaged>
                                                    const SideFields& __restrict side,
                                                    std::size_t l, std::uint32_t index) {
   if constexpr (kStaged) {
-    return {side.x[l], side.y[l], side.vx[l], side.vy[l], side.omega[l], side.r[l]};
+    const auto& f = side.fields;
+    return {f[slot_x][l],  f[slot_y][l],     f[slot_vx][l],
+            f[slot_vy][l], f[slot_omega][l], f[slot_r][l]};
   } else {
     const std::size_t at = kGrainRecordDoubles * static_cast<std::size_t>(index);
     return {in.records[at + slot_x],  in.records[at + slot_y],     in.records[at + slot_vx],
@@ -268,54 +279,58 @@ template <ContactMechanisms M, bool kStaged, bool kSliding>
   }
 }
 
-// kTranspose (the AVX-512 build, whose transposes take 8 doubles a register): a full batch's A
+// kStageWidth (the build's register width in doubles; 0: none): a full batch's A
 // and B fields staged from the records (stage_side); else each lane reads its grains' records.
 // The same values either way, so the same bits.
-template <ContactMechanisms M, bool kTranspose, bool kSliding>
+template <ContactMechanisms M, int kStageWidth, bool kSliding>
 [[gnu::always_inline]] inline void lanes(const BatchInput& __restrict in, std::size_t n,
                                          ContactBatch& __restrict b, const LaneParams& p) {
   SideFields a_side, b_side;
-  if (kTranspose && n == ContactBatch::kLanes) {
-    stage_side<false>(in, a_side);
-    stage_side<true>(in, b_side);
-    lanes_of<M, true, kSliding>(in, n, b, p, a_side, b_side);
-  } else {
-    lanes_of<M, false, kSliding>(in, n, b, p, a_side, b_side);
+  if constexpr (kStageWidth > 0) {
+    if (n == ContactBatch::kLanes) {
+      stage_side<false, kStageWidth>(in, a_side);
+      stage_side<true, kStageWidth>(in, b_side);
+      return lanes_of<M, true, kSliding>(in, n, b, p, a_side, b_side);
+    }
   }
+  lanes_of<M, false, kSliding>(in, n, b, p, a_side, b_side);
 }
 
 // One build of the kernel per instruction set; the bodies are the same source.
 using Kernel = ContactKernel::Entry;
 
-template <bool kTranspose, bool kSliding>
+template <int kStageWidth, bool kSliding>
 [[gnu::always_inline]] inline void dispatch_mechanisms(const BatchInput& in, std::size_t n,
                                                        ContactBatch& b, const LaneParams& p,
                                                        ContactMechanisms m) {
   if (m.rolling_force && m.rolling_moment)
-    return lanes<ContactMechanisms{true, true}, kTranspose, kSliding>(in, n, b, p);
+    return lanes<ContactMechanisms{true, true}, kStageWidth, kSliding>(in, n, b, p);
   if (m.rolling_force)
-    return lanes<ContactMechanisms{true, false}, kTranspose, kSliding>(in, n, b, p);
+    return lanes<ContactMechanisms{true, false}, kStageWidth, kSliding>(in, n, b, p);
   if (m.rolling_moment)
-    return lanes<ContactMechanisms{false, true}, kTranspose, kSliding>(in, n, b, p);
-  lanes<ContactMechanisms{false, false}, kTranspose, kSliding>(in, n, b, p);
+    return lanes<ContactMechanisms{false, true}, kStageWidth, kSliding>(in, n, b, p);
+  lanes<ContactMechanisms{false, false}, kStageWidth, kSliding>(in, n, b, p);
 }
 
 // Each build with the sliding branches and without, as functions apart (one function holding
-// both variants ran the branched one 5% slower).
+// both variants ran the branched one 5% slower). The AVX-512 and AVX2 builds stage a full
+// batch's fields eight and four lanes at a time; the SSE2 build reads them lane by lane: staged
+// two at a time, its dense panel took 103.7 against 99.1 ns a particle-step, where the AVX2
+// build's took 43.5 against 47.1 staged (docs/benchmarks.md, session 26).
 template <bool kSliding>
 void kernel_baseline(const BatchInput& in, std::size_t n, ContactBatch& b, const LaneParams& p,
                      ContactMechanisms m) {
-  dispatch_mechanisms<false, kSliding>(in, n, b, p, m);
+  dispatch_mechanisms<0, kSliding>(in, n, b, p, m);
 }
 template <bool kSliding>
 ROLLDEM_BUILD_AVX2 void kernel_avx2(const BatchInput& in, std::size_t n, ContactBatch& b,
                                     const LaneParams& p, ContactMechanisms m) {
-  dispatch_mechanisms<false, kSliding>(in, n, b, p, m);
+  dispatch_mechanisms<4, kSliding>(in, n, b, p, m);
 }
 template <bool kSliding>
 ROLLDEM_BUILD_AVX512 void kernel_avx512(const BatchInput& in, std::size_t n, ContactBatch& b,
                                         const LaneParams& p, ContactMechanisms m) {
-  dispatch_mechanisms<true, kSliding>(in, n, b, p, m);
+  dispatch_mechanisms<8, kSliding>(in, n, b, p, m);
 }
 
 }  // namespace
