@@ -55,9 +55,9 @@ struct SideFields {
 
 // Fills `side` for a full batch: kB, each lane's B grain (its A for a wall, as lane() reads it),
 // else its A. kWidth lanes at a time, their records loaded whole in vectors of the build's
-// register width and transposed into the fields (grain_records.h: eight records by transpose8,
-// four by 4 x 4 transposes of their halves, two by 2 x 2 transposes of their quarters), instead
-// of a load a lane and field; the slots past r (theta, m) are not staged.
+// register width and transposed into the fields by grain_records.h's transpose_block (eight
+// records by transpose8 in the AVX-512 build, four by 4 x 4 transposes of their halves in the
+// AVX2 one), instead of a load a lane and field; the slots past r (theta, m) are not staged.
 template <bool kB, int kWidth>
 [[gnu::always_inline]] inline void stage_side(const BatchInput& in, SideFields& side) {
   static_assert(ContactBatch::kLanes % kWidth == 0);

@@ -39,8 +39,8 @@ read -r rate_r rate_l ratio_l < <(sed -nE \
 
 echo "2/5 2 threads against 1 (dense panel)" >&2
 # The host's state, before and after: a cache line's round trip between the two CPUs, ns
-# (rolldem-cores beside the bench). The 2-thread ratio follows it: 1.94-1.99 at ~120 ns,
-# 1.6-1.75 at 330-450 (docs/benchmarks.md, session 26).
+# (rolldem-cores beside the bench). The 2-thread ratio follows it: 1.94-1.99 at ~120 ns; at
+# 330-450 ns 1.6-1.7 as judged here, 1.75-1.8 not pinned (docs/benchmarks.md, session 26).
 cores="$(dirname "$bench")/rolldem-cores"
 round_trip() {
   [[ -x "$cores" && $(nproc) -ge 2 ]] || return 0
