@@ -152,11 +152,6 @@ class BroadPhase {
   // The leapfrog's box test (GrainBoxCheck) in the build `simd`, valid until the next update or
   // restore.
   GrainBoxCheck box_check(SimdLevel simd) const;
-  // box_check(simd).any_outside(...): the build resolved at each call.
-  bool any_outside(SimdLevel simd, std::size_t first, std::size_t count, const double* x,
-                   const double* y, const double* r) const {
-    return box_check(simd).any_outside(first, count, x, y, r);
-  }
   // Updates told none_outside, so far (diagnostics, not checkpointed).
   std::int64_t box_tests_skipped() const { return box_tests_skipped_; }
   const PairEdits& edits() const { return edits_; }

@@ -55,16 +55,14 @@ struct SideFields {
 
 // Fills `side` for a full batch: kB, each lane's B grain (its A for a wall, as lane() reads it),
 // else its A. kWidth lanes at a time, their records loaded whole in vectors of the build's
-// register width and transposed into the fields by grain_records.h's transpose_block (eight
-// records by transpose8 in the AVX-512 build, four by 4 x 4 transposes of their halves in the
-// AVX2 one), instead of a load a lane and field; the slots past r (theta, m) are not staged.
+// register width and transposed into the fields (grain_records.h's gather_fields: eight records
+// by transpose8 in the AVX-512 build, four by 4 x 4 transposes of their halves in the AVX2 one),
+// instead of a load a lane and field.
 template <bool kB, int kWidth>
 [[gnu::always_inline]] inline void stage_side(const BatchInput& in, SideFields& side) {
   static_assert(ContactBatch::kLanes % kWidth == 0);
   static_assert(slot_x == 0 && slot_y == 1 && slot_vx == 2 && slot_vy == 3 && slot_omega == 4 &&
                 slot_r == 5);
-  constexpr int kBlocks = (SideFields::kFields + kWidth - 1) / kWidth;  // of kWidth slots
-  static_assert(kBlocks * kWidth <= int(kGrainRecordDoubles));          // within the record
 #pragma GCC unroll 8
   for (std::size_t group = 0; group < ContactBatch::kLanes / kWidth; ++group) {
     const double* records[kWidth];
@@ -74,17 +72,11 @@ template <bool kB, int kWidth>
       const std::uint32_t grain = kB && !key.is_wall() ? key.b : key.a;
       records[l] = in.records + kGrainRecordDoubles * grain;
     }
+    FieldVector<kWidth> fields[kGrainRecordDoubles];
+    gather_fields<kWidth>(records, fields);
 #pragma GCC unroll 8
-    for (int c = 0; c < kBlocks; ++c) {
-      FieldVector<kWidth> block[kWidth];
-#pragma GCC unroll 8
-      for (int l = 0; l < kWidth; ++l) load_vector(records[l] + kWidth * c, block[l]);
-      transpose_block<kWidth>(block);
-#pragma GCC unroll 8
-      for (int k = 0; k < kWidth; ++k)
-        if (kWidth * c + k < int(SideFields::kFields))
-          store_vector(&side.fields[kWidth * c + k][kWidth * group], block[k]);
-    }
+    for (std::size_t k = 0; k < SideFields::kFields; ++k)
+      store_vector(&side.fields[k][kWidth * group], fields[k]);
   }
 }
 

@@ -280,20 +280,30 @@ template <int kWidth>
   }
 }
 
-// The fields of the kWidth records at `records`: for each block c of kWidth slots, the records'
-// slots c kWidth .. (c + 1) kWidth - 1 transposed into those fields.
+// The fields of the kWidth records records[0 .. kWidth - 1] (each kGrainRecordDoubles doubles,
+// anywhere): for each block c of kWidth slots, the records' slots c kWidth .. (c + 1) kWidth - 1
+// transposed into those fields. The force pass's kernel gathers a batch's grains so.
 template <int kWidth>
-[[gnu::always_inline]] inline void load_fields(const double* records,
-                                               FieldVector<kWidth> (&fields)[8]) {
+[[gnu::always_inline]] inline void gather_fields(const double* const (&records)[kWidth],
+                                                 FieldVector<kWidth> (&fields)[8]) {
 #pragma GCC unroll 8
   for (int c = 0; c < 8 / kWidth; ++c) {
     FieldVector<kWidth> block[kWidth];
 #pragma GCC unroll 8
-    for (int k = 0; k < kWidth; ++k) load_vector(records + 8 * k + kWidth * c, block[k]);
+    for (int k = 0; k < kWidth; ++k) load_vector(records[k] + kWidth * c, block[k]);
     transpose_block<kWidth>(block);
 #pragma GCC unroll 8
     for (int k = 0; k < kWidth; ++k) fields[kWidth * c + k] = block[k];
   }
+}
+// The fields of the kWidth consecutive records at `records` (the leapfrog's, the box test's).
+template <int kWidth>
+[[gnu::always_inline]] inline void load_fields(const double* records,
+                                               FieldVector<kWidth> (&fields)[8]) {
+  const double* each[kWidth];
+#pragma GCC unroll 8
+  for (int k = 0; k < kWidth; ++k) each[k] = records + 8 * k;
+  gather_fields<kWidth>(each, fields);
 }
 // `fields` written as the kWidth records at `records` (load_fields' inverse).
 template <int kWidth>

@@ -728,7 +728,7 @@ TEST(BroadPhase, AnyOutsideAnswersAsTheBoxTestWithTheRadiusOfTheLastTest) {
   bp.update(g, {});
   const auto outside = [&](double dx, std::size_t count = 2) {
     const double x[2] = {g.x[0] + dx, g.x[1]}, y[2] = {g.y[0], g.y[1]}, r[2] = {g.r[0], g.r[1]};
-    return bp.any_outside(SimdLevel::best, 0, count, x, y, r);
+    return bp.box_check(SimdLevel::best).any_outside(0, count, x, y, r);
   };
   EXPECT_FALSE(outside(0.0));
   EXPECT_FALSE(outside(0.9 * skin));
@@ -737,7 +737,8 @@ TEST(BroadPhase, AnyOutsideAnswersAsTheBoxTestWithTheRadiusOfTheLastTest) {
   EXPECT_TRUE(outside(-1.1 * skin));
   const double x3[3] = {0.02, 0.05, 0.08}, y3[3] = {0.03, 0.03, 0.03},
                r3[3] = {0.005, 0.005, 0.005};
-  EXPECT_TRUE(bp.any_outside(SimdLevel::best, 0, 3, x3, y3, r3)) << "a grain not in the tree";
+  EXPECT_TRUE(bp.box_check(SimdLevel::best).any_outside(0, 3, x3, y3, r3))
+      << "a grain not in the tree";
   g.r[0] += 0.9 * skin;  // its box still inside its tree box: no re-insertion
   EXPECT_FALSE(bp.update(g, {}));
   EXPECT_FALSE(outside(0.05 * skin));
