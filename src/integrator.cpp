@@ -221,13 +221,12 @@ template <int kWidth, class T>
 [[gnu::always_inline]] inline void add_terms(FieldVector<kWidth> (&sum)[kLanes / kWidth],
                                              std::size_t l, const T& x, const T& y,
                                              const T& theta) {
+  FieldVector<kWidth>& part = sum[l / kWidth];
   if constexpr (std::is_same_v<T, double>) {
-    FieldVector<kWidth>& part = sum[l / kWidth];
     part[l % kWidth] += x;
     part[l % kWidth] += y;
     part[l % kWidth] += theta;
   } else {
-    FieldVector<kWidth>& part = sum[l / kWidth];
     part += x;
     part += y;
     part += theta;
