@@ -1,7 +1,7 @@
 // The threaded force pass gives the same bits whatever the number of threads: every per-grain
 // sum and wall reaction is formed in the order of the contact store, the order of the plain
 // serial scatter, and the energy terms per fixed run of contacts (checked against one written
-// out here).
+// out here). And the step gives the same bits whatever the broad phase's skin (below).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -36,11 +36,11 @@ std::uint64_t record_digest(const std::vector<ContactLoads>& record) {
   return d.value();
 }
 
-void expect_same(const Digests& reference, const Digests& got, int threads) {
+// `with`: what the run of `got` changed, for the message ("2 threads").
+void expect_same(const Digests& reference, const Digests& got, const std::string& with) {
   ASSERT_EQ(reference.size(), got.size());
   for (std::size_t k = 0; k < reference.size(); ++k)
-    EXPECT_EQ(reference[k].second, got[k].second)
-        << reference[k].first << " differs with " << threads << " threads";
+    EXPECT_EQ(reference[k].second, got[k].second) << reference[k].first << " differs with " << with;
 }
 
 // The compressed hex lattice of the simulation tests, larger (about 2700 contacts, so that
@@ -69,9 +69,9 @@ Simulation shaken_lattice(const ContactParams& p, int threads) {
 
 // Grains of mixed sizes on a jittered grid, none touching, thrown about in a box whose floor
 // slides and whose right side turns, under gravity: contacts open, close and slide, grains
-// reach the walls, and the skin is small so that the pair list is rebuilt many times.
-Simulation loose_box(int threads) {
-  Simulation sim(2e-4);
+// reach the walls, and the skin (m) is small so that the pair list is rebuilt many times.
+Simulation loose_box(int threads, double skin = 2e-4) {
+  Simulation sim(skin);
   sim.threads = threads;
   const double side = 0.2022;
   std::mt19937_64 rng(11);
@@ -450,7 +450,7 @@ TEST(Determinism, ShakenLatticeSameBitsOnOneTwoAndThreeThreads) {
       if (threads == 1)
         reference = got;
       else
-        expect_same(reference, got, threads);
+        expect_same(reference, got, std::to_string(threads) + " threads");
     }
   }
 }
@@ -479,11 +479,70 @@ TEST(Determinism, LooseBoxWithWallsSameBitsOnOneTwoAndThreeThreads) {
       reference_record = record;
       continue;
     }
-    expect_same(reference, got, threads);
+    expect_same(reference, got, std::to_string(threads) + " threads");
     ASSERT_EQ(record.size(), reference_record.size());
     EXPECT_EQ(record_digest(record), record_digest(reference_record))
         << "recorded loads differ with " << threads << " threads";
   }
+}
+
+// The broad phase's skin sets only which apart pairs are candidates, and when boxes are
+// re-inserted: every touching pair is a candidate at any skin, an apart pair's history is reset
+// and its loads are zeros that change no sum. So the grains, walls and touching contacts keep
+// their bits from a skin of 1% of a radius (a rebuild every ~20 steps) to 40% (one a run). The
+// energy sums are not compared: each run of contacts is summed from zero, and the apart pairs
+// shift which contacts share a run, which may change their last bits. (The scenes' --skin says
+// "results are identical for any skin"; a future sweep of several steps over the grains would
+// rest on it: it could defer re-insertions as long as every touching pair stays a candidate.)
+TEST(Determinism, EverySkinGivesTheSameBits) {
+  const auto physical = [](const Simulation& sim) {
+    Digests kept;
+    for (const auto& part : digests(sim))
+      if (part.first != "pair keys" && part.first != "contact histories" &&
+          part.first != "clock and broad-phase count" && part.first != "energy ledger and counts")
+        kept.push_back(part);
+    // The touching contacts' histories, by pair: a pair apart holds {0, 0, 0, unknown}.
+    Digest touching;
+    std::size_t closed = 0;
+    const ContactStore& store = sim.contacts();
+    for (std::size_t c = 0; c < store.size(); ++c) {
+      const ContactHistory h = store.history.get(c);
+      if (std::isnan(h.u_n_prev)) continue;
+      ++closed;
+      touching.add(store.keys[c].packed());
+      for (double v : {h.f_s, h.f_r, h.m_s, h.u_n_prev}) touching.add(v);
+    }
+    kept.emplace_back("touching contacts", touching.value());
+    return std::make_pair(kept, closed);
+  };
+  Digests reference;
+  std::vector<int> rebuilds;
+  std::vector<std::size_t> candidates;
+  for (double skin : {2e-4, 5e-5, 2e-3}) {  // m; the grains' radius is 4.8-5.0 mm
+    SCOPED_TRACE(skin);
+    Simulation sim = loose_box(1, skin);
+    int rebuilt = 0;
+    std::size_t most_active = 0;
+    for (int s = 0; s < 1500; ++s) {
+      sim.step();
+      rebuilt += sim.last_step().pairs_rebuilt;
+      most_active = std::max(most_active, sim.last_step().active_contacts);
+    }
+    rebuilds.push_back(rebuilt);
+    candidates.push_back(sim.contacts().size());
+    const auto [got, closed] = physical(sim);
+    ASSERT_GT(most_active, 10u);
+    ASSERT_GT(closed, 0u);
+    if (reference.empty())
+      reference = got;
+    else
+      expect_same(reference, got, "a skin of " + std::to_string(skin) + " m");
+  }
+  // The skins must make the broad phase differ: more rebuilds with the small skin, more
+  // candidates with the large one.
+  EXPECT_GT(rebuilds[1], rebuilds[0]);
+  EXPECT_GT(rebuilds[0], rebuilds[2]);
+  EXPECT_GT(candidates[2], candidates[0]);
 }
 
 // The whole step on each build this CPU runs against the scalar path, on 1 and 2 threads: the
@@ -512,7 +571,7 @@ TEST(Determinism, EveryBuildGivesTheScalarPathsBits) {
       if (reference.empty())
         reference = got;
       else
-        expect_same(reference, got, threads);
+        expect_same(reference, got, std::to_string(threads) + " threads");
     }
   }
 }
