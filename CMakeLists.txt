@@ -43,6 +43,7 @@ add_library(rolldem_core
   src/contact_store.cpp
   src/force_pass.cpp
   src/contact_batch.cpp
+  src/load_scatter.cpp
   src/simd_level.cpp
   src/integrator.cpp
   src/stability.cpp

@@ -117,8 +117,7 @@ void read_simulation(CheckpointReader& r, Simulation& sim) {
         "holds " + std::to_string(grains.size()) + " grains and " +
         std::to_string(walls.size()) + " walls, this scene " + std::to_string(sim.grains.size()) +
         " and " + std::to_string(sim.walls.size()) + " (or another broad-phase skin)");
-  for (const auto* v : {&grains.I, &grains.fx, &grains.fy, &grains.moment})
-    if (v->size() != grains.size()) r.corrupted("grain arrays of different lengths");
+  if (grains.I.size() != grains.size()) r.corrupted("grain arrays of different lengths");
   if (!grains.external_loads_consistent()) r.corrupted("grain arrays of different lengths");
   if (grains.held.size() != grains.size()) r.corrupted("grain arrays of different lengths");
   SimulationInternals internals;

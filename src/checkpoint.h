@@ -144,7 +144,17 @@ void io(A& a, T& g) {
       if (v->size() != x.size()) a.corrupted("grain arrays of different lengths");
     g.assign_records(x, y, vx, vy, omega, r, theta, m);
   }
-  a(g.I, g.held, g.fx, g.fy, g.moment, g.fx_ext, g.fy_ext, g.moment_ext);
+  // The loads (grain_loads.h) likewise.
+  if constexpr (std::is_const_v<T>) {
+    a(g.I, g.held, g.fx.values(), g.fy.values(), g.moment.values());
+  } else {
+    std::vector<double> fx, fy, moment;
+    a(g.I, g.held, fx, fy, moment);
+    if (fx.size() != g.size() || fy.size() != g.size() || moment.size() != g.size())
+      a.corrupted("grain arrays of different lengths");
+    g.assign_loads(fx, fy, moment);
+  }
+  a(g.fx_ext, g.fy_ext, g.moment_ext);
 }
 template <typename A, Same<Wall> T>
 void io(A& a, T& w) {

@@ -9,6 +9,7 @@
 #include <limits>
 #include <type_traits>
 
+#include "load_scatter.h"
 #include "pair_scan.h"
 #include "slot_groups.h"
 #include "thread_team.h"
@@ -42,7 +43,6 @@ constexpr std::size_t kRun = ForcePassWorkspace::kEnergyRun;
 // ForcePassWorkspace::owner, beside block indices 0 .. ThreadBalance::kMaxThreads - 1.
 constexpr std::uint8_t kNoBlock = 0xFF, kSharedGrain = 0xFE;
 static_assert(ThreadBalance::kMaxThreads <= kSharedGrain);
-constexpr std::size_t kNoGrain = static_cast<std::size_t>(-1);
 
 // The balance that cuts the blocks: `balance` when it is for `blocks` threads, else none (even
 // cuts, untimed).
@@ -274,9 +274,7 @@ ForcePassStats force_pass_impl(Grains& g, Walls& walls, ContactStore& store,
     ForcePassWorkspace::WallContactLoads* const wall_loads = ws.wall_loads.data();
     ForcePassWorkspace::RunSums* const runs = ws.runs.data();
     std::uint8_t* const sliding_guess = ws.sliding_guess.data();
-    double* const fx = g.fx.data();
-    double* const fy = g.fy.data();
-    double* const moment = g.moment.data();
+    double* const load_records = g.load_records.data();  // grain_loads.h
     // The fast path gives what the pass needs, not the record's every field (the tangent
     // stiffness): a recorded pass takes the scalar path throughout.
     const SimdLevel level = resolve_simd_level(in.simd);
@@ -285,6 +283,10 @@ ForcePassStats force_pass_impl(Grains& g, Walls& walls, ContactStore& store,
     // grains (or, for a shared grain, into its slot).
     ContactBatch lanes;  // this thread's
     const ContactKernel kernel(pg, M, dt, level);  // called only on the fast path
+    // The plain scatter's builds: with apart lanes, and without (all fast: no select, the dense
+    // panel's).
+    const PlainScatter scatter_fast = plain_scatter(level, false);
+    const PlainScatter scatter_with_apart = plain_scatter(level, true);
     // Block k on thread k: its grains are, roughly, the ones the same thread integrates and
     // boxes (the same cuts, contacts sorted by A), so they stay in its core's cache. Handing
     // blocks to whichever thread is free, 4 a thread, was 12% slower on 2 threads (the grains'
@@ -308,9 +310,8 @@ ForcePassStats force_pass_impl(Grains& g, Walls& walls, ContactStore& store,
           const std::uint32_t begin = std::max(cleared_to, next_clear->begin);
           const std::uint32_t end = std::min(grain_end, next_clear->end);
           if (begin < end) {
-            std::fill(fx + begin, fx + end, 0.0);
-            std::fill(fy + begin, fy + end, 0.0);
-            std::fill(moment + begin, moment + end, 0.0);
+            std::fill(load_records + kLoadRecordDoubles * begin,
+                      load_records + kLoadRecordDoubles * end, 0.0);
             cleared_to = end;
           }
           if (next_clear->end > grain_end) return;
@@ -336,33 +337,37 @@ ForcePassStats force_pass_impl(Grains& g, Walls& walls, ContactStore& store,
           blocks > 1 ? ws.block_runs.data() + ws.block_runs_first[k] : runs + first_run;
       // A grain's A-side loads from consecutive contacts (the store is sorted by A; a pair is
       // never (a, a)) are summed in registers and stored when A changes: the additions of one
-      // += per contact, in the same order, without each waiting on the store before it.
-      std::size_t held = kNoGrain;
+      // += per contact, in the same order, without each waiting on the store before it. (The
+      // plain batches' scatter, load_scatter.h, takes them over and hands them back.)
+      std::size_t held = HeldLoads::kNone;
       double held_fx = 0.0, held_fy = 0.0, held_moment = 0.0;
       const auto store_held = [&] {
-        if (held == kNoGrain) return;
-        fx[held] = held_fx;
-        fy[held] = held_fy;
-        moment[held] = held_moment;
-        held = kNoGrain;
+        if (held == HeldLoads::kNone) return;
+        double* const record = load_records + kLoadRecordDoubles * held;
+        record[load_fx] = held_fx;
+        record[load_fy] = held_fy;
+        record[load_moment] = held_moment;
+        held = HeldLoads::kNone;
       };
       // Contact loads onto A (held while A stays the same) and onto B, in store order.
       const auto onto_a = [&](std::uint32_t a, const Loads& l) {
         if (a != held) {
           store_held();
           held = a;
-          held_fx = fx[a];
-          held_fy = fy[a];
-          held_moment = moment[a];
+          const double* const record = load_records + kLoadRecordDoubles * a;
+          held_fx = record[load_fx];
+          held_fy = record[load_fy];
+          held_moment = record[load_moment];
         }
         held_fx += l.fx;
         held_fy += l.fy;
         held_moment += l.moment;
       };
       const auto onto_b = [&](std::uint32_t b, const Loads& l) {
-        fx[b] += l.fx;
-        fy[b] += l.fy;
-        moment[b] += l.moment;
+        double* const record = load_records + kLoadRecordDoubles * b;
+        record[load_fx] += l.fx;
+        record[load_fy] += l.fy;
+        record[load_moment] += l.moment;
       };
       // The scalar path of one contact (the reference the fast path reproduces bit for bit):
       // kinematics, law and history; returns the energy terms, counts and loads.
@@ -460,23 +465,18 @@ ForcePassStats force_pass_impl(Grains& g, Walls& walls, ContactStore& store,
             for (std::size_t s = 0; s < n_batch; ++s) statuses |= lanes.status[s];
             plain = statuses <= ContactBatch::apart;
           }
-          // Built twice: with apart lanes, and without (all fast: no select, the dense panel's).
-          const auto scatter_plain = [&](auto with_apart) {
-            for (std::size_t s = 0; s < n_batch; ++s) {
-              const PairKey key = keys[batch + s];
-              const bool closed = !with_apart || lanes.status[s] == ContactBatch::fast;
-              onto_a(key.a, closed ? Loads{lanes.fa_x[s], lanes.fa_y[s], lanes.moment_a[s]}
-                                   : Loads{});
-              onto_b(key.b, closed ? Loads{lanes.fb_x[s], lanes.fb_y[s], lanes.moment_b[s]}
-                                   : Loads{});
-              batch_sliding += closed ? lanes.sliding[s] : 0;
-              batch_active += closed;
-            }
-          };
-          if (plain && statuses == ContactBatch::fast)
-            scatter_plain(std::false_type{});
-          else if (plain)
-            scatter_plain(std::true_type{});
+          if (plain) {
+            HeldLoads handed{held, {held_fx, held_fy, held_moment, 0.0}};
+            const ScatterCounts counts =
+                (statuses == ContactBatch::fast ? scatter_fast : scatter_with_apart)(
+                    keys + batch, n_batch, lanes, load_records, handed);
+            held = handed.grain;
+            held_fx = handed.sums[load_fx];
+            held_fy = handed.sums[load_fy];
+            held_moment = handed.sums[load_moment];
+            batch_active += counts.active;
+            batch_sliding += counts.sliding;
+          }
           for (std::size_t s = 0; s < n_batch && !plain; ++s) {
             const std::size_t c = batch + s;
             const PairKey key = keys[c];
@@ -544,16 +544,17 @@ ForcePassStats force_pass_impl(Grains& g, Walls& walls, ContactStore& store,
     const std::size_t s_end = cut_begin(nullptr, blocks, k + 1, n_shared);
     for (std::size_t s = cut_begin(nullptr, blocks, k, n_shared); s < s_end; ++s) {
       const std::uint32_t grain = ws.shared_grains[s];
-      double sum_fx = fx[grain], sum_fy = fy[grain], sum_moment = moment[grain];
+      double* const record = load_records + kLoadRecordDoubles * grain;
+      double sum_fx = record[load_fx], sum_fy = record[load_fy], sum_moment = record[load_moment];
       for (std::uint32_t e = ws.shared_offsets[s]; e < ws.shared_offsets[s + 1]; ++e) {
         const Loads& l = deferred_loads[ws.shared_slots[e]];
         sum_fx += l.fx;
         sum_fy += l.fy;
         sum_moment += l.moment;
       }
-      fx[grain] = sum_fx;
-      fy[grain] = sum_fy;
-      moment[grain] = sum_moment;
+      record[load_fx] = sum_fx;
+      record[load_fy] = sum_fy;
+      record[load_moment] = sum_moment;
     }
   });
 

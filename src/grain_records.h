@@ -37,9 +37,10 @@ enum GrainSlot : std::size_t {
 constexpr std::size_t kGrainRecordDoubles = 8;
 constexpr std::size_t kGrainRecordBytes = kGrainRecordDoubles * sizeof(double);
 
-// Slot kSlot of n consecutive records, read and written like an array of n doubles
-// (GrainRecordFields points its fields at its records whenever they move).
-template <std::size_t kSlot>
+// Slot kSlot of n consecutive records of kRecordDoubles doubles, read and written like an array of
+// n doubles (GrainRecordFields and GrainLoadFields, grain_loads.h, point their fields at their
+// records whenever they move).
+template <std::size_t kSlot, std::size_t kRecordDoubles = kGrainRecordDoubles>
 class RecordField {
  public:
   template <class T>
@@ -82,7 +83,7 @@ class RecordField {
     friend auto operator<=>(Iterator a, Iterator b) { return a.at_ <=> b.at_; }
 
    private:
-    static constexpr difference_type kStride = kGrainRecordDoubles;
+    static constexpr difference_type kStride = kRecordDoubles;
     T* at_ = nullptr;
   };
 
@@ -102,11 +103,9 @@ class RecordField {
 
   double& operator[](std::size_t i) {
     touch();
-    return records_[kGrainRecordDoubles * i + kSlot];
+    return records_[kRecordDoubles * i + kSlot];
   }
-  const double& operator[](std::size_t i) const {
-    return records_[kGrainRecordDoubles * i + kSlot];
-  }
+  const double& operator[](std::size_t i) const { return records_[kRecordDoubles * i + kSlot]; }
   std::size_t size() const { return size_; }
   bool empty() const { return size_ == 0; }
   double& back() { return (*this)[size_ - 1]; }
@@ -123,6 +122,8 @@ class RecordField {
 
  private:
   friend struct GrainRecordFields;
+  friend struct GrainLoadFields;
+  // `touched`: GrainRecordFields::positions_touched (read only by the grain records' x, y, r).
   void point_at(double* records, std::size_t size, bool* touched) {
     records_ = records;
     size_ = size;
@@ -132,7 +133,8 @@ class RecordField {
   // (GrainRecordFields::positions_touched): a write access, not only a write.
   // Written only when clear, so that accesses on several threads leave its line shared.
   void touch() {
-    if constexpr (kSlot == slot_x || kSlot == slot_y || kSlot == slot_r)
+    if constexpr (kRecordDoubles == kGrainRecordDoubles &&
+                  (kSlot == slot_x || kSlot == slot_y || kSlot == slot_r))
       if (!*touched_) *touched_ = true;
   }
   double* records_ = nullptr;

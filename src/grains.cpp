@@ -26,9 +26,8 @@ std::size_t Grains::add(Vec2 position, double radius, MassProperties mass) {
   point_fields();
   I.push_back(mass.I);
   held.push_back(hold_none);
-  fx.push_back(0.0);
-  fy.push_back(0.0);
-  moment.push_back(0.0);
+  load_records.insert(load_records.end(), kLoadRecordDoubles, 0.0);
+  point_load_fields();
   if (has_external_loads())
     for (auto* v : {&fx_ext, &fy_ext, &moment_ext}) v->push_back(0.0);
   return size() - 1;
@@ -48,6 +47,16 @@ void Grains::assign_records(const std::vector<double>& x_, const std::vector<dou
     x[i] = x_[i], y[i] = y_[i], vx[i] = vx_[i], vy[i] = vy_[i];
     omega[i] = omega_[i], r[i] = r_[i], theta[i] = theta_[i], m[i] = m_[i];
   }
+}
+
+void Grains::assign_loads(const std::vector<double>& fx_, const std::vector<double>& fy_,
+                          const std::vector<double>& moment_) {
+  const std::size_t n = size();
+  if (fx_.size() != n || fy_.size() != n || moment_.size() != n)
+    throw std::invalid_argument("Grains::assign_loads: not one load a grain");
+  load_records.assign(kLoadRecordDoubles * n, 0.0);
+  point_load_fields();
+  for (std::size_t i = 0; i < n; ++i) fx[i] = fx_[i], fy[i] = fy_[i], moment[i] = moment_[i];
 }
 
 void Grains::set_external_load(std::size_t i, Vec2 force, double applied_moment) {
@@ -72,16 +81,14 @@ void Grains::check_external_loads() const {
 void Grains::reserve(std::size_t n) {
   records.reserve(kGrainRecordDoubles * n);
   point_fields();
-  for (auto* v : {&I, &fx, &fy, &moment}) v->reserve(n);
+  load_records.reserve(kLoadRecordDoubles * n);
+  point_load_fields();
+  I.reserve(n);
   if (has_external_loads())
     for (auto* v : {&fx_ext, &fy_ext, &moment_ext}) v->reserve(n);
   held.reserve(n);
 }
 
-void Grains::clear_loads() {
-  std::fill(fx.begin(), fx.end(), 0.0);
-  std::fill(fy.begin(), fy.end(), 0.0);
-  std::fill(moment.begin(), moment.end(), 0.0);
-}
+void Grains::clear_loads() { std::fill(load_records.begin(), load_records.end(), 0.0); }
 
 }  // namespace rolldem

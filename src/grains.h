@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "aligned_vector.h"
+#include "grain_loads.h"
 #include "grain_records.h"
 #include "vec2.h"
 
@@ -33,16 +34,17 @@ enum HeldDof : std::uint8_t {
 };
 
 // The fields x, y, vx, vy, omega, r, theta and m live in the grains' records (grain_records.h:
-// one 64-byte record a grain, read and written through GrainRecordFields' fields like arrays);
+// one 64-byte record a grain, read and written through GrainRecordFields' fields like arrays),
+// the loads fx, fy and moment in their load records (grain_loads.h: 32 bytes a grain, likewise);
 // the others are arrays, each on a cache line (aligned_vector.h).
-struct Grains : GrainRecordFields {
+struct Grains : GrainRecordFields, GrainLoadFields {
   // State at the current step n (positions, theta) and half step n - 1/2 (velocities,
   // leapfrog): x, y, theta in m, m, rad; vx, vy, omega in m/s, m/s, rad/s; r in m, m in kg (the
   // records).
   AlignedVector<double> I;           // kg m^2
   AlignedVector<std::uint8_t> held;  // HeldDof bits
-  // Loads of the step: contact forces accumulate here, then external ones are added.
-  AlignedVector<double> fx, fy, moment;  // N, N, N m
+  // Loads of the step (GrainLoadFields' fx, fy, moment: N, N, N m): contact forces accumulate
+  // there, then external ones are added.
   // Constant external loads per grain (an applied force or moment): all three empty while no
   // grain has one, so that a scene without them neither stores nor streams them (24 B a grain;
   // the 1e6 panel's step 5% faster, docs/benchmarks.md session 15); else one a grain.
@@ -66,6 +68,10 @@ struct Grains : GrainRecordFields {
                       const std::vector<double>& vx, const std::vector<double>& vy,
                       const std::vector<double>& omega, const std::vector<double>& r,
                       const std::vector<double>& theta, const std::vector<double>& m);
+  // Sets the loads from arrays of one value a grain each (a checkpoint's); throws
+  // std::invalid_argument unless each has one a grain.
+  void assign_loads(const std::vector<double>& fx, const std::vector<double>& fy,
+                    const std::vector<double>& moment);
   void clear_loads();
 };
 

@@ -108,8 +108,8 @@ template <Integrator M, class T, class Mask>
 // vy, omega, r, theta, m; grain_records.h) and the arrays beside them.
 struct StepArrays {
   double* records;
-  const double *I, *fx_ext, *fy_ext, *moment_ext;          // the external loads null when none
-  const double *contact_fx, *contact_fy, *contact_moment;  // null when not kicked
+  const double *I, *fx_ext, *fy_ext, *moment_ext;  // the external loads null when none
+  const double* contact_loads;  // load records (grain_loads.h); null when not kicked
   const std::uint8_t* held;
 };
 
@@ -161,6 +161,19 @@ template <class T>
       records[kGrainRecordDoubles * i + k] = fields[k];
   } else {
     store_fields<VectorTraits<T>::kWidth>(records + kGrainRecordDoubles * i, fields);
+  }
+}
+
+// The contact loads of grain i (T double) or of grains i .. i + kWidth - 1 (T FieldVector<kWidth>)
+// from their load records.
+template <class T>
+[[gnu::always_inline]] inline void load_loads(const double* records, std::size_t i, T& fx, T& fy,
+                                              T& moment) {
+  const double* const at = records + kLoadRecordDoubles * i;
+  if constexpr (std::is_same_v<T, double>) {
+    fx = at[load_fx], fy = at[load_fy], moment = at[load_moment];
+  } else {
+    load_contact_loads<VectorTraits<T>::kWidth>(at, fx, fy, moment);
   }
 }
 
@@ -248,9 +261,8 @@ template <Integrator M, int kWidth, bool kKicked, bool kExternal, class T>
   T grain[kGrainRecordDoubles];
   load_records(a.records, i, grain);
   const T m = grain[slot_m];
-  const T fx = kKicked ? load<T>(a.contact_fx + i) : T{};
-  const T fy = kKicked ? load<T>(a.contact_fy + i) : T{};
-  const T moment = kKicked ? load<T>(a.contact_moment + i) : T{};
+  T fx{}, fy{}, moment{};
+  if constexpr (kKicked) load_loads(a.contact_loads, i, fx, fy, moment);
   const T ax = kKicked ? (kExternal ? load<T>(a.fx_ext + i) : T{}) + m * body.x : T{};
   const T ay = kKicked ? (kExternal ? load<T>(a.fy_ext + i) : T{}) + m * body.y : T{};
   const T am = kKicked && kExternal ? load<T>(a.moment_ext + i) : T{};
@@ -378,12 +390,11 @@ StepWork integrate(Grains& g, const KickLoads& kick, double dt, int threads, Sim
   const ChunkFn advance =
       build_for<ChunkFn>(simd, chunk_baseline<M>, chunk_avx2<M>, chunk_avx512<M>);
   const std::size_t n = g.size();
-  const bool kicked = kick.contact_fx != nullptr;
+  const bool kicked = kick.contact_loads != nullptr;
   const Vec2 body = kicked ? kick.body_acceleration : Vec2{};
   const StepArrays arrays{
-      g.records.data(),       g.I.data(),      external(g.fx_ext), external(g.fy_ext),
-      external(g.moment_ext), kick.contact_fx, kick.contact_fy,    kick.contact_moment,
-      g.held.data()};
+      g.records.data(),       g.I.data(),         external(g.fx_ext), external(g.fy_ext),
+      external(g.moment_ext), kick.contact_loads, g.held.data()};
   StepWork chunk_work[kWorkChunks];
   const int blocks = std::clamp(threads, 1, ThreadBalance::kMaxThreads);
   // Thread t's chunks: [first_chunk(t), first_chunk(t + 1)).
@@ -433,8 +444,8 @@ std::size_t first_grain_advanced(const ThreadBalance* balance, int threads, int 
 }
 
 StepWork leapfrog_step(Grains& g, Vec2 body_acceleration, double dt, int threads) {
-  return integrate_step(Integrator::leapfrog, g,
-                        {g.fx.data(), g.fy.data(), g.moment.data(), body_acceleration}, dt, threads);
+  return integrate_step(Integrator::leapfrog, g, {g.load_records.data(), body_acceleration}, dt,
+                        threads);
 }
 
 }  // namespace rolldem

@@ -55,13 +55,12 @@ struct StepWork {
   double boundary = 0.0;      // work of the supports of held degrees of freedom
 };
 
-// The loads one step kicks the velocities with, per grain (N, N, N m) and the body-force
-// acceleration (m/s^2); the grains' constant applied loads are added. contact_fx == nullptr:
-// no kick at all (forward Euler's first step, which has no step before it).
+// The loads one step kicks the velocities with, per grain (N, N, N m): load records, as
+// Grains::load_records holds them (grain_loads.h); and the body-force acceleration (m/s^2); the
+// grains' constant applied loads are added. contact_loads == nullptr: no kick at all (forward
+// Euler's first step, which has no step before it).
 struct KickLoads {
-  const double* contact_fx = nullptr;
-  const double* contact_fy = nullptr;
-  const double* contact_moment = nullptr;
+  const double* contact_loads = nullptr;
   Vec2 body_acceleration;
 };
 

@@ -14,11 +14,7 @@ void Simulation::step(std::vector<ContactLoads>* record) {
   ThreadBalance& balance = balance_for_threads();
 
   const bool euler = integrator == Integrator::euler;
-  if (euler) {
-    previous_fx_ = grains.fx;
-    previous_fy_ = grains.fy;
-    previous_moment_ = grains.moment;
-  }
+  if (euler) previous_loads_ = grains.load_records;
   for (Wall& w : walls) {
     w.force = {};
     w.moment = 0.0;
@@ -52,11 +48,9 @@ void Simulation::step(std::vector<ContactLoads>* record) {
   } else if (!plates.contacts.empty()) {
     plate_stats = apply_plate_friction(grains, plates, body_acceleration.y, dt);
   }
-  KickLoads kick{grains.fx.data(), grains.fy.data(), grains.moment.data(), body_acceleration};
+  KickLoads kick{grains.load_records.data(), body_acceleration};
   if (euler)  // the first step has no step before it: x^1 = x^0 + dt v^0, no kick
-    kick = steps_ == 0 ? KickLoads{}
-                       : KickLoads{previous_fx_.data(), previous_fy_.data(), previous_moment_.data(),
-                                   body_force.at(time_ - dt)};
+    kick = steps_ == 0 ? KickLoads{} : KickLoads{previous_loads_.data(), body_force.at(time_ - dt)};
   // The next step's box test, on each thread as it advances its grains.
   outside_found_.assign(
       static_cast<std::size_t>(std::clamp(threads, 1, ThreadBalance::kMaxThreads)), OutsideFound{});

@@ -129,9 +129,10 @@ class Simulation {
   // The balance for `threads` (clamped to 1 .. ThreadBalance::kMaxThreads), made even on first
   // use (a reference that a balance made for another count may invalidate).
   ThreadBalance& balance_for_threads();
-  // Forward Euler's kick: the contact loads of the step before (N, N, N m), copied from grains
-  // before the force pass overwrites them (grains, and so checkpoints, hold them between steps).
-  AlignedVector<double> previous_fx_, previous_fy_, previous_moment_;
+  // Forward Euler's kick: the contact loads of the step before (load records, N, N, N m), copied
+  // from grains before the force pass overwrites them (grains, and so checkpoints, hold them
+  // between steps).
+  AlignedVector<double> previous_loads_;
   // The plates' friction of the step, contact by contact, when the integrator's threads apply
   // it (Simulation::step).
   std::vector<PlateContactOutcome> plate_outcomes_;

@@ -33,9 +33,10 @@ TEST(AlignedVector, TheStreamedArraysOfGrainsAndStoreStartOnALine) {
   Grains g;
   for (int i = 0; i < 37; ++i) g.add({0.01 * i, 0.0}, 0.005, {1.0, 1e-5});
   g.set_external_load(3, {1.0, 0.0}, 0.0);
-  // The records (each a line of its own then) and the arrays.
+  // The records (each a line of its own then), the load records (four a line) and the arrays.
   EXPECT_TRUE(on_a_line(g.records.data()));
-  for (const auto* field : {&g.I, &g.fx, &g.fy, &g.moment, &g.fx_ext, &g.fy_ext, &g.moment_ext})
+  EXPECT_TRUE(on_a_line(g.load_records.data()));
+  for (const auto* field : {&g.I, &g.fx_ext, &g.fy_ext, &g.moment_ext})
     EXPECT_TRUE(on_a_line(field->data()));
   EXPECT_TRUE(on_a_line(g.held.data()));
   ContactStore store;

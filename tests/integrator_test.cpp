@@ -191,10 +191,9 @@ Oscillation oscillate(Integrator method, double omega, double dt, long steps) {
   for (long n = 0; n < steps; ++n) {
     g.clear_loads();
     g.fx[0] = -k * g.x[0];
-    const double zero = 0.0;
-    KickLoads kick{g.fx.data(), &zero, &zero, {}};
-    const double kick_fx = previous_fx;
-    if (method == Integrator::euler) kick = n == 0 ? KickLoads{} : KickLoads{&kick_fx, &zero, &zero, {}};
+    KickLoads kick{g.load_records.data(), {}};
+    const double kick_loads[kLoadRecordDoubles] = {previous_fx, 0.0, 0.0, 0.0};  // a load record
+    if (method == Integrator::euler) kick = n == 0 ? KickLoads{} : KickLoads{kick_loads, {}};
     previous_fx = g.fx[0];
     integrate_step(method, g, kick, dt);
     out.max_abs_x = std::max(out.max_abs_x, std::abs(g.x[0]));
@@ -273,8 +272,8 @@ TEST(Integrators, VerletHasTheLeapfrogsPositionsAndBooksTheWholeStepEnergy) {
     Grains g;
     g.add({0.0, 0.0}, 0.005, {1.0, 1.0});
     g.vx[0] = 0.2;
-    const double minus = -0.5, zero = 0.0;
-    const StepWork w = integrate_step(method, g, {&minus, &zero, &zero, {}}, 0.1);
+    const double loads[kLoadRecordDoubles] = {-0.5, 0.0, 0.0, 0.0};  // a load record
+    const StepWork w = integrate_step(method, g, {loads, {}}, 0.1);
     const double v1 = 0.2 - 0.05, v_half = 0.2 - 0.025;
     const double want = method == Integrator::leapfrog ? 0.25 * (0.04 + v1 * v1)
                         : method == Integrator::velocity_verlet ? 0.5 * v_half * v_half
@@ -409,12 +408,14 @@ namespace {
 // random external loads (`external`) or none, and random contact loads for a kick.
 struct RandomStep {
   Grains grains;
-  std::vector<double> fx, fy, moment;  // N, N, N m
+  GrainLoadFields loads;  // the kick's: fx, fy, moment, N, N, N m
 };
 RandomStep random_step(std::uint64_t seed, std::size_t n, bool external) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
-  RandomStep r{{}, std::vector<double>(n), std::vector<double>(n), std::vector<double>(n)};
+  RandomStep r;
+  r.loads.load_records.assign(kLoadRecordDoubles * n, 0.0);
+  r.loads.point_load_fields();
   Grains& g = r.grains;
   for (std::size_t i = 0; i < n; ++i) {
     g.add({unit(rng), unit(rng)}, 0.005, mass_of(0.005 * (1.0 + 0.1 * unit(rng))));
@@ -426,9 +427,9 @@ RandomStep random_step(std::uint64_t seed, std::size_t n, bool external) {
       const double fx_ext = 0.01 * unit(rng), fy_ext = 0.01 * unit(rng);
       g.set_external_load(i, {fx_ext, fy_ext}, 1e-5 * unit(rng));
     }
-    r.fx[i] = unit(rng);
-    r.fy[i] = unit(rng);
-    r.moment[i] = 1e-3 * unit(rng);
+    r.loads.fx[i] = unit(rng);
+    r.loads.fy[i] = unit(rng);
+    r.loads.moment[i] = 1e-3 * unit(rng);
   }
   return r;
 }
@@ -451,16 +452,16 @@ TEST(Integrators, EveryBuildGivesTheSameBitsAsTheScalarFormula) {
   const std::size_t n = kWorkChunks * 8 * 3 + 37;
   const RandomStep random = random_step(3, n, true);
   const Grains& initial = random.grains;
-  const std::vector<double>& fx = random.fx;
-  const std::vector<double>& fy = random.fy;
-  const std::vector<double>& moment = random.moment;
+  const auto& fx = random.loads.fx;
+  const auto& fy = random.loads.fy;
+  const auto& moment = random.loads.moment;
   const double dt = 1e-5;
   const Vec2 gravity{0.0, -9.81};
   for (Integrator method : kAllIntegrators)
     for (bool kicked : {true, false}) {
       SCOPED_TRACE(std::string(integrator_name(method)) + (kicked ? ", kicked" : ", no kick"));
       const KickLoads kick =
-          kicked ? KickLoads{fx.data(), fy.data(), moment.data(), gravity} : KickLoads{};
+          kicked ? KickLoads{random.loads.load_records.data(), gravity} : KickLoads{};
       Grains reference = initial;
       const StepWork want =
           integrate_step(method, reference, kick, dt, 1, SimdLevel::baseline);
@@ -472,6 +473,16 @@ TEST(Integrators, EveryBuildGivesTheSameBitsAsTheScalarFormula) {
               (initial.held[i] & hold_x) ? initial.vx[i] : initial.vx[i] + dt * load / initial.m[i];
           ASSERT_EQ(bits(reference.vx[i]), bits(vx)) << "grain " << i;
           ASSERT_EQ(bits(reference.x[i]), bits(initial.x[i] + dt * vx)) << "grain " << i;
+          // And y, theta from their own loads (each read from its slot of the load records).
+          const double load_y = fy[i] + (initial.fy_ext[i] + initial.m[i] * gravity.y);
+          const double vy = (initial.held[i] & hold_y) ? initial.vy[i]
+                                                       : initial.vy[i] + dt * load_y / initial.m[i];
+          ASSERT_EQ(bits(reference.vy[i]), bits(vy)) << "grain " << i;
+          const double load_theta = moment[i] + initial.moment_ext[i];
+          const double omega = (initial.held[i] & hold_theta)
+                                   ? initial.omega[i]
+                                   : initial.omega[i] + dt * load_theta / initial.I[i];
+          ASSERT_EQ(bits(reference.omega[i]), bits(omega)) << "grain " << i;
         }
       }
       // Two threads cut evenly, three by shares of 5, 1 and 2 (thread_balance.h).
@@ -506,8 +517,8 @@ TEST(Integrators, NoExternalLoadsGiveTheBitsOfZeroOnes) {
   RandomStep random = random_step(5, n, false);
   const Grains& without = random.grains;
   for (std::size_t i = 0; i < n; ++i) {  // some loads -0, where 0 + -0 and -0 differ
-    if (i % 5 == 0) random.fx[i] = -0.0;
-    if (i % 7 == 0) random.moment[i] = -0.0;
+    if (i % 5 == 0) random.loads.fx[i] = -0.0;
+    if (i % 7 == 0) random.loads.moment[i] = -0.0;
   }
   Grains with = without;
   with.set_external_load(0, {0.0, 0.0}, 0.0);
@@ -520,8 +531,7 @@ TEST(Integrators, NoExternalLoadsGiveTheBitsOfZeroOnes) {
       for (int threads : {1, 2}) {
         SCOPED_TRACE(std::string(integrator_name(method)) + ", " + simd_level_name(level) + ", " +
                      std::to_string(threads) + " threads");
-        const KickLoads kick{random.fx.data(), random.fy.data(), random.moment.data(),
-                             {0.3, -9.81}};
+        const KickLoads kick{random.loads.load_records.data(), {0.3, -9.81}};
         Grains a = with, b = without;
         const StepWork wa = integrate_step(method, a, kick, 1e-5, threads, level);
         const StepWork wb = integrate_step(method, b, kick, 1e-5, threads, level);
