@@ -296,8 +296,8 @@ template <Integrator M, int kWidth, bool kKicked, bool kExternal, class T>
 // Grains [begin, end): whole groups of kLanes as vectors of kWidth, then the rest one by one
 // into the same lanes, in blocks of kAfterAdvanceBlock handed to `after` (on thread `thread`) as
 // they are done. (Not a lambda: a lambda's body is not built with its caller's instruction
-// set.) It reads up to 9 streams at once (the records, I, held, the three contact loads and the
-// three external ones), within what this host's prefetchers follow (~14, rolldem-stream), and
+// set.) It reads up to 7 streams at once (the records, I, held, the load records and the three
+// external loads), within what this host's prefetchers follow (~14, rolldem-stream), and
 // asks for no lines ahead (with the fields as arrays, 15 streams, a large chunk did:
 // docs/benchmarks.md, sessions 9 and 24).
 template <Integrator M, int kWidth, bool kKicked, bool kExternal>
