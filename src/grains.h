@@ -43,8 +43,8 @@ struct Grains : GrainRecordFields, GrainLoadFields {
   // records).
   AlignedVector<double> I;           // kg m^2
   AlignedVector<std::uint8_t> held;  // HeldDof bits
-  // Loads of the step (GrainLoadFields' fx, fy, moment: N, N, N m): contact forces accumulate
-  // there, then external ones are added.
+  // (The loads of the step are GrainLoadFields' fx, fy and moment, N, N, N m: contact forces
+  // accumulate there, then external ones are added.)
   // Constant external loads per grain (an applied force or moment): all three empty while no
   // grain has one, so that a scene without them neither stores nor streams them (24 B a grain;
   // the 1e6 panel's step 5% faster, docs/benchmarks.md session 15); else one a grain.
