@@ -29,9 +29,10 @@ constexpr std::size_t kLoadRecordDoubles = 4;
 // `load_records` calls point_load_fields() after.
 struct GrainLoadFields {
   AlignedVector<double> load_records;
-  RecordField<load_fx, kLoadRecordDoubles> fx;          // N
-  RecordField<load_fy, kLoadRecordDoubles> fy;          // N
-  RecordField<load_moment, kLoadRecordDoubles> moment;  // N m
+  // No box fields (their slots' numbers are x's, y's and vx's in a grain record).
+  RecordField<load_fx, kLoadRecordDoubles, false> fx;          // N
+  RecordField<load_fy, kLoadRecordDoubles, false> fy;          // N
+  RecordField<load_moment, kLoadRecordDoubles, false> moment;  // N m
 
   GrainLoadFields() { point_load_fields(); }
   GrainLoadFields(const GrainLoadFields& other) : load_records(other.load_records) {

@@ -39,8 +39,10 @@ constexpr std::size_t kGrainRecordBytes = kGrainRecordDoubles * sizeof(double);
 
 // Slot kSlot of n consecutive records of kRecordDoubles doubles, read and written like an array of
 // n doubles (GrainRecordFields and GrainLoadFields, grain_loads.h, point their fields at their
-// records whenever they move).
-template <std::size_t kSlot, std::size_t kRecordDoubles = kGrainRecordDoubles>
+// records whenever they move). kBoxField: a write access marks the positions touched (a grain
+// record's x, y and r; see touch()).
+template <std::size_t kSlot, std::size_t kRecordDoubles = kGrainRecordDoubles,
+          bool kBoxField = kSlot == slot_x || kSlot == slot_y || kSlot == slot_r>
 class RecordField {
  public:
   template <class T>
@@ -123,7 +125,7 @@ class RecordField {
  private:
   friend struct GrainRecordFields;
   friend struct GrainLoadFields;
-  // `touched`: GrainRecordFields::positions_touched (read only by the grain records' x, y, r).
+  // `touched`: GrainRecordFields::positions_touched (read only where kBoxField).
   void point_at(double* records, std::size_t size, bool* touched) {
     records_ = records;
     size_ = size;
@@ -133,8 +135,7 @@ class RecordField {
   // (GrainRecordFields::positions_touched): a write access, not only a write.
   // Written only when clear, so that accesses on several threads leave its line shared.
   void touch() {
-    if constexpr (kRecordDoubles == kGrainRecordDoubles &&
-                  (kSlot == slot_x || kSlot == slot_y || kSlot == slot_r))
+    if constexpr (kBoxField)
       if (!*touched_) *touched_ = true;
   }
   double* records_ = nullptr;
