@@ -11,7 +11,8 @@
 #   - the state digest on 1, 2 and 3 threads: the same;
 #   - the 1e6-grain panel's peak memory: <= 400 B/grain;
 #   - the cost per particle-step from 990 to 1e6 grains: flat (reported as the growth, met at
-#     +10% or less: the issue gives no number);
+#     +10% or less: the issue gives no number); the cost per contact-step beside it, not judged
+#     (the 990-grain panel's edge leaves its grains 2.87 closed contacts each, 1e6's 3.00);
 #   - the broad phase's share of the dense panel's step, from perf's samples where perf runs:
 #     < 15%.
 # Single-thread runs are pinned to CPU C (default 1) when taskset is there. About a minute with
@@ -27,6 +28,11 @@ pin=()
 command -v taskset >/dev/null && pin=(taskset -c "$cpu")
 # "median of ...: X ns/particle-step" and "(VmHWM) ... = B B/grain" of one rolldem-bench run.
 ns_of() { sed -nE 's/^median of .*: ([0-9.]+) ns\/particle-step.*/\1/p' <<<"$1"; }
+# "...: X ns/contact-step" and the closed contacts a grain ("grains N, closed contacts C, ...").
+contact_ns_of() { sed -nE 's/^median of .* ([0-9.]+) ns\/contact-step.*/\1/p' <<<"$1"; }
+per_grain_of() {
+  sed -nE 's/^grains ([0-9]+), closed contacts ([0-9]+),.*/\1 \2/p' <<<"$1" | awk '{ printf "%.3f", $2 / $1 }'
+}
 bytes_of() { sed -nE 's/.*\(VmHWM\) [0-9.]+ MiB = ([0-9]+) B\/grain.*/\1/p' <<<"$1"; }
 echo "load before: $(uptime)" >&2
 
@@ -86,6 +92,8 @@ small=$("${pin[@]}" "$bench" --rolling C --columns "$small_columns" --rows "$sma
 large=$("${pin[@]}" "$bench" --rolling C --columns "$large_columns" --rows "$large_rows" --steps 60 \
           --repeats 5 --dt "$scale_dt")
 ns_small=$(ns_of "$small") ns_large=$(ns_of "$large") bytes_large=$(bytes_of "$large")
+cns_small=$(contact_ns_of "$small") cns_large=$(contact_ns_of "$large")
+cpg_small=$(per_grain_of "$small") cpg_large=$(per_grain_of "$large")
 
 echo "5/5 the broad phase's share of the dense panel's step" >&2
 share=""
@@ -103,12 +111,14 @@ if command -v perf >/dev/null; then
   rm -f "$data"
 fi
 echo "load after: $(uptime)" >&2
-for value in rate_r rate_l ratio_l ratio_t ns_small ns_large bytes_large; do
+for value in rate_r rate_l ratio_l ratio_t ns_small ns_large bytes_large cns_small cns_large \
+             cpg_small cpg_large; do
   [[ -n "${!value:-}" ]] || { echo "perf_targets.sh: no $value in the runs' output (a format changed?)" >&2; exit 1; }
 done
 
 awk -v rr="$rate_r" -v rl="$rate_l" -v q="$ratio_l" -v t="$ratio_t" -v tu="$ratio_unpinned" -v bits="$same_bits" \
-    -v host="$host" -v d="${digests[*]}" -v s="$ns_small" -v l="$ns_large" -v b="$bytes_large" -v bp="$share" '
+    -v host="$host" -v d="${digests[*]}" -v s="$ns_small" -v l="$ns_large" -v b="$bytes_large" -v bp="$share" \
+    -v cs="$cns_small" -v cl="$cns_large" -v ps="$cpg_small" -v pl="$cpg_large" '
 function verdict(ok) { return ok ? "met" : "not met" }
 BEGIN {
   growth = 100 * (l / s - 1)
@@ -120,7 +130,9 @@ BEGIN {
   printf "| 2 threads >= 1.7x the 1-thread rate | %.3f%s | %s |\n", t, notes == "" ? "" : " (" notes ")", verdict(t >= 1.7)
   printf "| the same bits on 1, 2, 3 threads | %s | %s |\n", d, verdict(bits == 1)
   printf "| 1e6 grains <= 400 B/grain | %d B/grain, %.2f ns/particle-step | %s |\n", b, l, verdict(b <= 400)
-  printf "| flat cost, 990 grains to 1e6 | %.2f -> %.2f ns/particle-step: %+.0f%% | %s |\n", s, l, growth, verdict(growth <= 10)
+  # Judged a particle-step, as the issue asks; a contact-step beside it, since the edge of the
+  # small panel gives its grains fewer contacts each.
+  printf "| flat cost, 990 grains to 1e6 | %.2f -> %.2f ns/particle-step: %+.0f%% (a contact-step %.2f -> %.2f ns, %+.0f%%; %s -> %s closed contacts a grain) | %s |\n", s, l, growth, cs, cl, 100 * (cl / cs - 1), ps, pl, verdict(growth <= 10)
   if (bp == "") print "| broad phase < 15% of a dense step | (perf not available) | |"
   else printf "| broad phase < 15%% of a dense step | %s%% of the samples | %s |\n", bp, verdict(bp < 15)
 }'
