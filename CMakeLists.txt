@@ -145,6 +145,10 @@ add_subdirectory(tests)
 add_executable(rolldem-box2d-probe tools/box2d_probe.cpp)
 target_link_libraries(rolldem-box2d-probe PRIVATE rolldem_scenes)
 
+# Several steps a sweep against separate passes, for the scale target in docs/benchmarks.md.
+add_executable(rolldem-wavefront tools/wavefront_probe.cpp)
+target_link_libraries(rolldem-wavefront PRIVATE rolldem_scenes)
+
 # One core's memory bandwidth, for the limit per contact in docs/benchmarks.md.
 add_executable(rolldem-stream tools/stream_probe.cpp)
 # A cache line's round trip between two CPUs, beside the 2-thread ratio in docs/benchmarks.md.

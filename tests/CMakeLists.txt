@@ -22,6 +22,8 @@ add_test(NAME study_two_body_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/study_two_b
 add_test(NAME stream_cli COMMAND $<TARGET_FILE:rolldem-stream> 20x)
 set_tests_properties(stream_cli PROPERTIES PASS_REGULAR_EXPRESSION
                      "rolldem-stream: passes must be a whole number from 1 to 1000")
+# rolldem-wavefront's schedules give the step's bits (its measurements: docs/benchmarks.md).
+add_test(NAME wavefront_probe COMMAND $<TARGET_FILE:rolldem-wavefront> --columns 141 --rows 71 --segment 256 --check-only)
 add_test(NAME slope_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slope_cli_test.sh $<TARGET_FILE:rolldem-slope>)
 # The field maps' colour scales (tools/plot_common.py), with the Python the pictures use.
 add_test(NAME plot_common COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/plot_common_test.py)
