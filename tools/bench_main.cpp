@@ -231,10 +231,6 @@ int main(int argc, char** argv) {
     ns_contact[k].push_back(ns / (double(steps) * double(sim.last_step().active_contacts)));
   }
   if (!one_thread_cpus.empty()) pin_to(-1);
-  auto median = [](std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    return v[v.size() / 2];
-  };
   std::printf("grains %zu, closed contacts %zu, candidate pairs %zu, rolling %s, dt %.4g s, threads",
               n, sim.last_step().active_contacts, sim.contacts().size(), rolling.c_str(), sim.dt);
   for (std::size_t t = 0; t < thread_counts.size(); ++t)
@@ -252,7 +248,7 @@ int main(int argc, char** argv) {
   std::printf("state digest after %lld steps: %016llx\n", static_cast<long long>(sim.step_count()),
               static_cast<unsigned long long>(state_digest(sim)));
   for (std::size_t k = 0; k < n_variants; ++k) {
-    const double np = median(ns_particle[k]), nc = median(ns_contact[k]);
+    const double np = median_of(ns_particle[k]), nc = median_of(ns_contact[k]);
     std::string label;
     if (simd_levels.size() > 1 || variants[k].simd != SimdLevel::best)
       label += std::string("simd ") + simd_level_name(variants[k].simd) + ", ";
@@ -263,7 +259,7 @@ int main(int argc, char** argv) {
     if (!label.empty()) label.replace(label.size() - 2, 2, ": ");
     std::printf("%smedian of %d x %d steps: %.2f ns/particle-step, %.2f ns/contact-step, %.3g particle-steps/s\n",
                 label.c_str(), repeats, steps, np, nc, 1e9 / np);
-    const double cpu = median(cpu_particle[k]);
+    const double cpu = median_of(cpu_particle[k]);
     std::printf("%sprocess CPU time: median %.2f ns/particle-step (all threads), %.3g particle-steps per CPU-second; CPU/wall %.0f%%\n",
                 label.c_str(), cpu, 1e9 / cpu, 100.0 * cpu / np);
   }
@@ -284,8 +280,8 @@ int main(int argc, char** argv) {
       for (int i = 0; i < repeats; ++i)
         rounds.push_back(over([&](std::size_t v) { return 1.0 / ns_particle[v][i]; }));
       std::printf("  %s: %.3f (ratio of the medians), %.3f (median of %d rounds, %.3f-%.3f)\n",
-                  against, over([&](std::size_t v) { return 1.0 / median(ns_particle[v]); }),
-                  median(rounds), repeats, *std::min_element(rounds.begin(), rounds.end()),
+                  against, over([&](std::size_t v) { return 1.0 / median_of(ns_particle[v]); }),
+                  median_of(rounds), repeats, *std::min_element(rounds.begin(), rounds.end()),
                   *std::max_element(rounds.begin(), rounds.end()));
     };
     for (std::size_t k = first + 1; k < first + per_level; ++k) {

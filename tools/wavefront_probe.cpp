@@ -211,11 +211,6 @@ double seconds() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -279,11 +274,11 @@ int main(int argc, char** argv) {
     }
     const double per = 1e9 / (static_cast<double>(sim.grains.size()) * steps);
     std::printf("medians of %d x %d steps, ns/particle-step: separate passes %.2f", repeats, steps,
-                median(times[0]) * per);
+                median_of(times[0]) * per);
     for (std::size_t k = 0; k < depths.size(); ++k)
-      std::printf(", %d a sweep %.2f (x%.3f)", depths[k], median(times[k + 1]) * per,
-                  median(times[0]) / median(times[k + 1]));
-    std::printf("; the engine's step %.2f\n", median(times.back()) * per);
+      std::printf(", %d a sweep %.2f (x%.3f)", depths[k], median_of(times[k + 1]) * per,
+                  median_of(times[0]) / median_of(times[k + 1]));
+    std::printf("; the engine's step %.2f\n", median_of(times.back()) * per);
   } catch (const LaneNotFast&) {
     std::fprintf(stderr,
                  "rolldem-wavefront: a contact needs the scalar law (sliding, opening or first "
